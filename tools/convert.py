@@ -1,0 +1,64 @@
+"""cw-convert: convert a model between carriers (native text, node/connectivity pair,
+DXF, xlsx, VTU/VTK), optionally merging coincident nodes."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from . import cli
+
+app = cli.make_app("cw-convert")
+
+HELP = (
+    "Convert a cellwall model between carriers, by extension or --from/--to.\n\n"
+    "Carriers: native text (.txt/.cw, streams through pipes), the thesis's node + "
+    "connectivity pair (.nodes with .conn beside it), DXF (.dxf), Excel (.xlsx), "
+    "VTK/ParaView (.vtu, .vtk). Units: m, kN, kNm, kN/m2; stresses MPa."
+)
+
+
+@app.command(help=HELP)
+@cli.guarded
+def convert(
+    input: cli.InputArg = "-",
+    output: cli.OutputOpt = None,
+    from_: cli.FromOpt = None,
+    to: cli.ToOpt = None,
+    merge: Annotated[
+        float | None,
+        typer.Option(
+            "--merge",
+            metavar="TOL",
+            help="Merge nodes closer than TOL metres and drop duplicate lines/cells "
+            "(thesis 7.1). Reading a DXF without ids always merges (default 1e-6 m).",
+        ),
+    ] = None,
+    quiet: cli.QuietOpt = False,
+    verbose: cli.VerboseOpt = False,
+    version: cli.VersionOpt = None,
+) -> None:
+    cli.setup(quiet, verbose)
+    options = {"tol": merge} if merge is not None and cli_format(input, from_) == "dxf" else {}
+    model = cli.read_input(input, from_, **options)
+    if merge is not None:
+        from cellwall.formats.clean import merge_nodes
+
+        model, report = merge_nodes(model, merge)
+        cli.info(str(report))
+    cli.write_output(model, output, to)
+
+
+def cli_format(path: str, explicit: str | None) -> str:
+    from cellwall.formats.io import format_of
+
+    return format_of(path, explicit)
+
+
+def main() -> None:
+    cli.run(app)
+
+
+if __name__ == "__main__":
+    main()
