@@ -123,12 +123,10 @@ class Table:
         return Table({k: v[idx] for k, v in self.columns.items()})
 
     def copy(self) -> Table:
-        return Table(
-            {
-                k: (Ragged(v.offsets.copy(), v.values.copy()) if isinstance(v, Ragged) else v.copy())
-                for k, v in self.columns.items()
-            }
-        )
+        def dup(v):
+            return Ragged(v.offsets.copy(), v.values.copy()) if isinstance(v, Ragged) else v.copy()
+
+        return Table({k: dup(v) for k, v in self.columns.items()})
 
     def __repr__(self) -> str:
         return f"Table({len(self)} rows: {', '.join(self.columns)})"
