@@ -1,0 +1,105 @@
+"""Hexagons from triangles at the thirds of the triangle edges (thesis 6.2.2).
+
+In every triangle the six points at the thirds of its edges form a hexagon (the 'PtoH'
+feature): three middle thirds and three corner cuts, edge L/3 for an equilateral
+triangle of side L, and planar because its vertices lie in the triangle's plane (so build
+it on the mapped 3-D triangle grid for glass panels). Around every grid point the corner
+cuts close a second family of cells; at a boundary point that cell is closed by the two
+outer thirds of the boundary edges and the point itself (the half-hexagon 'Ptohalf_H'
+and 'Pto2H' of the boundary). Works in 2-D or 3-D coordinates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .graph import cycles, unique_edges
+
+
+@dataclass
+class HexMesh:
+    xy: np.ndarray  # (n, d) node coordinates
+    parent: np.ndarray  # (n, 2) the triangle-grid points a node lies between (-1: itself)
+    lines: np.ndarray  # (m, 2) node rows
+    offsets: np.ndarray
+    cells: np.ndarray
+    kind: np.ndarray  # per cell: 'tri' (built on a triangle) or 'vertex'
+
+
+def hexagons(xy: np.ndarray, tris: np.ndarray) -> HexMesh:
+    """Hexagon pattern on the triangles ``tris`` (t, 3) (counter-clockwise in the plane of
+    the pattern) over points ``xy`` (n, 2 or 3)."""
+    xy = np.asarray(xy, float)
+    tris = np.asarray(tris, np.int64).reshape(-1, 3)
+    t = len(tris)
+    half = np.stack([tris, np.roll(tris, -1, axis=1)], axis=-1).reshape(-1, 2)  # (3t, 2)
+    key = np.sort(half, axis=1)
+    edges, einv = np.unique(key, axis=0, return_inverse=True)
+    einv = einv.ravel()
+    m = len(edges)
+    uses = np.bincount(einv, minlength=m)
+    bnd = uses == 1
+    a, b = xy[edges[:, 0]], xy[edges[:, 1]]
+    thirds = np.vstack([a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0])  # rows e and m+e
+    # the third of edge e next to grid point p: e if p is the edge's first point else m+e
+    def near(p, e):
+        return np.where(edges[e, 0] == p, e, m + e)
+
+    e3 = einv.reshape(t, 3)  # edge k of a triangle runs corner k -> corner k+1
+    c = tris
+    hexv = np.column_stack(
+        [
+            near(c[:, 0], e3[:, 0]),
+            near(c[:, 1], e3[:, 0]),
+            near(c[:, 1], e3[:, 1]),
+            near(c[:, 2], e3[:, 1]),
+            near(c[:, 2], e3[:, 2]),
+            near(c[:, 0], e3[:, 2]),
+        ]
+    )
+    # grid points on the boundary become nodes
+    bpts = np.unique(edges[bnd].ravel())
+    vnode = np.full(len(xy), -1, np.int64)
+    vnode[bpts] = 2 * m + np.arange(len(bpts))
+    nodes = np.vstack([thirds, xy[bpts]])
+    parent = np.vstack([np.vstack([edges, edges]), np.column_stack([bpts, np.full(len(bpts), -1)])])
+    # lines: middle thirds, corner cuts, outer thirds of boundary edges
+    mid = np.column_stack([np.arange(m), m + np.arange(m)])
+    cuts = hexv[:, [1, 2, 3, 4, 5, 0]].reshape(-1, 2)
+    be = np.flatnonzero(bnd)
+    outer = np.vstack(
+        [
+            np.column_stack([vnode[edges[be, 0]], be]),
+            np.column_stack([m + be, vnode[edges[be, 1]]]),
+        ]
+    )
+    lines = unique_edges(np.vstack([mid, cuts, outer]))
+    # vertex cells: directed edges (next-edge third -> previous-edge third) at each corner
+    frm = np.concatenate([hexv[:, 2], hexv[:, 4], hexv[:, 0]])  # corners 1, 2, 0
+    to = np.concatenate([hexv[:, 1], hexv[:, 3], hexv[:, 5]])
+    # boundary edges oriented with the interior on the left: (p -> q) as in its triangle
+    hb = half[bnd[einv]]
+    eb = einv[bnd[einv]]
+    frm = np.concatenate([frm, near(hb[:, 1], eb), vnode[hb[:, 0]]])
+    to = np.concatenate([to, vnode[hb[:, 1]], near(hb[:, 0], eb)])
+    # (third near q -> q) closes q's cell, (p -> third near p) closes p's cell
+    by_from = np.full(len(nodes), -1, np.int64)
+    by_from[frm] = np.arange(len(frm))
+    nxt = by_from[to]
+    ok = nxt >= 0
+    if not ok.all():  # a non-manifold fan: drop the open chains
+        nxt = np.where(ok, nxt, np.arange(len(frm)))
+    off, seq = cycles(nxt)
+    vcells = frm[seq]
+    counts = np.diff(off)
+    good = counts >= 3
+    from .graph import select_rows
+
+    off, vcells = select_rows(off, vcells, good)
+    offsets = np.concatenate([np.arange(0, 6 * t, 6), 6 * t + off]).astype(np.int64)
+    cells = np.concatenate([hexv.ravel(), vcells])
+    kind = np.array(["tri"] * t + ["vertex"] * (len(off) - 1), dtype=str)
+    # drop nodes no line uses (none in a proper triangulation)
+    return HexMesh(nodes, parent, lines, offsets, cells, kind)

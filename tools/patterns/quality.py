@@ -1,0 +1,162 @@
+"""The quality report of a pattern (thesis 7.5 'model validity checking').
+
+Measures: line lengths (min/mean/max, coefficient of variation), node valence histogram,
+cell side-count histogram, share of hexagons and of 5-7 sided cells in the interior,
+minimum cell angle (all and interior), triangle quality 2r/R, size-field fidelity
+(actual local spacing / target - 1), short lines relative to the local size, and the
+out-of-plane deviation of each cell (planarity) for a mapped 3-D model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .graph import cell_edges
+
+
+def triangle_quality(xyz: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    """2 r / R of each triangle: 1 for equilateral, 0 for degenerate."""
+    p = xyz[tris]
+    a = np.linalg.norm(p[:, 1] - p[:, 2], axis=1)
+    b = np.linalg.norm(p[:, 2] - p[:, 0], axis=1)
+    c = np.linalg.norm(p[:, 0] - p[:, 1], axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q = (b + c - a) * (c + a - b) * (a + b - c) / (a * b * c)
+    return np.nan_to_num(q)
+
+
+def cell_angles(xyz: np.ndarray, offsets: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Interior angle (deg) at every vertex of every cell, in the cell's own order."""
+    ab, row = cell_edges(offsets, values)
+    counts = np.diff(offsets)
+    idx = np.arange(len(values))
+    pos = idx - offsets[row]
+    prev = np.where(pos == 0, offsets[row + 1] - 1, idx - 1)
+    p, q, r = xyz[values[prev]], xyz[values], xyz[ab[:, 1]]
+    u, w = p - q, r - q
+    nu, nw = np.linalg.norm(u, axis=1), np.linalg.norm(w, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cosang = np.einsum("ij,ij->i", u, w) / (nu * nw)
+    ang = np.degrees(np.arccos(np.clip(np.nan_to_num(cosang, nan=1.0), -1, 1)))
+    if xyz.shape[1] == 2 or np.allclose(xyz[:, 2], 0):
+        cr = u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
+        # counter-clockwise cell: the turn at q is convex when (q-p) x (r-q) > 0
+        ang = np.where(cr > 0, 360.0 - ang, ang)
+    del counts
+    return ang
+
+
+def planarity(xyz: np.ndarray, offsets: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Largest distance (m) of a cell's vertices from its least-squares plane."""
+    counts = np.diff(offsets)
+    out = np.zeros(len(counts))
+    for k in np.unique(counts):
+        rows = np.flatnonzero(counts == k)
+        if k < 4:
+            continue
+        idx = offsets[rows][:, None] + np.arange(k)
+        p = xyz[values[idx]]
+        p = p - p.mean(axis=1, keepdims=True)
+        _, _, vt = np.linalg.svd(p)
+        normal = vt[:, -1, :]
+        out[rows] = np.abs(np.einsum("ckj,cj->ck", p, normal)).max(axis=1)
+    return out
+
+
+def report(
+    xyz: np.ndarray,
+    lines: np.ndarray,
+    offsets: np.ndarray,
+    cells: np.ndarray,
+    boundary: np.ndarray,
+    node_size: np.ndarray | None = None,
+    cell_size: np.ndarray | None = None,
+) -> dict[str, float]:
+    """Quality measures of a pattern; ``boundary`` marks the boundary nodes; target
+    sizes per node (triangle meshes) or per cell (polygon meshes) enable the fidelity."""
+    xyz = np.asarray(xyz, float)
+    if xyz.shape[1] == 2:
+        xyz = np.column_stack([xyz, np.zeros(len(xyz))])
+    out: dict[str, float] = {"nodes": len(xyz), "lines": len(lines), "cells": len(offsets) - 1}
+    if len(lines):
+        L = np.linalg.norm(xyz[lines[:, 0]] - xyz[lines[:, 1]], axis=1)
+        out |= {
+            "length_min": L.min(),
+            "length_mean": L.mean(),
+            "length_max": L.max(),
+            "length_cv": L.std() / L.mean() if L.mean() > 0 else 0.0,
+        }
+        val = np.bincount(lines.ravel(), minlength=len(xyz))
+        for k, c in enumerate(np.bincount(val)):
+            if c:
+                out[f"valence_{k}"] = c
+        if node_size is not None:
+            loc = np.minimum(node_size[lines[:, 0]], node_size[lines[:, 1]])
+            out["short_line_min"] = float((L / loc).min())
+        elif cell_size is not None and len(offsets) > 1:
+            ab, row = cell_edges(offsets, cells)
+            key = np.sort(ab, axis=1)
+            lk = np.sort(lines, axis=1)
+            hs = np.full(len(xyz), np.inf)
+            np.minimum.at(hs, ab[:, 0], cell_size[row])
+            loc = np.minimum(hs[lk[:, 0]], hs[lk[:, 1]])
+            ok = np.isfinite(loc)
+            if ok.any():
+                out["short_line_min"] = float((L[ok] / loc[ok]).min())
+            del key
+    ncell = len(offsets) - 1
+    if ncell:
+        counts = np.diff(offsets)
+        row = np.repeat(np.arange(ncell), counts)
+        on_b = np.bincount(row, weights=boundary[cells], minlength=ncell) > 0
+        for k, c in enumerate(np.bincount(counts)):
+            if c:
+                out[f"sides_{k}"] = c
+        inner = ~on_b
+        if inner.any():
+            ci = counts[inner]
+            out["interior_cells"] = int(inner.sum())
+            out["hex_fraction"] = float((ci == 6).mean())
+            out["sides_5to7_fraction"] = float(((ci >= 5) & (ci <= 7)).mean())
+        ang = cell_angles(xyz, offsets, cells)
+        out["min_angle"] = float(ang.min())
+        if inner.any():
+            out["min_angle_interior"] = float(ang[inner[row]].min())
+        tri = counts == 3
+        if tri.any():
+            tris = cells[offsets[:-1][tri][:, None] + np.arange(3)]
+            q = triangle_quality(xyz, tris)
+            out["tri_quality_mean"] = float(q.mean())
+            out["tri_quality_min"] = float(q.min())
+        if not np.allclose(xyz[:, 2], xyz[0, 2]):
+            pl = planarity(xyz, offsets, cells)
+            out["planarity_max"] = float(pl.max())
+            out["planarity_mean"] = float(pl.mean())
+    dev = fidelity(xyz, lines, offsets, cells, boundary, node_size, cell_size)
+    if dev is not None and len(dev):
+        out["fidelity_mean"] = float(np.abs(dev).mean())
+        out["fidelity_p95"] = float(np.percentile(np.abs(dev), 95))
+        out["fidelity_bias"] = float(dev.mean())
+    return out
+
+
+def fidelity(xyz, lines, offsets, cells, boundary, node_size=None, cell_size=None):
+    """Local spacing / target - 1: for triangle meshes the mean length of the lines at an
+    interior node against the node's target; for polygon cells the spacing of the
+    hexagonal lattice with the same cell area, sqrt(2 A / sqrt(3)), against the cell's."""
+    if node_size is not None and len(lines):
+        L = np.linalg.norm(xyz[lines[:, 0]] - xyz[lines[:, 1]], axis=1)
+        s = np.bincount(lines.ravel(), weights=np.repeat(L, 2), minlength=len(xyz))
+        c = np.bincount(lines.ravel(), minlength=len(xyz))
+        ok = (c > 0) & ~boundary
+        return s[ok] / c[ok] / node_size[ok] - 1.0
+    if cell_size is not None and len(offsets) > 1:
+        from .graph import polygon_areas
+
+        counts = np.diff(offsets)
+        row = np.repeat(np.arange(len(counts)), counts)
+        on_b = np.bincount(row, weights=boundary[cells], minlength=len(counts)) > 0
+        area = np.abs(polygon_areas(xyz[:, :2], offsets, cells))
+        spacing = np.sqrt(2.0 * area / np.sqrt(3.0))
+        return (spacing / cell_size - 1.0)[~on_b]
+    return None

@@ -1,0 +1,284 @@
+"""Structured grids in the unfolded domain (thesis 6.2, 7.7).
+
+- :func:`tri_grid`: the triangular grid of 6.2.1 (grid size rounded to whole divisions,
+  alternate rows offset by half a size, optional height increment for the wall's lean),
+  the edge solution of 6.2.3 and the randomness RSc of 6.2.4.
+- :func:`rect_grid`, :func:`brick_grid`: the 'beam-column' and brick-like grids of 7.7.
+
+All lengths in metres.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .domain import Domain
+from .graph import delaunay, faces, merge_points, triangle_edges, unique_edges
+
+
+@dataclass
+class Grid:
+    """Points (n, 2), lines (m, 2) and cells (ragged offsets/values) by row index."""
+
+    xy: np.ndarray
+    lines: np.ndarray
+    offsets: np.ndarray
+    cells: np.ndarray
+    size: float  # the grid size after rounding (m)
+    info: dict
+
+
+def _tol(domain: Domain) -> float:
+    return 1e-7 * domain.scale
+
+
+def tri_grid(
+    domain: Domain,
+    size: float = 11.0,
+    rsc: float = 0.0,
+    seed: int = 0,
+    lean: float = 0.0,
+    fit_height: bool = False,
+    edge_solution: bool = True,
+) -> Grid:
+    """Structured triangular grid of size ``size`` (m) over ``domain``.
+
+    The length is divided into round(W/size) equal parts (the size is recalculated from
+    them); rows are s*sqrt(3)/2 apart so the triangles are equilateral, or the height is
+    also divided into whole rows with ``fit_height``. ``lean`` (1/m) is the height
+    increment: row k gets round(W (1 + lean v_k) / size) divisions. Points within s/3 of
+    the upper edge are projected onto it, points between s/3 and s/1.5 are moved down by
+    s/3, and the boundary gaps are filled with points about s apart. ``rsc`` moves every
+    interior point by a random step in [0, rsc*s] (seeded).
+    """
+    u0, v0, u1, v1 = domain.bounds
+    w, hgt = u1 - u0, v1 - v0
+    if not size > 0 or not np.isfinite(size):
+        raise ValueError("grid size must be > 0")
+    s = w / max(1, round(w / size))
+    h = s * np.sqrt(3.0) / 2.0
+    if fit_height:
+        h = hgt / max(1, round(hgt / h))
+    nrows = int(np.ceil(hgt / h + 1e-9)) + 1
+    pts, rowid = [], []
+    for k in range(nrows + 1):
+        vk = v0 + k * h
+        sk = s if lean == 0 else w / max(1, round(w * (1 + lean * (vk - v0)) / size))
+        off = 0.5 * sk * (k % 2)
+        n = int(np.floor((w - off) / sk + 1e-9)) + 1
+        u = u0 + off + sk * np.arange(n)
+        pts.append(np.column_stack([u, np.full(n, vk)]))
+        rowid.append(np.full(n, k))
+    xy = np.vstack(pts)
+    tol = _tol(domain)
+    xy = xy[domain.contains(xy, tol)]
+    moved_down = projected = 0
+    if edge_solution:
+        vt = domain.top_above(xy)
+        d = vt - xy[:, 1]
+        proj = d < s / 3.0
+        down = (d >= s / 3.0) & (d < s / 1.5)
+        xy[proj, 1] = vt[proj]
+        xy[down, 1] -= s / 3.0
+        projected, moved_down = int(proj.sum()), int(down.sum())
+        xy = _snap_to_edges(domain, xy, s / 3.0, tol, skip="top")
+    xy = _fill_boundary(domain, xy, s, tol)
+    tris = delaunay(xy, domain)
+    on_b = domain.boundary_distance(xy) <= tol
+    if rsc > 0:
+        rng = np.random.default_rng(seed)
+        r = rng.uniform(0.0, rsc * s, len(xy))
+        t = rng.uniform(0.0, 2 * np.pi, len(xy))
+        new = xy + np.column_stack([r * np.cos(t), r * np.sin(t)])
+        ok = ~on_b & domain.contains(new)
+        xy = np.where(ok[:, None], new, xy)
+    off = np.arange(0, 3 * len(tris) + 1, 3, dtype=np.int64)
+    info = {"size": s, "row_height": h, "projected": projected, "moved_down": moved_down}
+    return Grid(xy, triangle_edges(tris), off, tris.ravel(), s, info)
+
+
+def _snap_to_edges(domain: Domain, xy, reach: float, tol: float, skip: str) -> np.ndarray:
+    """Project points within ``reach`` of an edge (other than ``skip`` edges) onto it."""
+    near = np.flatnonzero((domain.boundary_distance(xy) < reach))
+    if len(near) == 0:
+        return xy
+    a, b = domain.segments()
+    use = np.asarray(domain.edges) != skip
+    if not use.any():
+        return xy
+    a, b = a[use], b[use]
+    p = xy[near]
+    dmat = _seg_dist(p, a, b)
+    e = dmat.argmin(1)
+    dmin = dmat[np.arange(len(p)), e]
+    sel = (dmin < reach) & (dmin > tol)
+    d = b[e] - a[e]
+    t = np.clip(((p - a[e]) * d).sum(1) / np.maximum((d * d).sum(1), 1e-300), 0, 1)
+    q = a[e] + t[:, None] * d
+    out = xy.copy()
+    out[near[sel]] = q[sel]
+    return out
+
+
+def _seg_dist(p, a, b):
+    from .domain import segment_distance
+
+    return segment_distance(p, a, b)
+
+
+def _fill_boundary(domain: Domain, xy: np.ndarray, s: float, tol: float) -> np.ndarray:
+    """Thin boundary points closer than s/3 and fill gaps along every edge run so that
+    consecutive boundary points are about ``s`` apart; corners are always kept."""
+    import shapely
+
+    dist = domain.boundary_distance(xy)
+    on_b = dist <= tol
+    inner = xy[~on_b]
+    bpts = xy[on_b]
+    out = [inner]
+    for _, run in domain.runs():
+        line = shapely.LineString(run)
+        length = line.length
+        if len(bpts):
+            near = shapely.distance(line, shapely.points(bpts)) <= tol
+            t = shapely.line_locate_point(line, shapely.points(bpts[near]))
+        else:
+            t = np.zeros(0)
+        t = np.clip(t, 0.0, length)
+        t = np.unique(np.concatenate([[0.0, length], t]))
+        keep = np.ones(len(t), bool)
+        gap = np.diff(t)
+        # drop a point too close to its predecessor (never an end of the run)
+        close = np.flatnonzero(gap < s / 3.0) + 1
+        keep[close] = False
+        keep[0] = keep[-1] = True
+        if len(t) > 2 and gap[-1] < s / 3.0:
+            keep[-2] = False
+        t = t[keep]
+        g = np.diff(t)
+        nins = np.maximum(np.round(g / s).astype(int) - 1, 0)
+        extra = [t[i] + g[i] * np.arange(1, n + 1) / (n + 1) for i, n in enumerate(nins) if n]
+        tt = np.concatenate([t, *extra]) if extra else t
+        p = shapely.get_coordinates(shapely.line_interpolate_point(line, tt))
+        out.append(p)
+    allp = np.vstack(out)
+    keep, _ = merge_points(allp, tol * 10)
+    return allp[np.sort(keep)]
+
+
+# -- rectangular and brick grids ---------------------------------------------------------
+def rect_grid(domain: Domain, size_u: float = 5.0, size_v: float = 5.0) -> Grid:
+    """Beam-column grid (7.7): columns and rows at whole divisions of the length and
+    height, trimmed by the domain; the boundary edges are members."""
+    u0, v0, u1, v1 = domain.bounds
+    su = (u1 - u0) / max(1, round((u1 - u0) / size_u))
+    sv = (v1 - v0) / max(1, round((v1 - v0) / size_v))
+    us = u0 + su * np.arange(round((u1 - u0) / su) + 1)
+    vs = v0 + sv * np.arange(round((v1 - v0) / sv) + 1)
+    big = domain.scale
+    # rows: full-width lines; columns: full-height lines
+    rows = np.column_stack([np.full(len(vs), u0 - big), vs, np.full(len(vs), u1 + big), vs])
+    cols = np.column_stack([us, np.full(len(us), v0 - big), us, np.full(len(us), v1 + big)])
+    segs = np.vstack([rows, cols])
+    uu, vv = np.meshgrid(us, vs)
+    lattice = np.column_stack([uu.ravel(), vv.ravel()])
+    ri, ci = np.meshgrid(np.arange(len(us)), np.arange(len(vs)))
+    on = [ci.ravel(), len(vs) + ri.ravel()]
+    return _line_grid(domain, segs, lattice, on, min(su, sv), {"size_u": su, "size_v": sv})
+
+
+def brick_grid(domain: Domain, size_u: float = 5.0, size_v: float = 2.5) -> Grid:
+    """Brick-like grid (7.7): continuous rows, vertical members of each course offset by
+    half a brick from the course below."""
+    u0, v0, u1, v1 = domain.bounds
+    su = (u1 - u0) / max(1, round((u1 - u0) / size_u))
+    sv = (v1 - v0) / max(1, round((v1 - v0) / size_v))
+    vs = v0 + sv * np.arange(round((v1 - v0) / sv) + 1)
+    big = domain.scale
+    rows = np.column_stack([np.full(len(vs), u0 - big), vs, np.full(len(vs), u1 + big), vs])
+    segs, lat, on_row, on_seg = [rows], [], [], []
+    nseg = len(vs)
+    for k in range(len(vs) - 1):
+        off = 0.5 * su * (k % 2)
+        u = u0 + off + su * np.arange(int(np.floor((u1 - u0 - off) / su + 1e-9)) + 1)
+        n = len(u)
+        segs.append(np.column_stack([u, np.full(n, vs[k]), u, np.full(n, vs[k + 1])]))
+        ids = nseg + np.arange(n)
+        nseg += n
+        for kk in (k, k + 1):
+            lat.append(np.column_stack([u, np.full(n, vs[kk])]))
+            on_row.append(np.full(n, kk))
+            on_seg.append(ids)
+    segs = np.vstack(segs)
+    return _line_grid(
+        domain,
+        segs,
+        np.vstack(lat),
+        [np.concatenate(on_row), np.concatenate(on_seg)],
+        min(su, sv),
+        {"size_u": su, "size_v": sv},
+    )
+
+
+def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
+    """Node a set of grid segments against each other (given lattice crossings) and the
+    domain boundary; keep the pieces inside; add the boundary edges; trace the cells."""
+    import shapely
+
+    tol = _tol(domain)
+    ins = domain.contains(lattice, tol)
+    pts = [lattice[ins], lattice[ins]]
+    line_of = [on[0][ins], on[1][ins]]
+    # crossings of each grid segment with each boundary edge
+    a, b = domain.segments()
+    p, r = segs[:, None, :2], (segs[:, 2:] - segs[:, :2])[:, None, :]
+    q, s_ = a[None], (b - a)[None]
+    den = r[..., 0] * s_[..., 1] - r[..., 1] * s_[..., 0]
+    qp = q - p
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (qp[..., 0] * s_[..., 1] - qp[..., 1] * s_[..., 0]) / den
+        w = (qp[..., 0] * r[..., 1] - qp[..., 1] * r[..., 0]) / den
+    hit = (np.abs(den) > 1e-15) & (t >= -1e-12) & (t <= 1 + 1e-12) & (w >= -1e-12) & (w <= 1 + 1e-12)
+    li, _ = np.nonzero(hit)
+    xp = segs[li, :2] + t[hit][:, None] * (segs[li, 2:] - segs[li, :2])
+    # segment end points inside the domain are nodes too (brick verticals)
+    ends = np.vstack([segs[:, :2], segs[:, 2:]])
+    eid = np.concatenate([np.arange(len(segs))] * 2)
+    ein = domain.contains(ends, tol)
+    pts += [xp, ends[ein]]
+    line_of += [li, eid[ein]]
+    allp = np.vstack(pts)
+    lid = np.concatenate(line_of)
+    keep, inv = merge_points(allp, 10 * tol)
+    xy = allp[keep]
+    # consecutive nodes along each grid segment
+    d = segs[lid, 2:] - segs[lid, :2]
+    tt = ((allp - segs[lid, :2]) * d).sum(1)
+    o = np.lexsort((tt, lid))
+    same = lid[o][1:] == lid[o][:-1]
+    e = np.column_stack([inv[o][:-1], inv[o][1:]])[same]
+    e = unique_edges(e)
+    mid = 0.5 * (xy[e[:, 0]] + xy[e[:, 1]])
+    e = e[domain.contains(mid)]
+    # boundary: nodes on the boundary and the polygon corners, in ring order
+    xy, e = _with_boundary_edges(domain, xy, e, tol)
+    off, cells = faces(xy, e)
+    info = dict(info, size=size)
+    return Grid(xy, e, off, cells, size, info)
+
+
+def _with_boundary_edges(domain: Domain, xy, e, tol):
+    import shapely
+
+    ring = shapely.LinearRing(domain.uv)
+    allp = np.vstack([xy, domain.uv])
+    keep, inv = merge_points(allp, 10 * tol)
+    xy2 = allp[keep]
+    e = inv[e]
+    onb = np.flatnonzero(domain.boundary_distance(xy2) <= 10 * tol)
+    t = shapely.line_locate_point(ring, shapely.points(xy2[onb]))
+    o = onb[np.argsort(t, kind="stable")]
+    be = np.column_stack([o, np.roll(o, -1)])
+    return xy2, unique_edges(np.vstack([e, be]))
