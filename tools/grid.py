@@ -41,7 +41,8 @@ Image = Annotated[
     str | None, typer.Option("--image", help="Grayscale image over the domain (black = small).")
 ]
 ImageRange = Annotated[
-    str | None, typer.Option("--image-range", metavar="DMIN:DMAX", help="Distances (m) for black:white.")
+    str | None,
+    typer.Option("--image-range", metavar="DMIN:DMAX", help="Distances (m) for black:white."),
 ]
 Results = Annotated[
     str | None,
@@ -58,11 +59,15 @@ Rule = Annotated[
 ]
 ResultsOn = Annotated[
     str | None,
-    typer.Option("--results-on", metavar="MODEL", help="Domain-space model with the results' node ids."),
+    typer.Option(
+        "--results-on", metavar="MODEL", help="Domain-space model with the results' node ids."
+    ),
 ]
 Grade = Annotated[
     float,
-    typer.Option("--grade", help="Gradient limit of the size field |grad h| (neighbours differ <= 1+g)."),
+    typer.Option(
+        "--grade", help="Gradient limit of the size field |grad h| (neighbours differ <= 1+g)."
+    ),
 ]
 
 
@@ -86,7 +91,9 @@ def _check_positive(name: str, value: float) -> None:
         raise InputError(f"{name} must be a number > 0, got {value:g}")
 
 
-@app.command(help="Structured triangular grid (6.2.1), edge solution (6.2.3), randomness RSc (6.2.4).")
+@app.command(
+    help="Structured triangular grid (6.2.1), edge solution (6.2.3), randomness RSc (6.2.4)."
+)
 @cli.guarded
 def tri(
     input: DomainArg = None,
@@ -121,9 +128,22 @@ def tri(
 
     src, dom = _domain(input)
     g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge)
-    m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "tri", "grid_size": repr(g.size)})
-    _finish(m, output, to, f"tri grid L = {g.size:.6g} m (rounded from {size:g}), {len(g.xy)} points, "
-            f"{g.info['projected']} projected to / {g.info['moved_down']} moved down from the top edge")
+    m = pattern_model(
+        dom,
+        g.xy,
+        g.lines,
+        g.offsets,
+        g.cells,
+        src,
+        meta={"pattern": "tri", "grid_size": repr(g.size)},
+    )
+    _finish(
+        m,
+        output,
+        to,
+        f"tri grid L = {g.size:.6g} m (rounded from {size:g}), {len(g.xy)} points, "
+        f"{g.info['projected']} projected to / {g.info['moved_down']} moved down from the top edge",
+    )
 
 
 @app.command(help="Rectangular 'beam-column' grid (7.7): columns and rows at whole divisions.")
@@ -147,7 +167,12 @@ def rect(
     src, dom = _domain(input)
     g = rect_grid(dom, size_u, size_v)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "rect"})
-    _finish(m, output, to, f"rect grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points")
+    _finish(
+        m,
+        output,
+        to,
+        f"rect grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
+    )
 
 
 @app.command(help="Brick-like grid (7.7): continuous rows, verticals offset by half a brick.")
@@ -171,15 +196,30 @@ def brick(
     src, dom = _domain(input)
     g = brick_grid(dom, size_u, size_v)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "brick"})
-    _finish(m, output, to, f"brick grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points")
+    _finish(
+        m,
+        output,
+        to,
+        f"brick grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
+    )
 
 
 def _field(dom, size, size_u, size_v, region, image, image_range, results, rule, results_on, grade):
     from cellwall.tools.patterns.model_io import size_field
 
     return size_field(
-        dom, size, size_u, size_v, region, image, image_range, results, rule, results_on,
-        grade, cli.read_input,
+        dom,
+        size,
+        size_u,
+        size_v,
+        region,
+        image,
+        image_range,
+        results,
+        rule,
+        results_on,
+        grade,
+        cli.read_input,
     )
 
 
@@ -213,11 +253,20 @@ def springs(
     from cellwall.tools.patterns.unstructured import springs as run
 
     src, dom = _domain(input)
-    field = _field(dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade)
+    field = _field(
+        dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade
+    )
     xy, fixed, info = run(dom, field, seed=seed, iterations=iterations, count=count)
-    m = pattern_model(dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "springs"})
-    _finish(m, output, to, f"springs: {info['boundary']} boundary + {info['interior']} interior points "
-            f"(estimate {info['estimate']:.0f}), {info['iterations']} steps, {info['reinserted']} re-inserted")
+    m = pattern_model(
+        dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "springs"}
+    )
+    _finish(
+        m,
+        output,
+        to,
+        f"springs: {info['boundary']} boundary + {info['interior']} interior points "
+        f"(estimate {info['estimate']:.0f}), {info['iterations']} steps, {info['reinserted']} re-inserted",
+    )
 
 
 @app.command(help="Circle packing 2 (Appendix A): selection and removal from a dense grid.")
@@ -253,13 +302,22 @@ def packing(
     from cellwall.tools.patterns.unstructured import packing as run
 
     src, dom = _domain(input)
-    field = _field(dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade)
+    field = _field(
+        dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade
+    )
     b = boundary_points(dom, field)
     inner = run(dom, field, seed=seed, ratio=ratio, fixed=b)
     xy = np.vstack([b, inner])
-    m = pattern_model(dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "packing"})
-    _finish(m, output, to, f"packing: {len(b)} boundary + {len(inner)} interior points "
-            f"(estimate {field.count_estimate(dom):.0f})")
+    m = pattern_model(
+        dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "packing"}
+    )
+    _finish(
+        m,
+        output,
+        to,
+        f"packing: {len(b)} boundary + {len(inner)} interior points "
+        f"(estimate {field.count_estimate(dom):.0f})",
+    )
 
 
 def main() -> None:

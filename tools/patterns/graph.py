@@ -143,9 +143,15 @@ def polygon_centroids(xy: np.ndarray, offsets: np.ndarray, values: np.ndarray) -
     cx = np.bincount(row, weights=(xy[a, 0] + xy[b, 0]) * cross, minlength=n)
     cy = np.bincount(row, weights=(xy[a, 1] + xy[b, 1]) * cross, minlength=n)
     counts = np.maximum(np.diff(offsets), 1)
-    mean = np.column_stack(
-        [np.bincount(row, weights=xy[a, 0], minlength=n), np.bincount(row, weights=xy[a, 1], minlength=n)]
-    ) / counts[:, None]
+    mean = (
+        np.column_stack(
+            [
+                np.bincount(row, weights=xy[a, 0], minlength=n),
+                np.bincount(row, weights=xy[a, 1], minlength=n),
+            ]
+        )
+        / counts[:, None]
+    )
     ok = np.abs(area) > 1e-14
     out = mean.copy()
     out[ok] = np.column_stack([cx[ok], cy[ok]]) / (6.0 * area[ok, None])

@@ -43,6 +43,7 @@ def hexagons(xy: np.ndarray, tris: np.ndarray) -> HexMesh:
     bnd = uses == 1
     a, b = xy[edges[:, 0]], xy[edges[:, 1]]
     thirds = np.vstack([a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0])  # rows e and m+e
+
     # the third of edge e next to grid point p: e if p is the edge's first point else m+e
     def near(p, e):
         return np.where(edges[e, 0] == p, e, m + e)

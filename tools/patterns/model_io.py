@@ -81,6 +81,9 @@ def pattern_model(
         m.nodes[k] = np.asarray(v)
     for k, v in (cell_cols or {}).items():
         m.cells[k] = np.asarray(v)
+    if cell_cols:  # the ragged vertex list stays the last column
+        cols = m.cells.columns
+        m.cells.columns = {k: c for k, c in cols.items() if k != "nodes"} | {"nodes": cols["nodes"]}
     if source_model is not None:
         m.meta.update(source_model.meta)
         m.provenance.extend(source_model.provenance)

@@ -240,7 +240,9 @@ def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (qp[..., 0] * s_[..., 1] - qp[..., 1] * s_[..., 0]) / den
         w = (qp[..., 0] * r[..., 1] - qp[..., 1] * r[..., 0]) / den
-    hit = (np.abs(den) > 1e-15) & (t >= -1e-12) & (t <= 1 + 1e-12) & (w >= -1e-12) & (w <= 1 + 1e-12)
+    hit = (
+        (np.abs(den) > 1e-15) & (t >= -1e-12) & (t <= 1 + 1e-12) & (w >= -1e-12) & (w <= 1 + 1e-12)
+    )
     li, _ = np.nonzero(hit)
     xp = segs[li, :2] + t[hit][:, None] * (segs[li, 2:] - segs[li, :2])
     # segment end points inside the domain are nodes too (brick verticals)

@@ -42,7 +42,9 @@ def boundary_points(domain: Domain, size) -> np.ndarray:
         n = max(1, int(round(cum[-1])))
         target = np.linspace(0.0, cum[-1], n + 1)
         st = np.interp(target, cum, s)
-        out.append(np.column_stack([np.interp(st, s_cum, run[:, 0]), np.interp(st, s_cum, run[:, 1])]))
+        out.append(
+            np.column_stack([np.interp(st, s_cum, run[:, 0]), np.interp(st, s_cum, run[:, 1])])
+        )
     allp = np.vstack(out)
     keep, _ = merge_points(allp, 1e-7 * domain.scale)
     return allp[np.sort(keep)]
@@ -98,7 +100,9 @@ def packing(
     dist, nb = tree.query(pts, k=min(K, len(pts)), distance_upper_bound=ratio * float(h.max()))
     valid = nb < len(pts)
     nbs = np.where(valid, nb, 0)
-    conflict = valid & (dist < ratio * 0.5 * (h[:, None] + h[nbs])) & (nbs != np.arange(len(pts))[:, None])
+    conflict = (
+        valid & (dist < ratio * 0.5 * (h[:, None] + h[nbs])) & (nbs != np.arange(len(pts))[:, None])
+    )
     alive = np.ones(len(pts), bool)
     chosen = np.zeros(len(pts), bool)
     while alive.any():
@@ -176,6 +180,11 @@ def springs(
             progress(it, float(move[free].max()) if free.any() else 0.0)
         if free.any() and np.percentile(move[free], 99) < tol and not out.any():
             break
-    info = {"estimate": est, "boundary": len(bpts), "interior": int(free.sum()), "iterations": it,
-            "reinserted": reinserted}
+    info = {
+        "estimate": est,
+        "boundary": len(bpts),
+        "interior": int(free.sum()),
+        "iterations": it,
+        "reinserted": reinserted,
+    }
     return x, fixed, info

@@ -146,7 +146,10 @@ def density_centroids(cells: Cells, sites: np.ndarray, size) -> np.ndarray:
     nxt = np.where(pos + 1 < counts[row], idx + 1, cells.offsets[row])
     p0 = sites[row]
     p1, p2 = cells.coords, cells.coords[nxt]
-    area = 0.5 * ((p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0]))
+    area = 0.5 * (
+        (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1])
+        - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0])
+    )
     cen = (p0 + p1 + p2) / 3.0
     w = area * size(cen) ** -4.0
     W = np.bincount(row, weights=w, minlength=n)
