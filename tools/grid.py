@@ -265,7 +265,8 @@ def springs(
         output,
         to,
         f"springs: {info['boundary']} boundary + {info['interior']} interior points "
-        f"(estimate {info['estimate']:.0f}), {info['iterations']} steps, {info['reinserted']} re-inserted",
+        f"(estimate {info['estimate']:.0f}), {info['iterations']} steps, "
+        f"{info['reinserted']} re-inserted",
     )
 
 
@@ -296,7 +297,6 @@ def packing(
     cli.setup(quiet, verbose)
     _check_positive("--ratio", ratio)
     import numpy as np
-
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run

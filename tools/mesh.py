@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from . import cli
-from .grid import Grade, ImageRange, Regions, ResultsOn, Rule, SizeU, SizeV
+from .grid import Grade, ImageRange, Regions, SizeU, SizeV
 from .grid import Image as ImageOpt
 
 app = cli.make_app("cw-mesh")
@@ -101,7 +101,6 @@ def _write(model, output, to, summary):
 def _sizes_from_nodes(model, dom):
     """A size field from the nodes' column h (if any)."""
     import numpy as np
-
     from cellwall.tools.patterns import sizefield as sf
 
     if "h" not in model.nodes:
@@ -152,8 +151,8 @@ def delaunay(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
-    from cellwall.tools.patterns.graph import delaunay as tri, triangle_edges
+    from cellwall.tools.patterns.graph import delaunay as tri
+    from cellwall.tools.patterns.graph import triangle_edges
 
     model = _read(input)
     dom = _domain_of(model, input)
@@ -167,7 +166,6 @@ def delaunay(
 
 def _voronoi_model(model, dom, sites, h=None):
     import numpy as np
-
     from cellwall.tools.patterns.voronoi import voronoi_mesh
 
     vm = voronoi_mesh(sites, dom)
@@ -224,7 +222,6 @@ def cvt(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns import sizefield as sf
     from cellwall.tools.patterns.voronoi import cvt as run
@@ -256,7 +253,8 @@ def cvt(
     elif emit == "points":
         m = _pattern(dom, x, None, None, None, model, node_cols={"h": h}, tags=model.nodes["tags"])
     else:
-        from cellwall.tools.patterns.graph import delaunay as tri, triangle_edges
+        from cellwall.tools.patterns.graph import delaunay as tri
+        from cellwall.tools.patterns.graph import triangle_edges
 
         t = tri(x, dom)
         off = np.arange(0, 3 * len(t) + 1, 3)
@@ -277,7 +275,6 @@ def hex(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.hexagons import hexagons
 
@@ -352,7 +349,6 @@ def _ids_arg(text, what):
     from pathlib import Path
 
     import numpy as np
-
     from cellwall.formats.errors import InputError
 
     src = None
@@ -390,7 +386,6 @@ def _select(model, input, what, region, ids, field, results):
     import operator
 
     import numpy as np
-
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.graph import polygon_centroids
 
@@ -472,7 +467,6 @@ def insert_triangles(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.modify import insert_triangles as run
 
@@ -510,7 +504,6 @@ def double_up(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
     from cellwall.tools.patterns.modify import double_up as run
 
     model = _read(input)
@@ -542,7 +535,6 @@ def combine(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.modify import combine as run
 
@@ -586,7 +578,6 @@ def clean(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
-
     from cellwall.formats.clean import merge_nodes
     from cellwall.formats.model import Ragged
     from cellwall.tools.patterns.modify import collapse_short
@@ -671,7 +662,6 @@ def check(
     import sys
 
     import numpy as np
-
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.quality import report
 

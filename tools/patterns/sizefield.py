@@ -13,7 +13,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-
 from cellwall.formats.errors import InputError
 
 from .domain import Domain

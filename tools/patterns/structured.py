@@ -101,7 +101,7 @@ def tri_grid(
 
 def _snap_to_edges(domain: Domain, xy, reach: float, tol: float, skip: str) -> np.ndarray:
     """Project points within ``reach`` of an edge (other than ``skip`` edges) onto it."""
-    near = np.flatnonzero((domain.boundary_distance(xy) < reach))
+    near = np.flatnonzero(domain.boundary_distance(xy) < reach)
     if len(near) == 0:
         return xy
     a, b = domain.segments()
@@ -225,7 +225,6 @@ def brick_grid(domain: Domain, size_u: float = 5.0, size_v: float = 2.5) -> Grid
 def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
     """Node a set of grid segments against each other (given lattice crossings) and the
     domain boundary; keep the pieces inside; add the boundary edges; trace the cells."""
-    import shapely
 
     tol = _tol(domain)
     ins = domain.contains(lattice, tol)
