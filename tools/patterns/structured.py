@@ -147,16 +147,15 @@ def _fill_boundary(domain: Domain, xy: np.ndarray, s: float, tol: float) -> np.n
         else:
             t = np.zeros(0)
         t = np.clip(t, 0.0, length)
-        t = np.unique(np.concatenate([[0.0, length], t]))
-        keep = np.ones(len(t), bool)
+        corners = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(run, axis=0).T))])
+        t = np.unique(np.concatenate([corners, t]))
+        is_corner = np.isin(t, corners)
+        # drop a point too close to the point before or after it (never a polygon vertex)
         gap = np.diff(t)
-        # drop a point too close to its predecessor (never an end of the run)
-        close = np.flatnonzero(gap < s / 3.0) + 1
-        keep[close] = False
-        keep[0] = keep[-1] = True
-        if len(t) > 2 and gap[-1] < s / 3.0:
-            keep[-2] = False
-        t = t[keep]
+        close = np.zeros(len(t), bool)
+        close[1:] |= gap < s / 3.0
+        close[:-1] |= (gap < s / 3.0) & is_corner[1:]
+        t = t[~close | is_corner]
         g = np.diff(t)
         nins = np.maximum(np.round(g / s).astype(int) - 1, 0)
         extra = [t[i] + g[i] * np.arange(1, n + 1) / (n + 1) for i, n in enumerate(nins) if n]
