@@ -51,10 +51,15 @@ class SizeField:
     def count_estimate(self, domain: Domain) -> float:
         """Number of points a hexagonal (equilateral-triangle) arrangement at spacing h puts
         in the domain: the integral of 2 / (sqrt(3) h^2) over the area."""
-        uu, vv = np.meshgrid(self.u, self.v)
-        du, dv = np.gradient(self.u).mean(), np.gradient(self.v).mean()
-        inside = domain.contains(np.column_stack([uu.ravel(), vv.ravel()]), tol=0.0)
-        dens = 2.0 / (np.sqrt(3.0) * self.h.ravel() ** 2)
+        cu = 0.5 * (self.u[1:] + self.u[:-1])
+        cv = 0.5 * (self.v[1:] + self.v[:-1])
+        uu, vv = np.meshgrid(cu, cv)
+        c = np.column_stack([uu.ravel(), vv.ravel()])
+        da = np.outer(np.diff(self.v), np.diff(self.u)).ravel()
+        inside = domain.contains(c)
+        dens = 2.0 / (np.sqrt(3.0) * self(c) ** 2)
+        du = dv = 1.0
+        dens = dens * da
         return float((dens * inside).sum() * du * dv)
 
 
@@ -150,7 +155,7 @@ def regions(base: RAW, polys: list[tuple[np.ndarray, float]]) -> RAW:
     def f(xy):
         h = base(xy)
         for shp, d in shapes:
-            h[shapely.contains_xy(shp, xy[:, 0], xy[:, 1])] = d
+            h[shapely.intersects_xy(shp, xy[:, 0], xy[:, 1])] = d
         return h
 
     return f
