@@ -41,14 +41,17 @@ class Domain:
             raise InputError("the domain polygon has a non-finite coordinate", source)
         area = signed_area(uv)
         scale = float(np.ptp(uv, axis=0).max())
-        if abs(area) <= 1e-12 * max(scale, 1e-300) ** 2:
+        c = uv - uv.mean(axis=0)
+        flat = np.linalg.svd(c, compute_uv=False)[-1] <= 1e-12 * max(scale, 1e-300)
+        if not flat:
+            check_simple(uv, source, "domain polygon")
+        if flat or abs(area) <= 1e-12 * max(scale, 1e-300) ** 2:
             raise InputError("the domain polygon has zero area", source)
         if area < 0:
             uv = uv[::-1].copy()
             if edges is not None:
                 k = len(edges)
                 edges = [edges[(k - 2 - j) % k] for j in range(k)]
-        check_simple(uv, source, "domain polygon")
         if edges is None or all(e in ("", "-") for e in edges):
             edges = auto_edges(uv)
         return cls(uv, edges, source)

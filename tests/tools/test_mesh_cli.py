@@ -1,0 +1,171 @@
+"""cw-mesh from the shell and its modifications, checked with independent geometry."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from cellwall.formats.native import loads
+
+
+def run(*args, prog="mesh"):
+    return subprocess.run(
+        [sys.executable, "-m", f"cellwall.tools.{prog}", *map(str, args)],
+        capture_output=True,
+        text=True,
+    )
+
+
+def ok(*args, prog="mesh"):
+    r = run(*args, prog=prog)
+    assert r.returncode == 0, r.stderr
+    return r
+
+
+@pytest.fixture(scope="module")
+def points(tmp_path_factory):
+    d = tmp_path_factory.mktemp("mesh")
+    p = d / "pts.txt"
+    ok("springs", "--size", "4", "-o", p, prog="grid")
+    return p
+
+
+@pytest.fixture(scope="module")
+def cvt_model(points):
+    out = points.parent / "cvt.txt"
+    ok("cvt", points, "-o", out)
+    return out
+
+
+def simple_lines(m):
+    """True when no two lines cross or overlap (shapely, independent of cellwall)."""
+    import shapely
+
+    xy = m.xyz[:, :2]
+    ij = m.line_nodes()
+    ml = shapely.MultiLineString([xy[[a, b]] for a, b in ij.tolist()])
+    return ml.is_simple
+
+
+def test_delaunay_voronoi_hex(tmp_path, points):
+    for cmd in ("delaunay", "voronoi"):
+        out = tmp_path / f"{cmd}.txt"
+        ok(cmd, points, "-o", out)
+        m = loads(out.read_text())
+        assert len(m.cells) > 50 and simple_lines(m)
+        assert {"bottom", "top", "left", "right"} <= set(m.tag_names())
+    tri = tmp_path / "tri.txt"
+    ok("tri", "-o", tri, prog="grid")
+    hexo = tmp_path / "hex.txt"
+    ok("hex", tri, "-o", hexo)
+    m = loads(hexo.read_text())
+    assert simple_lines(m) and "tri" in set(m.cells["kind"].tolist())
+
+
+def test_check_and_fail_on(tmp_path, cvt_model):
+    r = ok("check", cvt_model)
+    assert "hex_fraction" in r.stderr and "fidelity_mean" in r.stderr
+    r = run("check", cvt_model, "--fail-on", "hex_fraction<1.01")
+    assert r.returncode == 1 and "quality check failed" in r.stderr
+    x = tmp_path / "q.xlsx"
+    ok("check", cvt_model, "-o", x)
+    from openpyxl import load_workbook
+
+    ws = load_workbook(x)["quality"]
+    names = [c.value for c in ws["A"]]
+    assert "min_angle" in names
+
+
+def test_clean_removes_short_lines(tmp_path, cvt_model):
+    out = tmp_path / "c.txt"
+    ok("clean", cvt_model, "-o", out)
+    m = loads(out.read_text())
+    xy, ij = m.xyz[:, :2], m.line_nodes()
+    L = np.hypot(*(xy[ij[:, 0]] - xy[ij[:, 1]]).T)
+    # local size: the smallest target h of the cells at either end
+    h = np.full(len(xy), np.inf)
+    rag = m.cells["nodes"]
+    np.minimum.at(h, m.node_index(rag.values), np.repeat(m.cells["h"], rag.counts))
+    assert (L >= 0.25 * np.minimum(h[ij[:, 0]], h[ij[:, 1]]) - 1e-9).all()
+    assert simple_lines(m)
+
+
+def test_insert_triangles_closed_form(tmp_path):
+    tri = tmp_path / "tri.txt"
+    ok("tri", "--size", "9", "-o", tri, prog="grid")
+    hexo = tmp_path / "hex.txt"
+    ok("hex", tri, "-o", hexo)
+    m = loads(hexo.read_text())
+    xy = m.xyz[:, :2]
+    # an interior node of valence 3 near the middle of the wall
+    ij = m.line_nodes()
+    val = np.bincount(ij.ravel(), minlength=len(xy))
+    cand = np.flatnonzero((val == 3) & (np.asarray(m.nodes["tags"]) == "interior"))
+    k = cand[np.argmin(np.hypot(xy[cand, 0] - 80, xy[cand, 1] - 9))]
+    out = tmp_path / "ins.txt"
+    ok("insert-triangles", hexo, "--select-ids", int(m.nodes["id"][k]), "-o", out)
+    m2 = loads(out.read_text())
+    xy2 = m2.xyz[:, :2]
+    counts = m2.cells["nodes"].counts
+    tris = [m2.node_index(m2.cells["nodes"][c]) for c in np.flatnonzero(counts == 3)]
+    near = [t for t in tris if np.hypot(*(xy2[t].mean(0) - xy[k])) < 1.0]
+    assert len(near) == 1
+    side = np.linalg.norm(xy2[near[0]] - xy2[np.roll(near[0], 1)], axis=1)
+    a = 9.0 * 165 / 9 / round(165 / 9) / 3  # hexagon edge L/3 with the rounded L
+    assert np.allclose(side, a / 3 * np.sqrt(3), rtol=1e-9)  # cuts at a/3, 120 deg apart
+    assert simple_lines(m2)
+
+
+def test_double_up_closed_form(tmp_path):
+    tri = tmp_path / "tri.txt"
+    ok("tri", "--size", "11", "-o", tri, prog="grid")
+    hexo = tmp_path / "hex.txt"
+    ok("hex", tri, "-o", hexo)
+    m = loads(hexo.read_text())
+    region = tmp_path / "r.txt"
+    region.write_text("60 0\n100 0\n100 12\n60 12\n")
+    out = tmp_path / "dbl.txt"
+    ok("double-up", hexo, "--select-region", region, "-o", out)
+    m2 = loads(out.read_text())
+    assert len(m2.cells) > len(m.cells) and simple_lines(m2)
+    xy2, ij = m2.xyz[:, :2], m2.line_nodes()
+    L = np.hypot(*(xy2[ij[:, 0]] - xy2[ij[:, 1]]).T)
+    assert np.isclose(L, 11 / 9).sum() >= 12  # hexagons of a third of the edge 11/3
+
+
+def test_combine_has_no_crossings(tmp_path, cvt_model):
+    region = tmp_path / "r.txt"
+    region.write_text("40 3\n90 3\n90 12\n40 12\n")
+    out = tmp_path / "comb.txt"
+    ok("combine", cvt_model, "--select-region", region, "-o", out)
+    m = loads(out.read_text())
+    before = loads(cvt_model.read_text())
+    assert simple_lines(m)
+    # each joined pair of sites: the shared Voronoi edge split in two, plus site-X, X-site
+    added = len(m.lines) - len(before.lines)
+    assert added > 40 and added % 3 == 0
+    assert len(m.cells) > len(before.cells) + 20
+
+
+def bad(tmp_path, *args):
+    out = tmp_path / "never.txt"
+    r = run(*args, "-o", out)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("cw-mesh: error:"), r.stderr
+    assert not out.exists()
+    return lines[0]
+
+
+def test_empty_selection(tmp_path, cvt_model):
+    region = tmp_path / "far.txt"
+    region.write_text("500 500\n510 500\n510 510\n")
+    assert "empty" in bad(tmp_path, "double-up", cvt_model, "--select-region", region)
+    assert "no cell with id" in bad(tmp_path, "double-up", cvt_model, "--select-ids", "999999")
+
+
+def test_bad_model_file(tmp_path):
+    p = tmp_path / "broken.txt"
+    p.write_text("cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n")
+    assert "broken.txt" in bad(tmp_path, "voronoi", p)
