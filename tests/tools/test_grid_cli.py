@@ -113,7 +113,10 @@ def test_polygon_file_errors_name_the_line(tmp_path):
 
 
 def test_help_is_fast():
-    r = subprocess.run([sys.executable, "-X", "importtime", "-m", "cellwall.tools.grid", "--help"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "cellwall.tools.grid", "--help"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0
     assert "numpy" not in r.stderr and "scipy" not in r.stderr

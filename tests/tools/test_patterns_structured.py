@@ -166,5 +166,10 @@ def test_boundary_tags(snhm):
     assert at[(0.0, 15.0)] == "top,left"
     bottom = np.abs(g.xy[:, 1]) < 1e-9
     assert all("bottom" in t for t in tags[bottom])
-    inner = (g.xy[:, 1] > 1) & (g.xy[:, 0] > 1) & (g.xy[:, 0] < 164) & (top(g.xy[:, 0]) - g.xy[:, 1] > 1)
+    inner = (
+        (g.xy[:, 1] > 1)
+        & (g.xy[:, 0] > 1)
+        & (g.xy[:, 0] < 164)
+        & (top(g.xy[:, 0]) - g.xy[:, 1] > 1)
+    )
     assert (tags[inner] == "interior").all()

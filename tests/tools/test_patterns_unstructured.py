@@ -131,7 +131,10 @@ def test_voronoi_after_cvt_quality(snhm, relaxed):
     assert (sides == 6).mean() >= 0.70
     assert ((sides >= 5) & (sides <= 7)).all()
     # size fidelity from shapely areas: spacing of a hexagonal lattice with that area
-    polys = [shapely.Polygon(vm.xy[vm.cells[vm.offsets[k] : vm.offsets[k + 1]]]) for k in np.flatnonzero(interior)]
+    polys = [
+        shapely.Polygon(vm.xy[vm.cells[vm.offsets[k] : vm.offsets[k + 1]]])
+        for k in np.flatnonzero(interior)
+    ]
     area = np.array([p.area for p in polys])
     dev = np.abs(np.sqrt(2 * area / np.sqrt(3)) / field(y[vm.site[interior]]) - 1)
     assert dev.mean() <= 0.05
@@ -143,7 +146,10 @@ def test_voronoi_cells_partition_the_domain(snhm, relaxed):
 
     _, x, _, _, _ = relaxed
     cells = voronoi_cells(x, snhm)
-    polys = [shapely.Polygon(cells.coords[cells.offsets[k] : cells.offsets[k + 1]]) for k in range(len(x))]
+    polys = [
+        shapely.Polygon(cells.coords[cells.offsets[k] : cells.offsets[k + 1]])
+        for k in range(len(x))
+    ]
     areas = np.array([p.area for p in polys])
     assert areas.sum() == pytest.approx(snhm.area, rel=1e-9)
     assert shapely.union_all(polys).area == pytest.approx(snhm.area, rel=1e-9)
@@ -159,7 +165,9 @@ def test_voronoi_cells_partition_the_domain(snhm, relaxed):
 def test_report_measures_a_regular_lattice():
     # equilateral triangles of side 2: quality 1, angles 60, lengths 2
     s = 2.0
-    pts = np.array([[i * s + (j % 2) * s / 2, j * s * np.sqrt(3) / 2] for j in range(6) for i in range(8)])
+    pts = np.array(
+        [[i * s + (j % 2) * s / 2, j * s * np.sqrt(3) / 2] for j in range(6) for i in range(8)]
+    )
     t = delaunay(pts)
     side = np.linalg.norm(pts[t] - pts[np.roll(t, 1, axis=1)], axis=2)
     t = t[np.isclose(side, s).all(axis=1)]

@@ -14,6 +14,7 @@ import numpy as np
 from cellwall.formats.errors import InputError
 
 SIDES = ("bottom", "top", "left", "right")
+CORNER_DEG = 5.0  # a boundary turn above this many degrees is a corner of the pattern
 
 
 @dataclass
@@ -161,6 +162,33 @@ class Domain:
         for n, s in enumerate(starts):
             e = starts[(n + 1) % len(starts)]
             idx = [(s + j) % k for j in range(((e - s) % k) + 1)]
+            out.append((self.edges[s], self.uv[idx]))
+        return out
+
+    def corners(self, angle: float = CORNER_DEG) -> np.ndarray:
+        """Indices of the polygon vertices that are corners of the pattern: where the edge
+        tag changes or the boundary turns by more than ``angle`` degrees (the vertices of
+        a finely sampled curve are not corners)."""
+        d_in = self.uv - np.roll(self.uv, 1, axis=0)
+        d_out = np.roll(self.uv, -1, axis=0) - self.uv
+        cross = d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0]
+        dot = (d_in * d_out).sum(1)
+        turn = np.degrees(np.abs(np.arctan2(cross, dot)))
+        tags = np.asarray(self.edges)
+        change = tags != np.roll(tags, 1)
+        return np.flatnonzero(change | (turn > angle))
+
+    def pieces(self, angle: float = CORNER_DEG) -> list[tuple[str, np.ndarray]]:
+        """The boundary split at its corners: (tag, polyline (m, 2)) from corner to corner."""
+        k = len(self.uv)
+        cs = self.corners(angle).tolist()
+        if not cs:
+            return [(self.edges[0], np.vstack([self.uv, self.uv[:1]]))]
+        out = []
+        for n, s in enumerate(cs):
+            e = cs[(n + 1) % len(cs)]
+            span = (e - s) % k or k
+            idx = [(s + j) % k for j in range(span + 1)]
             out.append((self.edges[s], self.uv[idx]))
         return out
 

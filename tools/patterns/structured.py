@@ -84,6 +84,7 @@ def tri_grid(
         xy[down, 1] -= s / 3.0
         projected, moved_down = int(proj.sum()), int(down.sum())
         xy = _snap_to_edges(domain, xy, s / 3.0, tol, skip="top")
+    xy = np.vstack([xy, _row_ends(domain, v0 + h * np.arange(nrows + 1))])
     xy = _fill_boundary(domain, xy, s, tol)
     tris = delaunay(xy, domain)
     on_b = domain.boundary_distance(xy) <= tol
@@ -97,6 +98,22 @@ def tri_grid(
     off = np.arange(0, 3 * len(tris) + 1, 3, dtype=np.int64)
     info = {"size": s, "row_height": h, "projected": projected, "moved_down": moved_down}
     return Grid(xy, triangle_edges(tris), off, tris.ravel(), s, info)
+
+
+def _row_ends(domain: Domain, rows: np.ndarray) -> np.ndarray:
+    """Where each row meets an edge other than the top: the ends of the half triangles
+    of the odd rows at the left and right edges (thesis Fig. 6.5)."""
+    a, b = domain.segments()
+    out = []
+    for e in np.flatnonzero(np.asarray(domain.edges) != "top"):
+        (u0, v0), (u1, v1) = a[e], b[e]
+        if abs(v1 - v0) <= 1e-12 * domain.scale:
+            continue
+        lo, hi = min(v0, v1), max(v0, v1)
+        r = rows[(rows >= lo) & (rows <= hi)]
+        u = u0 + (r - v0) * (u1 - u0) / (v1 - v0)
+        out.append(np.column_stack([u, r]))
+    return np.vstack(out) if out else np.zeros((0, 2))
 
 
 def _snap_to_edges(domain: Domain, xy, reach: float, tol: float, skip: str) -> np.ndarray:
@@ -138,7 +155,7 @@ def _fill_boundary(domain: Domain, xy: np.ndarray, s: float, tol: float) -> np.n
     inner = xy[~on_b]
     bpts = xy[on_b]
     out = [inner]
-    for _, run in domain.runs():
+    for _, run in domain.pieces():
         line = shapely.LineString(run)
         length = line.length
         if len(bpts):
@@ -147,10 +164,10 @@ def _fill_boundary(domain: Domain, xy: np.ndarray, s: float, tol: float) -> np.n
         else:
             t = np.zeros(0)
         t = np.clip(t, 0.0, length)
-        corners = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(run, axis=0).T))])
+        corners = np.array([0.0, length])  # the ends of a piece are the domain's corners
         t = np.unique(np.concatenate([corners, t]))
         is_corner = np.isin(t, corners)
-        # drop a point too close to the point before or after it (never a polygon vertex)
+        # drop a point too close to the point before or after it (never a corner)
         gap = np.diff(t)
         close = np.zeros(len(t), bool)
         close[1:] |= gap < s / 3.0
@@ -227,6 +244,12 @@ def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
 
     tol = _tol(domain)
     ins = domain.contains(lattice, tol)
+    lattice = lattice.copy()
+    # the edge solution at the top: crossings within a third of the row height below the
+    # upper edge are lifted onto it (they meet the column's own end there)
+    vt = domain.top_above(lattice)
+    lift = ins & (vt - lattice[:, 1] < info["size_v"] / 3.0)
+    lattice[lift, 1] = vt[lift]
     pts = [lattice[ins], lattice[ins]]
     line_of = [on[0][ins], on[1][ins]]
     # crossings of each grid segment with each boundary edge
@@ -247,6 +270,9 @@ def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
     ends = np.vstack([segs[:, :2], segs[:, 2:]])
     eid = np.concatenate([np.arange(len(segs))] * 2)
     ein = domain.contains(ends, tol)
+    vte = domain.top_above(ends)
+    lift_e = ein & (vte - ends[:, 1] < info["size_v"] / 3.0)
+    ends[lift_e, 1] = vte[lift_e]
     pts += [xp, ends[ein]]
     line_of += [li, eid[ein]]
     allp = np.vstack(pts)
@@ -263,22 +289,45 @@ def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
     mid = 0.5 * (xy[e[:, 0]] + xy[e[:, 1]])
     e = e[domain.contains(mid)]
     # boundary: nodes on the boundary and the polygon corners, in ring order
-    xy, e = _with_boundary_edges(domain, xy, e, tol)
+    xy, e = _with_boundary_edges(domain, xy, e, tol, snap=size / 4)
     off, cells = faces(xy, e)
     info = dict(info, size=size)
     return Grid(xy, e, off, cells, size, info)
 
 
-def _with_boundary_edges(domain: Domain, xy, e, tol):
+def _with_boundary_edges(domain: Domain, xy, e, tol, snap: float = 0.0):
+    """Add the domain's corners and the boundary members between consecutive boundary
+    nodes; a boundary node closer than ``snap`` (m) along the boundary to the next one is
+    merged into it (corners stay), so trimming leaves no stub members."""
     import shapely
 
     ring = shapely.LinearRing(domain.uv)
-    allp = np.vstack([xy, domain.uv])
+    corners = domain.uv[domain.corners()]
+    allp = np.vstack([xy, corners])
     keep, inv = merge_points(allp, 10 * tol)
     xy2 = allp[keep]
     e = inv[e]
     onb = np.flatnonzero(domain.boundary_distance(xy2) <= 10 * tol)
     t = shapely.line_locate_point(ring, shapely.points(xy2[onb]))
-    o = onb[np.argsort(t, kind="stable")]
+    srt = np.argsort(t, kind="stable")
+    o, t = onb[srt], t[srt]
+    if snap > 0 and len(o) > 2:
+        is_corner = np.zeros(len(xy2), bool)
+        is_corner[inv[len(xy) :]] = True
+        gap = np.diff(np.r_[t, t[0] + ring.length])
+        mp = np.arange(len(xy2))
+        nxt = np.roll(o, -1)
+        close = (gap < snap) & ~(is_corner[o] & is_corner[nxt])
+        # merge the non-corner of each close pair into the other (one merge per node)
+        src = np.where(is_corner[nxt], o, nxt)[close]
+        dst = np.where(is_corner[nxt], nxt, o)[close]
+        free = ~np.isin(dst, src)
+        mp[src[free]] = dst[free]
+        e = mp[e]
+        o = o[mp[o] == o]
     be = np.column_stack([o, np.roll(o, -1)])
-    return xy2, unique_edges(np.vstack([e, be]))
+    lines = unique_edges(np.vstack([e, be]))
+    used = np.zeros(len(xy2), bool)
+    used[lines.ravel()] = True
+    remap = np.cumsum(used) - 1
+    return xy2[used], remap[lines]

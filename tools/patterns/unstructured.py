@@ -27,7 +27,7 @@ def boundary_points(domain: Domain, size) -> np.ndarray:
     """Points along each edge run, spaced by the local size (equal steps of the integral
     of ds/h along the run, rounded to whole steps); run ends (corners) included."""
     out = []
-    for _, run in domain.runs():
+    for _, run in domain.pieces():
         seg = np.diff(run, axis=0)
         seglen = np.hypot(seg[:, 0], seg[:, 1])
         s_cum = np.concatenate([[0.0], np.cumsum(seglen)])
