@@ -6,7 +6,6 @@ import sys
 
 import numpy as np
 import pytest
-
 from cellwall.formats.native import loads
 
 

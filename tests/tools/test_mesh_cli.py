@@ -5,7 +5,6 @@ import sys
 
 import numpy as np
 import pytest
-
 from cellwall.formats.native import loads
 
 
