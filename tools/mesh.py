@@ -548,7 +548,7 @@ def combine(
     mask = _select(model, input, "cells", select_region, select_ids, select_field, results)
     xy, lines, off, cells, _ = _arrays(model)
     sites = np.column_stack([model.cells["site_x"], model.cells["site_y"]]).astype(float)
-    on_b = dom.boundary_distance(sites) <= 1e-7 * dom.scale
+    on_b = dom.near_boundary(sites, 1e-7 * dom.scale)
     xy2, lines2, skipped = run(xy, lines, off, cells, sites, np.flatnonzero(mask), on_b)
     if len(lines2) == len(lines):
         raise InputError("the selection has no two neighbouring interior cells to connect", input)

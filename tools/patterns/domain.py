@@ -116,7 +116,7 @@ class Domain:
         if tol > 0:
             near = ~inside
             if near.any():
-                inside[near] = self.boundary_distance(xy[near]) <= tol
+                inside[near] = self.near_boundary(xy[near], tol)
         return inside
 
     def boundary_distance(self, xy: np.ndarray) -> np.ndarray:
@@ -125,6 +125,32 @@ class Domain:
 
         xy = np.asarray(xy, float).reshape(-1, 2)
         return shapely.distance(self.polygon.exterior, shapely.points(xy))
+
+    @cached_property
+    def _samples(self):
+        """The boundary sampled about scale/4000 apart, in a k-d tree, and that step."""
+        from scipy.spatial import cKDTree
+
+        a, b = self.segments()
+        step = self.scale / 4000.0
+        n = np.maximum(np.ceil(np.hypot(*(b - a).T) / step).astype(int), 1)
+        t = np.concatenate([np.arange(k) / k for k in n.tolist()])
+        e = np.repeat(np.arange(len(a)), n)
+        pts = a[e] + t[:, None] * (b - a)[e]
+        seg = np.hypot(*(b - a).T) / n
+        return cKDTree(pts), float(seg.max())
+
+    def near_boundary(self, xy: np.ndarray, dist: float) -> np.ndarray:
+        """Mask of the points within ``dist`` metres of the boundary (exact distances,
+        computed only for the points a sampled boundary puts near it)."""
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        tree, step = self._samples
+        ds, _ = tree.query(xy, distance_upper_bound=dist + step)
+        cand = np.flatnonzero(ds - 0.5 * step <= dist)
+        out = np.zeros(len(xy), bool)
+        if len(cand):
+            out[cand] = self.boundary_distance(xy[cand]) <= dist
+        return out
 
     def edge_distances(self, xy: np.ndarray) -> np.ndarray:
         """(n, k) distance of each point to each polygon edge."""
@@ -139,7 +165,7 @@ class Domain:
         out = np.full(len(xy), "interior", dtype=object)
         if len(xy) == 0:
             return out.astype(str)
-        near = np.flatnonzero(self.boundary_distance(xy) <= tol)
+        near = np.flatnonzero(self.near_boundary(xy, tol))
         if len(near):
             names = _tag_order(self.edges)
             code = {n: 1 << i for i, n in enumerate(names)}

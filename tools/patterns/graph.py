@@ -36,7 +36,7 @@ def unique_edges(edges: np.ndarray) -> np.ndarray:
     e = e[e[:, 0] != e[:, 1]]
     if len(e) == 0:
         return e
-    _, first = np.unique(e, axis=0, return_index=True)
+    _, first = np.unique(e[:, 0] * (int(e.max()) + 1) + e[:, 1], return_index=True)
     return e[np.sort(first)]
 
 

@@ -36,7 +36,9 @@ def hexagons(xy: np.ndarray, tris: np.ndarray) -> HexMesh:
     t = len(tris)
     half = np.stack([tris, np.roll(tris, -1, axis=1)], axis=-1).reshape(-1, 2)  # (3t, 2)
     key = np.sort(half, axis=1)
-    edges, einv = np.unique(key, axis=0, return_inverse=True)
+    big = int(key.max()) + 1 if len(key) else 1
+    ukey, einv = np.unique(key[:, 0] * big + key[:, 1], return_inverse=True)
+    edges = np.column_stack([ukey // big, ukey % big])
     einv = einv.ravel()
     m = len(edges)
     uses = np.bincount(einv, minlength=m)

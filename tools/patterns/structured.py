@@ -72,8 +72,11 @@ def tri_grid(
         pts.append(np.column_stack([u, np.full(n, vk)]))
         rowid.append(np.full(n, k))
     xy = np.vstack(pts)
+    rid = np.concatenate(rowid)
     tol = _tol(domain)
-    xy = xy[domain.contains(xy, tol)]
+    ins = domain.contains(xy, tol)
+    xy, rid = xy[ins], rid[ins]
+    regular = np.ones(len(xy), bool)
     moved_down = projected = 0
     if edge_solution:
         vt = domain.top_above(xy)
@@ -83,11 +86,19 @@ def tri_grid(
         xy[proj, 1] = vt[proj]
         xy[down, 1] -= s / 3.0
         projected, moved_down = int(proj.sum()), int(down.sum())
-        xy = _snap_to_edges(domain, xy, s / 3.0, tol, skip="top")
+        snapped = _snap_to_edges(domain, xy, s / 3.0, tol, skip="top")
+        regular &= ~proj & ~down & (snapped == xy).all(axis=1)
+        xy = snapped
+    inner = ~domain.near_boundary(xy, tol)
     xy = np.vstack([xy, _row_ends(domain, v0 + h * np.arange(nrows + 1))])
-    xy = _fill_boundary(domain, xy, s, tol)
-    tris = delaunay(xy, domain)
-    on_b = domain.boundary_distance(xy) <= tol
+    xy = _fill_boundary(domain, xy, s, tol)  # the inner points first, in order
+    n_in = int(inner.sum())
+    rows = np.full(len(xy), -1)
+    rows[:n_in] = rid[inner]
+    reg = np.zeros(len(xy), bool)
+    reg[:n_in] = regular[inner]
+    tris = structured_triangles(xy, rows, reg, s, domain)
+    on_b = domain.near_boundary(xy, tol)
     if rsc > 0:
         rng = np.random.default_rng(seed)
         r = rng.uniform(0.0, rsc * s, len(xy))
@@ -98,6 +109,96 @@ def tri_grid(
     off = np.arange(0, 3 * len(tris) + 1, 3, dtype=np.int64)
     info = {"size": s, "row_height": h, "projected": projected, "moved_down": moved_down}
     return Grid(xy, triangle_edges(tris), off, tris.ravel(), s, info)
+
+
+def structured_triangles(xy, rows, regular, size, domain: Domain) -> np.ndarray:
+    """The Delaunay triangulation of a row-structured point set without triangulating
+    all of it: the unmodified lattice rows are joined row to row (their triangles are
+    the lattice's), the rest (boundary points, points moved by the edge solution and a
+    band of lattice points around them) goes through Qhull; every candidate triangle is
+    then kept only if its circumcircle is empty (the Delaunay criterion, checked with a
+    k-d tree), so the result is the Delaunay triangulation of all points, clipped to the
+    domain."""
+    from scipy.spatial import Delaunay, cKDTree
+
+    cand = [_zipper_rows(xy, rows, regular)]
+    odd = ~regular
+    tree = cKDTree(xy)
+    if odd.any() and regular.any():
+        d, _ = cKDTree(xy[odd]).query(xy, distance_upper_bound=3.0 * size)
+        sub = np.flatnonzero(odd | (d < 3.0 * size))
+    else:
+        sub = np.arange(len(xy))
+    if len(sub) >= 3:
+        cand.append(sub[Delaunay(xy[sub]).simplices])
+    t = np.vstack(cand).astype(np.int64)
+    t = _unique_rows(np.sort(t, axis=1))
+    p0, p1, p2 = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
+    cr = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (
+        p2[:, 0] - p0[:, 0]
+    )
+    keep = np.abs(cr) > 1e-12 * size * size
+    t, cr, p0, p1, p2 = t[keep], cr[keep], p0[keep], p1[keep], p2[keep]
+    cc = _circumcentres(p0, p1, p2)
+    r = np.hypot(*(cc - p0).T)
+    dmin, _ = tree.query(cc)
+    keep = dmin >= r * (1 - 1e-9)
+    keep &= domain.contains((p0 + p1 + p2) / 3.0)
+    t, cr = t[keep], cr[keep]
+    t[cr[...] < 0] = t[cr < 0][:, [0, 2, 1]]
+    return t
+
+
+def _unique_rows(t: np.ndarray) -> np.ndarray:
+    """Unique rows of a small-int array (vertex triples), via one int64 key."""
+    if len(t) == 0:
+        return t
+    n = int(t.max()) + 1
+    key = (t[:, 0] * n + t[:, 1]) * n + t[:, 2]
+    _, first = np.unique(key, return_index=True)
+    return t[np.sort(first)]
+
+
+def _circumcentres(a, b, c):
+    bx, by = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    cx, cy = c[:, 0] - a[:, 0], c[:, 1] - a[:, 1]
+    d = 2.0 * (bx * cy - by * cx)
+    b2, c2 = bx * bx + by * by, cx * cx + cy * cy
+    return a + np.column_stack([(cy * b2 - by * c2) / d, (bx * c2 - cx * b2) / d])
+
+
+def _zipper_rows(xy, rows, regular) -> np.ndarray:
+    """Triangles between consecutive rows of regular points, advancing along the row
+    whose next point comes first in u."""
+    idx = np.flatnonzero(regular & (rows >= 0))
+    if len(idx) == 0:
+        return np.zeros((0, 3), np.int64)
+    idx = idx[np.lexsort((xy[idx, 0], rows[idx]))]
+    r = rows[idx]
+    starts = np.searchsorted(r, np.unique(r))
+    bounds = dict(
+        zip(
+            np.unique(r).tolist(),
+            zip(starts.tolist(), np.r_[starts[1:], len(r)].tolist(), strict=True),
+            strict=True,
+        )
+    )
+    out = []
+    for k, (a0, a1) in bounds.items():
+        if k + 1 not in bounds:
+            continue
+        b0, b1 = bounds[k + 1]
+        a, b = idx[a0:a1], idx[b0:b1]
+        if len(a) < 1 or len(b) < 1 or len(a) + len(b) < 3:
+            continue
+        nxt = np.concatenate([a[1:], b[1:]])
+        lab = np.concatenate([np.zeros(len(a) - 1, bool), np.ones(len(b) - 1, bool)])
+        o = np.argsort(xy[nxt, 0], kind="stable")
+        nxt, lab = nxt[o], lab[o]
+        i = np.cumsum(~lab) - (~lab)  # A steps taken before this one
+        j = np.cumsum(lab) - lab
+        out.append(np.column_stack([a[i], b[j], nxt]))
+    return np.vstack(out) if out else np.zeros((0, 3), np.int64)
 
 
 def _row_ends(domain: Domain, rows: np.ndarray) -> np.ndarray:
@@ -118,7 +219,7 @@ def _row_ends(domain: Domain, rows: np.ndarray) -> np.ndarray:
 
 def _snap_to_edges(domain: Domain, xy, reach: float, tol: float, skip: str) -> np.ndarray:
     """Project points within ``reach`` of an edge (other than ``skip`` edges) onto it."""
-    near = np.flatnonzero(domain.boundary_distance(xy) < reach)
+    near = np.flatnonzero(domain.near_boundary(xy, reach))
     if len(near) == 0:
         return xy
     a, b = domain.segments()
@@ -150,8 +251,7 @@ def _fill_boundary(domain: Domain, xy: np.ndarray, s: float, tol: float) -> np.n
     consecutive boundary points are about ``s`` apart; corners are always kept."""
     import shapely
 
-    dist = domain.boundary_distance(xy)
-    on_b = dist <= tol
+    on_b = domain.near_boundary(xy, tol)
     inner = xy[~on_b]
     bpts = xy[on_b]
     out = [inner]
@@ -307,7 +407,7 @@ def _with_boundary_edges(domain: Domain, xy, e, tol, snap: float = 0.0):
     keep, inv = merge_points(allp, 10 * tol)
     xy2 = allp[keep]
     e = inv[e]
-    onb = np.flatnonzero(domain.boundary_distance(xy2) <= 10 * tol)
+    onb = np.flatnonzero(domain.near_boundary(xy2, 10 * tol))
     t = shapely.line_locate_point(ring, shapely.points(xy2[onb]))
     srt = np.argsort(t, kind="stable")
     o, t = onb[srt], t[srt]

@@ -31,7 +31,7 @@ def voronoi_cells(sites: np.ndarray, domain: Domain) -> Cells:
     r = 10.0 * max(domain.scale, float(np.ptp(sites, axis=0).max()))
     far = c + r * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], float)
     vor = Voronoi(np.vstack([sites, far]))
-    rp = vor.ridge_points
+    rp = vor.ridge_points.astype(np.int64)
     rv = np.asarray(vor.ridge_vertices, dtype=np.int64)
     # (site, vertex) pairs from the ridges of real sites
     s = np.concatenate([rp[:, 0], rp[:, 0], rp[:, 1], rp[:, 1]])

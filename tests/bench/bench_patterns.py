@@ -1,0 +1,132 @@
+"""Speed and quality of the pattern generators on the SNHM domain (prints a table).
+
+    python tests/bench/bench_patterns.py [--quick]
+
+Targets (issue "cw-grid and cw-mesh"): structured grids of 100k nodes < 2 s; springs or
+CVT to the quality targets with 10,000 points < 10 s and 100,000 points < 120 s; clipped
+Voronoi of 100,000 points < 5 s. The thesis's own pain points are shown beside them:
+circle packing was 'quite slow' and the curve-union packing ran out of memory; the
+attract-and-repel agents needed the point count from trial runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+
+import numpy as np
+
+from cellwall.tools.patterns import sizefield as sf
+from cellwall.tools.patterns.domain import default_domain
+from cellwall.tools.patterns.graph import delaunay, triangle_edges
+from cellwall.tools.patterns.hexagons import hexagons
+from cellwall.tools.patterns.quality import report
+from cellwall.tools.patterns.structured import brick_grid, rect_grid, tri_grid
+from cellwall.tools.patterns.unstructured import packing, springs
+from cellwall.tools.patterns.voronoi import cvt, voronoi_mesh
+
+ROWS: list[tuple] = []
+
+
+def timed(fn, *a, **k):
+    t = time.perf_counter()
+    out = fn(*a, **k)
+    return out, time.perf_counter() - t
+
+
+def row(name, n, seconds, target, quality=""):
+    ok = "" if target is None else ("ok" if seconds < target else "SLOW")
+    tgt = "-" if target is None else f"< {target:g} s"
+    ROWS.append((name, n, f"{seconds:.2f}", tgt, ok, quality))
+    print(f"  {name}: {n} in {seconds:.2f} s {quality}", file=sys.stderr, flush=True)
+
+
+def smooth_field(dom, hmin):
+    """A smooth 3:1 size field along the length."""
+    u0, _, u1, _ = dom.bounds
+
+    def raw(xy):
+        return hmin * (2 - np.cos(np.pi * (xy[:, 0] - u0) / (u1 - u0)))
+
+    return sf.build(dom, raw)
+
+
+def size_for(dom, n):
+    """Grid size L of a triangular grid with about n points."""
+    return float(np.sqrt(2 * dom.area / (np.sqrt(3) * n)))
+
+
+def hmin_for(dom, n):
+    """Smallest size of the smooth 3:1 field that gives about n points."""
+    f = smooth_field(dom, 1.0)
+    return float(np.sqrt(f.count_estimate(dom) / n))
+
+
+def quality_of(dom, x, fixed, field):
+    t = delaunay(x, dom)
+    off = np.arange(0, 3 * len(t) + 1, 3)
+    rd = report(x, triangle_edges(t), off, t.ravel(), fixed, node_size=field(x))
+    vm = voronoi_mesh(x, dom)
+    onb = dom.boundary_distance(vm.xy) <= 1e-7 * dom.scale
+    rv = report(vm.xy, vm.lines, vm.offsets, vm.cells, onb, cell_size=field(x[vm.site]))
+    return (
+        f"q2r/R {rd['tri_quality_mean']:.3f}, min angle {rd['min_angle_interior']:.1f} deg, "
+        f"hex {rv['hex_fraction']:.0%}, 5-7 {rv['sides_5to7_fraction']:.2%}, "
+        f"fidelity {rv['fidelity_mean']:.3f}/{rv['fidelity_p95']:.3f}"
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="skip the 100k unstructured runs")
+    args = ap.parse_args()
+    dom = default_domain()
+    print(f"domain {dom.source}: area {dom.area:.1f} m2", file=sys.stderr)
+
+    L = size_for(dom, 100_000)
+    g, s = timed(tri_grid, dom, L, 0.1, 1)
+    row("tri grid + edge solution + RSc 0.1", len(g.xy), s, 2.0)
+    _, s2 = timed(hexagons, g.xy, g.cells.reshape(-1, 3))
+    hm = hexagons(g.xy, g.cells.reshape(-1, 3))
+    row("hex from that tri grid", len(hm.xy), s2, 2.0)
+    a = float(np.sqrt(dom.area / 100_000))
+    g, s = timed(rect_grid, dom, a, a)
+    row("rect grid", len(g.xy), s, 2.0)
+    g, s = timed(brick_grid, dom, 2 * a, a)
+    row("brick grid", len(g.xy), s, 2.0)
+
+    sizes = [10_000] if args.quick else [10_000, 100_000]
+    for n in sizes:
+        field = smooth_field(dom, hmin_for(dom, n))
+        pts, s = timed(packing, dom, field, 1)
+        row("circle packing 2 (interior points)", len(pts), s, None)
+        (x, fixed, info), s_sp = timed(springs, dom, field, 1)
+        row("springs (count estimated)", len(x), s_sp, 10.0 if n <= 10_000 else 120.0,
+            quality_of(dom, x, fixed, field))
+        (y, it), s_cvt = timed(cvt, x, fixed, dom, field, 60)
+        row(f"springs + cvt ({it} Lloyd steps)", len(y), s_sp + s_cvt,
+            10.0 if n <= 10_000 else 120.0, quality_of(dom, y, fixed, field))
+        if n == 100_000:
+            _, s = timed(voronoi_mesh, y, dom)
+            row("clipped Voronoi mesh", len(y), s, 5.0)
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print()
+    print("| pattern | points | seconds | target | | quality |")
+    print("|---|---:|---:|---|---|---|")
+    for r in ROWS:
+        print("| " + " | ".join(map(str, r)) + " |")
+    print()
+    print(f"peak memory of the whole run: {peak:.0f} MiB")
+    print(
+        "thesis pain points: circle packing was 'quite slow' and the curve-union packing "
+        "hit the memory limit of GenerativeComponents; here circle packing 2 runs as above "
+        "within the memory shown. The attract-and-repel count came from estimation and trial "
+        "runs; here it is estimated from the size field (no trial runs)."
+    )
+
+
+if __name__ == "__main__":
+    main()
