@@ -207,10 +207,10 @@ def cvt(
     image: ImageOpt = None,
     image_range: ImageRange = None,
     grade: Grade = 0.2,
-    iterations: Annotated[int, typer.Option("--iterations", help="Most Lloyd steps.")] = 60,
+    iterations: Annotated[int, typer.Option("--iterations", help="Most Lloyd steps.")] = 30,
     relax: Annotated[
         float, typer.Option("--relax", help="Over-relaxation (1 = Lloyd, < 2).")
-    ] = 1.6,
+    ] = 1.7,
     emit: Annotated[
         str, typer.Option("--emit", help="voronoi (cells), delaunay (triangles) or points.")
     ] = "voronoi",
@@ -238,7 +238,7 @@ def cvt(
         spacing = float(np.sqrt(2 * dom.area / (np.sqrt(3) * max(len(sites), 1))))
         field = sf.build(dom, sf.constant(spacing), grade=0)
     _, _, _, _, boundary = _arrays(model)
-    x, it = run(
+    x, fixed, it = run(
         sites,
         boundary,
         dom,
@@ -251,7 +251,7 @@ def cvt(
     if emit == "voronoi":
         m, vm = _voronoi_model(model, dom, x, h)
     elif emit == "points":
-        m = _pattern(dom, x, None, None, None, model, node_cols={"h": h}, tags=model.nodes["tags"])
+        m = _pattern(dom, x, None, None, None, model, node_cols={"h": h})
     else:
         from cellwall.tools.patterns.graph import delaunay as tri
         from cellwall.tools.patterns.graph import triangle_edges

@@ -17,7 +17,6 @@ import sys
 import time
 
 import numpy as np
-
 from cellwall.tools.patterns import sizefield as sf
 from cellwall.tools.patterns.domain import default_domain
 from cellwall.tools.patterns.graph import delaunay, triangle_edges
@@ -85,12 +84,13 @@ def main() -> None:
     dom = default_domain()
     print(f"domain {dom.source}: area {dom.area:.1f} m2", file=sys.stderr)
 
+    tri_grid(dom, 20.0)  # warm up: imports and caches outside the timings
     L = size_for(dom, 100_000)
     g, s = timed(tri_grid, dom, L, 0.1, 1)
     row("tri grid + edge solution + RSc 0.1", len(g.xy), s, 2.0)
-    _, s2 = timed(hexagons, g.xy, g.cells.reshape(-1, 3))
-    hm = hexagons(g.xy, g.cells.reshape(-1, 3))
-    row("hex from that tri grid", len(hm.xy), s2, 2.0)
+    g = tri_grid(dom, size_for(dom, 17_000))
+    hm, s = timed(hexagons, g.xy, g.cells.reshape(-1, 3))
+    row("hex from a tri grid", len(hm.xy), s, 2.0)
     a = float(np.sqrt(dom.area / 100_000))
     g, s = timed(rect_grid, dom, a, a)
     row("rect grid", len(g.xy), s, 2.0)
@@ -99,15 +99,26 @@ def main() -> None:
 
     sizes = [10_000] if args.quick else [10_000, 100_000]
     for n in sizes:
+        target = 10.0 if n <= 10_000 else 120.0
         field = smooth_field(dom, hmin_for(dom, n))
         pts, s = timed(packing, dom, field, 1)
         row("circle packing 2 (interior points)", len(pts), s, None)
         (x, fixed, info), s_sp = timed(springs, dom, field, 1)
-        row("springs (count estimated)", len(x), s_sp, 10.0 if n <= 10_000 else 120.0,
-            quality_of(dom, x, fixed, field))
-        (y, it), s_cvt = timed(cvt, x, fixed, dom, field, 60)
-        row(f"springs + cvt ({it} Lloyd steps)", len(y), s_sp + s_cvt,
-            10.0 if n <= 10_000 else 120.0, quality_of(dom, y, fixed, field))
+        row(
+            f"springs ({info['iterations']} steps, count estimated)",
+            len(x),
+            s_sp,
+            target,
+            quality_of(dom, x, fixed, field),
+        )
+        (y, fy, it), s_cvt = timed(cvt, x, fixed, dom, field)
+        row(
+            f"springs + cvt ({it} Lloyd steps)",
+            len(y),
+            s_sp + s_cvt,
+            target,
+            quality_of(dom, y, fy, field),
+        )
         if n == 100_000:
             _, s = timed(voronoi_mesh, y, dom)
             row("clipped Voronoi mesh", len(y), s, 5.0)
@@ -119,7 +130,12 @@ def main() -> None:
     for r in ROWS:
         print("| " + " | ".join(map(str, r)) + " |")
     print()
-    print(f"peak memory of the whole run: {peak:.0f} MiB")
+    import os
+
+    print(
+        f"peak memory of the whole run: {peak:.0f} MiB; load average {os.getloadavg()[0]:.1f}"
+        f" on {os.cpu_count()} cores (timings grow with the load)"
+    )
     print(
         "thesis pain points: circle packing was 'quite slow' and the curve-union packing "
         "hit the memory limit of GenerativeComponents; here circle packing 2 runs as above "

@@ -29,8 +29,8 @@ def smooth(xy):
 def relaxed(snhm):
     field = sf.build(snhm, smooth)
     x, fixed, info = springs(snhm, field, seed=1)
-    y, _ = cvt(x, fixed, snhm, field, iterations=60)
-    return field, x, fixed, y, info
+    y, fixed_y, _ = cvt(x, fixed, snhm, field)
+    return field, x, fixed_y, y, info
 
 
 def test_count_estimate_closed_form():

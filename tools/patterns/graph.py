@@ -30,6 +30,21 @@ def merge_points(xy: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
     return first[order], rank[lab]
 
 
+def merge_rounded(xy: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Merge points that round to the same ``tol`` grid cell (fast; meant for copies of
+    one computed point, which agree to far better than ``tol``). Returns (kept rows,
+    inverse map) like :func:`merge_points`."""
+    if len(xy) == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    q = np.round((xy - xy.min(axis=0)) / tol).astype(np.int64)
+    key = q[:, 0] * (int(q[:, 1].max()) + 1) + q[:, 1]
+    _, first, inv = np.unique(key, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return first[order], rank[inv.ravel()]
+
+
 def unique_edges(edges: np.ndarray) -> np.ndarray:
     """Undirected edges without repeats or loops, sorted (i < j), in first-seen order."""
     e = np.sort(np.asarray(edges, np.int64).reshape(-1, 2), axis=1)

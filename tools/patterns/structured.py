@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .domain import Domain
-from .graph import delaunay, faces, merge_points, triangle_edges, unique_edges
+from .graph import faces, merge_points, triangle_edges, unique_edges
 
 
 @dataclass

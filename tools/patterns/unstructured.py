@@ -122,7 +122,7 @@ def springs(
     domain: Domain,
     size,
     seed: int = 0,
-    iterations: int = 200,
+    iterations: int = 30,
     count: int | None = None,
     stiffness: float = 0.2,
     tol: float = 2e-3,
@@ -163,9 +163,13 @@ def springs(
         length = np.hypot(d[:, 0], d[:, 1])
         d0 = size(0.5 * (x[a] + x[b]))
         f = ((d0 - length) / np.maximum(length, 1e-12))[:, None] * d  # on b, away from a
-        force = np.zeros_like(x)
-        np.add.at(force, b, f)
-        np.add.at(force, a, -f)
+        n = len(x)
+        force = np.column_stack(
+            [
+                np.bincount(b, f[:, 0], n) - np.bincount(a, f[:, 0], n),
+                np.bincount(b, f[:, 1], n) - np.bincount(a, f[:, 1], n),
+            ]
+        )
         step = stiffness * force
         step[fixed] = 0.0
         new = x + step

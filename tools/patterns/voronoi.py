@@ -1,6 +1,6 @@
-"""Voronoi diagrams clipped to the domain (Qhull through scipy.spatial, clipping through
-GEOS/shapely) and the centroidal Voronoi tessellation (thesis 6.4.2 'centralized
-Voronoi'), by Lloyd iterations with over-relaxation."""
+"""Voronoi diagrams clipped to the domain (the dual of the Qhull Delaunay triangulation
+through scipy.spatial, clipping through GEOS/shapely) and the centroidal Voronoi
+tessellation (thesis 6.4.2 'centralized Voronoi'), by over-relaxed Lloyd iterations."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .domain import Domain
-from .graph import cell_edges, merge_points, select_rows, unique_edges
+from .graph import cell_edges, merge_rounded, select_rows, unique_edges
 
 
 @dataclass
@@ -19,35 +19,35 @@ class Cells:
 
     coords: np.ndarray
     offsets: np.ndarray
+    clipped: np.ndarray | None = None  # the cells cut by the domain boundary
 
 
 def voronoi_cells(sites: np.ndarray, domain: Domain) -> Cells:
     """The Voronoi cell of every site, clipped to the domain."""
     import shapely
-    from scipy.spatial import Voronoi, cKDTree
+    from scipy.spatial import Delaunay, cKDTree
 
     n = len(sites)
     c = sites.mean(axis=0)
     r = 10.0 * max(domain.scale, float(np.ptp(sites, axis=0).max()))
     far = c + r * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], float)
-    vor = Voronoi(np.vstack([sites, far]))
-    rp = vor.ridge_points.astype(np.int64)
-    rv = np.asarray(vor.ridge_vertices, dtype=np.int64)
-    # (site, vertex) pairs from the ridges of real sites
-    s = np.concatenate([rp[:, 0], rp[:, 0], rp[:, 1], rp[:, 1]])
-    v = np.concatenate([rv[:, 0], rv[:, 1], rv[:, 0], rv[:, 1]])
-    ok = (s < n) & (v >= 0)
+    # the Voronoi vertices are the circumcentres of the Delaunay triangles; with the far
+    # points around, every real site is interior and its cell a closed polygon
+    allp = np.vstack([sites, far])
+    tri = Delaunay(allp).simplices.astype(np.int64)
+    cc = circumcentres(allp[tri[:, 0]], allp[tri[:, 1]], allp[tri[:, 2]])
+    s = tri.ravel()
+    v = np.repeat(np.arange(len(tri)), 3)
+    ok = s < n
     s, v = s[ok], v[ok]
-    key = np.unique(s * (len(vor.vertices) + 1) + v)
-    s, v = key // (len(vor.vertices) + 1), key % (len(vor.vertices) + 1)
-    d = vor.vertices[v] - sites[s]
+    d = cc[v] - sites[s]
     ang = np.arctan2(d[:, 1], d[:, 0])
     o = np.lexsort((ang, s))
     s, v = s[o], v[o]
     counts = np.bincount(s, minlength=n)
     offsets = np.zeros(n + 1, np.int64)
     np.cumsum(counts, out=offsets[1:])
-    coords = vor.vertices[v]
+    coords = cc[v]
     # cells to clip: a vertex outside the domain, or a domain corner inside the cell
     outside = ~domain.contains(coords)
     bad = np.bincount(s, weights=outside, minlength=n) > 0
@@ -55,7 +55,7 @@ def voronoi_cells(sites: np.ndarray, domain: Domain) -> Cells:
     bad[owner] = True
     idx = np.flatnonzero(bad)
     if len(idx) == 0:
-        return Cells(coords, offsets)
+        return Cells(coords, offsets, bad)
     sel_off, sel_rows = select_rows(offsets, np.arange(len(coords)), bad)
     rings = shapely.linearrings(
         coords[sel_rows], indices=np.repeat(np.arange(len(idx)), np.diff(sel_off))
@@ -92,7 +92,17 @@ def voronoi_cells(sites: np.ndarray, domain: Domain) -> Cells:
     np.cumsum(newcount, out=cstart[1:])
     rank_new = np.arange(len(cc)) - cstart[ci]
     out[off2[site_of_new] + rank_new] = cc
-    return Cells(out, off2)
+    return Cells(out, off2, bad)
+
+
+def circumcentres(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Circumcentre of each triangle (a, b, c), each (t, 2)."""
+    bx, by = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    cx, cy = c[:, 0] - a[:, 0], c[:, 1] - a[:, 1]
+    d = 2.0 * (bx * cy - by * cx)
+    b2, c2 = bx * bx + by * by, cx * cx + cy * cy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return a + np.column_stack([(cy * b2 - by * c2) / d, (bx * c2 - cx * b2) / d])
 
 
 @dataclass
@@ -110,7 +120,7 @@ def voronoi_mesh(sites: np.ndarray, domain: Domain) -> VoronoiMesh:
     cells = voronoi_cells(sites, domain)
     counts = np.diff(cells.offsets)
     tol = 1e-7 * domain.scale
-    keep, inv = merge_points(cells.coords, tol)
+    keep, inv = merge_rounded(cells.coords, tol)
     xy = cells.coords[keep]
     vals = inv
     # drop repeated consecutive vertices created by the merge
@@ -166,35 +176,75 @@ def cvt(
     fixed: np.ndarray,
     domain: Domain,
     size,
-    iterations: int = 60,
-    relax: float = 1.6,
+    iterations: int = 30,
+    relax: float = 1.7,
     tol: float = 1e-3,
     progress=None,
-) -> tuple[np.ndarray, int]:
+) -> tuple[np.ndarray, np.ndarray, int]:
     """Lloyd iterations towards the centroidal Voronoi tessellation with density 1/h^4.
 
-    ``fixed`` sites (the boundary points) stay; the others move to ``relax`` times the way
+    ``fixed`` sites (the boundary points) stay; the others move ``relax`` times the way
     to their cell centroid (over-relaxation, 1 = plain Lloyd), falling back to the
-    centroid itself where that would leave the domain. Stops when the largest move is
-    below ``tol`` times the local size. Returns (sites, iterations used).
+    centroid itself where that would leave the domain. Every 10 steps an interior cell
+    with 4 or fewer sides loses its site and one with 8 or more is split in two, so the
+    interior ends with 5-7 sided cells only. Stops when the largest move is below ``tol``
+    times the local size and no such cell is left. Returns (sites, fixed mask, steps).
     """
     x = np.asarray(sites, float).copy()
-    free = ~np.asarray(fixed, bool)
-    hloc = size(x)
-    it = 0
-    for it in range(1, iterations + 1):
-        cells = voronoi_cells(x, domain)
-        c = density_centroids(cells, x, size)
-        step = c - x
-        new = x + relax * step
-        out = ~domain.contains(new)
-        new[out] = c[out]
-        move = np.hypot(*(new - x).T) / hloc
-        x[free] = new[free]
-        if progress is not None:
-            progress(it, float(move[free].max()) if free.any() else 0.0)
-        if not free.any() or move[free].max() < tol:
+    fixed = np.asarray(fixed, bool).copy()
+    steps = 0
+
+    def lloyd(x, fixed, n, fix_every):
+        nonlocal steps
+        hloc = size(x)
+        for k in range(1, n + 1):
+            cells = voronoi_cells(x, domain)
+            if fix_every and k % fix_every == 0:
+                x, fixed, changed = _fix_defects(x, fixed, cells, size)
+                if changed:
+                    hloc = size(x)
+                    cells = voronoi_cells(x, domain)
+            c = density_centroids(cells, x, size)
+            new = x + relax * (c - x)
+            out = ~domain.contains(new)
+            new[out] = c[out]
+            free = ~fixed
+            move = np.hypot(*(new - x).T) / hloc
+            x = np.where(free[:, None], new, x)
+            steps += 1
+            if progress is not None:
+                progress(steps, float(move[free].max()) if free.any() else 0.0)
+            if not free.any() or move[free].max() < tol:
+                break
+            if k % 5 == 0:
+                hloc = size(x)
+        return x, fixed
+
+    x, fixed = lloyd(x, fixed, iterations, 10)
+    for _ in range(3):  # clear the last 4- and 8-sided interior cells
+        x, fixed, changed = _fix_defects(x, fixed, voronoi_cells(x, domain), size)
+        if not changed:
             break
-        if it % 5 == 0:
-            hloc = size(x)
-    return x, it
+        x, fixed = lloyd(x, fixed, 10, 0)
+    return x, fixed, steps
+
+
+def _fix_defects(x, fixed, cells: Cells, size):
+    """Remove the sites of interior cells with <= 4 sides, split those with >= 8."""
+    counts = np.diff(cells.offsets)
+    inner = ~fixed & ~cells.clipped
+    few = inner & (counts <= 4)
+    many = inner & (counts >= 8)
+    if not (few.any() or many.any()):
+        return x, fixed, False
+    rows = np.flatnonzero(many)
+    far = np.zeros((len(rows), 2))
+    for k, r in enumerate(rows.tolist()):  # a handful of cells
+        p = cells.coords[cells.offsets[r] : cells.offsets[r + 1]] - x[r]
+        far[k] = p[np.argmax(np.hypot(p[:, 0], p[:, 1]))]
+    e = far / np.maximum(np.hypot(far[:, 0], far[:, 1]), 1e-300)[:, None]
+    h = size(x[rows])[:, None]
+    keep = ~(few | many)
+    new = np.vstack([x[keep], x[rows] + 0.3 * h * e, x[rows] - 0.3 * h * e])
+    fx = np.concatenate([fixed[keep], np.zeros(2 * len(rows), bool)])
+    return new, fx, True
