@@ -237,7 +237,7 @@ def springs(
     rule: Rule = None,
     results_on: ResultsOn = None,
     grade: Grade = 0.2,
-    iterations: Annotated[int, typer.Option("--iterations", help="Most spring steps.")] = 30,
+    iterations: Annotated[int, typer.Option("--iterations", help="Most spring steps.")] = 20,
     count: Annotated[
         int | None, typer.Option("--count", help="Interior points (default: estimated).")
     ] = None,

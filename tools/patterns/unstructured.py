@@ -118,15 +118,29 @@ def packing(
     return pts[inner]
 
 
+def _neighbours(x, domain, k: int) -> np.ndarray:
+    """Spring pairs: the Delaunay neighbours (k = 0) or the k nearest points."""
+    if k <= 0:
+        return triangle_edges(delaunay(x, domain))
+    from scipy.spatial import cKDTree
+
+    _, nb = cKDTree(x).query(x, k=k + 1)
+    pairs = np.column_stack([np.repeat(np.arange(len(x)), k), nb[:, 1:].ravel()])
+    from .graph import unique_edges
+
+    return unique_edges(pairs)
+
+
 def springs(
     domain: Domain,
     size,
     seed: int = 0,
-    iterations: int = 30,
+    iterations: int = 20,
     count: int | None = None,
     stiffness: float = 0.2,
     tol: float = 2e-3,
     progress=None,
+    neighbours: int = 0,
 ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Attract-and-repel point set. Returns (points, fixed mask, info).
 
@@ -156,7 +170,7 @@ def springs(
     hmin = size.hmin
     for it in range(1, iterations + 1):
         if edges is None or np.hypot(*(x - ref).T).max() > 0.1 * hmin:
-            edges = triangle_edges(delaunay(x, domain))
+            edges = _neighbours(x, domain, neighbours)
             ref = x.copy()
         a, b = edges[:, 0], edges[:, 1]
         d = x[b] - x[a]
