@@ -169,9 +169,12 @@ def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
     model.tables = tables
     model.__post_init__()
     if validate:
-        require_valid(
-            model, locate=lambda t, r: row_lines[t](r) if t in row_lines and r >= 0 else None
-        )
+        try:
+            require_valid(
+                model, locate=lambda t, r: row_lines[t](r) if t in row_lines and r >= 0 else None
+            )
+        except InputError as e:
+            raise e.located(source) from None
     return model
 
 
@@ -322,8 +325,7 @@ def _parse_ragged(name, names, kinds, rows, row_line, source) -> Table:
         t = row.split()
         if len(t) < nfix + 1 or not t[nfix].isdigit() or len(t) != nfix + 1 + int(t[nfix]):
             raise InputError(
-                f"[{name}] row must be {' '.join(names[:-1])} then a count and that many "
-                f"node ids",
+                f"[{name}] row must be {' '.join(names[:-1])} then a count and that many node ids",
                 source,
                 row_line(r),
             )

@@ -1,0 +1,164 @@
+"""The native text format: round trips, streaming, and broken files."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cellwall.formats.errors import InputError
+from cellwall.formats.model import Model, Ragged, Table
+from cellwall.formats.native import dumps, loads
+
+from ..conftest import lattice
+
+
+def same(a: Model, b: Model) -> None:
+    assert list(a.tables) == list(b.tables)
+    for name, t in a.tables.items():
+        u = b.tables[name]
+        assert t.names == u.names, name
+        for c in t.names:
+            x, y = t[c], u[c]
+            if isinstance(x, Ragged):
+                assert x == y
+            elif np.asarray(x).dtype.kind == "f":
+                np.testing.assert_array_equal(x, y)
+            else:
+                assert np.asarray(x).tolist() == np.asarray(y).tolist(), (name, c)
+    assert a.meta == b.meta
+    assert a.provenance == b.provenance
+
+
+def test_round_trip_is_exact(lattice_model):
+    lattice_model.meta["title"] = "cylinder lattice"
+    lattice_model.provenance.append("cw-test --flag 'a b'")
+    text = dumps(lattice_model)
+    again = loads(text)
+    same(lattice_model, again)
+    assert dumps(again) == text  # stable bytes
+
+
+def test_empty_model_round_trips():
+    m = Model()
+    same(m, loads(dumps(m)))
+
+
+def test_floats_survive_exactly():
+    xyz = np.array([[0.1, 1 / 3, -2.5e-17], [1e300, -0.0, 123456789.123456789]])
+    m = Model.from_arrays([1, 2], xyz)
+    np.testing.assert_array_equal(loads(dumps(m)).xyz, xyz)
+
+
+def test_strings_with_spaces_and_markers_round_trip():
+    m = Model.from_arrays([1, 2], np.zeros((2, 3)) + [[0, 0, 0], [1, 0, 0]], [[1, 2]])
+    m.lines["section"] = np.array(["RHS 600 x 20 # 100%"])
+    m.nodes["tags"] = np.array(["-", ""])
+    m.tables["cases"] = Table(
+        {"name": np.array(["L1"]), "kind": np.array(["dead"]), "title": np.array(["self weight"])}
+    )
+    b = loads(dumps(m))
+    assert b.lines["section"].tolist() == ["RHS 600 x 20 # 100%"]
+    assert b.nodes["tags"].tolist() == ["-", ""]
+    assert b.tables["cases"]["title"].tolist() == ["self weight"]
+
+
+def test_unknown_tables_and_columns_are_kept():
+    text = (
+        "cellwall-model 1\n[nodes] 1\nid x y z tags colour\n7 1 2 3 - red\n"
+        "[extra] 2\nk w label\n1 0.5 a\n2 1.5 b\n[end]\n"
+    )
+    m = loads(text)
+    assert m.nodes["colour"].tolist() == ["red"]
+    assert m.tables["extra"]["k"].dtype == np.int64
+    assert m.tables["extra"]["w"].tolist() == [0.5, 1.5]
+    assert "[extra] 2" in dumps(m)
+
+
+def test_comments_and_blank_lines_are_skipped_and_lines_counted():
+    text = (
+        "cellwall-model 1\n# c\n[nodes] 2\n# comment\nid x y z tags\n"
+        "1 0 0 0 -\n\n# x\n2 1 0 x -\n[end]\n"
+    )
+    with pytest.raises(InputError) as e:
+        loads(text, "m.txt")
+    assert str(e.value).startswith("m.txt:9: ")
+
+
+BROKEN = {
+    "truncated": ("cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n", 4, "truncated"),
+    "rows missing": (
+        "cellwall-model 1\n[nodes] 3\nid x y z tags\n1 0 0 0 -\n2 1 0 0 -\n[end]\n",
+        5,
+        "declares 3 rows",
+    ),
+    "column count": (
+        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n2 1 0 -\n[end]\n",
+        5,
+        "4 values, expected 5",
+    ),
+    "text in number": (
+        "cellwall-model 1\n[nodes] 1\nid x y z tags\n1 0 zero 0 -\n[end]\n",
+        4,
+        "must be a number",
+    ),
+    "nan": ("cellwall-model 1\n[nodes] 1\nid x y z tags\n1 0 nan 0 -\n[end]\n", 4, "non-finite"),
+    "inf": ("cellwall-model 1\n[nodes] 1\nid x y z tags\n1 0 0 inf -\n[end]\n", 4, "non-finite"),
+    "float id": ("cellwall-model 1\n[nodes] 1\nid x y z tags\n1.5 0 0 0 -\n[end]\n", 4, "integer"),
+    "missing node": (
+        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n2 1 0 0 -\n"
+        "[lines] 2\nid i j section\n1 1 2 a\n2 2 9 a\n[end]\n",
+        9,
+        "unknown node 9",
+    ),
+    "duplicate ids": (
+        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n1 1 0 0 -\n[end]\n",
+        5,
+        "duplicate node id 1",
+    ),
+    "zero length": (
+        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n2 0 0 0 -\n"
+        "[lines] 1\nid i j section\n1 1 2 a\n[end]\n",
+        8,
+        "zero length",
+    ),
+    "cell unknown node": (
+        "cellwall-model 1\n[nodes] 3\nid x y z tags\n1 0 0 0 -\n2 1 0 0 -\n3 0 1 0 -\n"
+        "[cells] 1\nid nodes\n5 3 1 2 4\n[end]\n",
+        9,
+        "unknown node 4",
+    ),
+    "bad ragged count": (
+        "cellwall-model 1\n[nodes] 0\nid x y z tags\n[cells] 1\nid nodes\n5 4 1 2 4\n[end]\n",
+        6,
+        "count",
+    ),
+    "missing column": ("cellwall-model 1\n[nodes] 0\nid x y tags\n[end]\n", 3, "lacks column(s) z"),
+    "no count": ("cellwall-model 1\n[nodes]\nid x y z tags\n[end]\n", 2, "row count"),
+    "not a model": ("x y z\n1 2 3\n", 1, "not a cellwall model"),
+    "newer version": ("cellwall-model 9\n[end]\n", 1, "newer"),
+    "twice": ("cellwall-model 1\n[meta]\n[meta]\n[end]\n", 3, "twice"),
+}
+
+
+@pytest.mark.parametrize("case", list(BROKEN))
+def test_broken_files_name_the_line(case):
+    text, line, words = BROKEN[case]
+    with pytest.raises(InputError) as e:
+        loads(text, "bad.txt")
+    msg = str(e.value)
+    assert msg.startswith(f"bad.txt:{line}: "), msg
+    assert words in msg
+    assert "\n" not in msg
+
+
+def test_empty_text():
+    with pytest.raises(InputError, match="empty file"):
+        loads("", "e.txt")
+
+
+def test_large_model_round_trip():
+    m = lattice(300, 100)  # 30k nodes, 60k lines, 30k cells
+    b = loads(dumps(m))
+    np.testing.assert_array_equal(b.xyz, m.xyz)
+    assert b.cells["nodes"] == m.cells["nodes"]
+    assert b.lines["i"].tolist() == m.lines["i"].tolist()
