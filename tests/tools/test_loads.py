@@ -1,0 +1,161 @@
+"""cw-loads against hand calculations (thesis 7.4)."""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+
+from cellwall.formats.errors import InputError
+from cellwall.formats.model import Table
+from cellwall.formats.native import dumps, loads
+from cellwall.tools.design import loads as L
+
+from .walls import flat_wall
+
+LAW = (np.array([0.0, 10.0]), np.array([20.0, 20.0]))  # constant span 20 m over 10 m
+
+
+def totals(model):
+    return L.case_totals(model, self_weight=0.0)
+
+
+def test_roof_loads_of_a_straight_edge_with_constant_span():
+    m = flat_wall(width=10, height=4, nx=5, nz=2)
+    L.generate(m, LAW, L.LoadSettings(), "law")
+    t = totals(m)
+    # V = 1/2 x Q x span x tributary length summed over the edge = Q/2 x span x length
+    assert t["L2"][2] == pytest.approx(-12 * 20 * 10, rel=1e-12)
+    assert t["L3"][2] == pytest.approx(-1.5 * 20 * 10, rel=1e-12)
+    # end nodes carry half a segment, inner nodes a whole one
+    loads = m.tables["loads"]
+    sel = loads["case"] == "L2"
+    fz = dict(zip(loads["node"][sel].tolist(), loads["fz"][sel].tolist(), strict=True))
+    top_ids = m.nodes["id"][m.has_tag("top")]
+    x = m.nodes["x"][m.has_tag("top")]
+    ends = top_ids[(x == 0) | (x == 10)]
+    assert fz[ends[0]] == pytest.approx(-12 * 20 * 1.0)
+    inner = top_ids[(x > 0) & (x < 10)]
+    assert fz[inner[0]] == pytest.approx(-12 * 20 * 2.0)
+
+
+def test_roof_load_follows_a_varying_span_law_exactly_at_nodes():
+    m = flat_wall(width=10, height=4, nx=10, nz=1)
+    law = (np.array([0.0, 10.0]), np.array([10.0, 30.0]))  # span = 10 + 2 L
+    L.generate(m, law, L.LoadSettings(), "law")
+    # trapezoid rule on a linear law is exact: integral of span = 10*10 + 100 = 200 m2
+    assert totals(m)["L2"][2] == pytest.approx(-12 * 200, rel=1e-12)
+
+
+def test_glass_thickness_and_weight():
+    m = flat_wall(width=10, height=4, nx=5, nz=2)  # cells 2 x 2 m
+    rep = L.generate(m, LAW, L.LoadSettings(), "law")
+    assert rep.glass_thickness == pytest.approx(2 / 150, rel=1e-15)
+    assert totals(m)["L4"][2] == pytest.approx(-(10 * 4) * (2 / 150) * 25, rel=1e-12)
+    # the thesis's 1.3 L^2 approximation: 3 sqrt(3)/4 L^2 per node, L = mean line length
+    m2 = flat_wall(width=10, height=4, nx=5, nz=2)
+    L.generate(m2, LAW, L.LoadSettings(glass_area="hex"), "law")
+    n = len(m2.nodes)
+    assert totals(m2)["L4"][2] == pytest.approx(-n * 3 * np.sqrt(3) / 4 * 4 * (2 / 150) * 25)
+
+
+def test_wind_loads_only_the_windward_face():
+    # the cells' normals point to +y: a wind blowing towards -y (270 deg) hits that face
+    hit = flat_wall()
+    L.generate(hit, LAW, L.LoadSettings(wind_direction=270.0), "law")
+    np.testing.assert_allclose(totals(hit)["L5"], [0, -1.0 * 40, 0], atol=1e-9)
+    lee = flat_wall()
+    L.generate(lee, LAW, L.LoadSettings(wind_direction=90.0), "law")
+    np.testing.assert_allclose(totals(lee)["L5"], [0, 0, 0], atol=1e-12)
+    every = flat_wall()
+    L.generate(every, LAW, L.LoadSettings(wind_direction=90.0, wind_all=True), "law")
+    np.testing.assert_allclose(totals(every)["L5"], [0, 40, 0], atol=1e-9)
+
+
+def test_combinations_are_the_factored_sums():
+    m = flat_wall()
+    L.generate(m, LAW, L.LoadSettings(), "law")
+    t = L.case_totals(m, self_weight=123.0)
+    uls = 1.2 * t["L1"] + 1.2 * t["L2"] + 1.35 * t["L3"] + 1.2 * t["L4"] + 1.35 * t["L5"]
+    np.testing.assert_allclose(t["ULS"], uls, rtol=1e-12, atol=0)
+    sls = t["L1"] + t["L2"] + t["L3"] + t["L4"] + t["L5"]
+    np.testing.assert_allclose(t["SLS"], sls, rtol=1e-12, atol=0)
+    assert t["L1"][2] == -123.0
+
+
+def test_parse_combination():
+    assert L.parse_combination("W=1.2*L1 + 1.5L3 - 0.5*L5") == (
+        "W",
+        {"L1": 1.2, "L3": 1.5, "L5": -0.5},
+    )
+    with pytest.raises(InputError):
+        L.parse_combination("nonsense")
+
+
+def test_span_law_must_cover_the_edge():
+    m = flat_wall(width=10)
+    short = (np.array([0.0, 8.0]), np.array([20.0, 20.0]))
+    with pytest.raises(InputError, match="covers lengths 0..8"):
+        L.generate(m, short, L.LoadSettings(), "law.txt")
+    L.generate(m, short, L.LoadSettings(span_fit=True), "law.txt")
+    assert totals(m)["L2"][2] == pytest.approx(-12 * 20 * 10)
+
+
+def run(args, stdin=None, cwd=None):
+    return subprocess.run(
+        ["cw-loads", *args], input=stdin, capture_output=True, text=True, cwd=cwd, timeout=120
+    )
+
+
+def test_cli_writes_cases_and_prints_totals(tmp_path):
+    law = tmp_path / "span.txt"
+    law.write_text("# length span\n0 20\n10 20\n")
+    m = flat_wall()
+    r = run(["-", "--span-law", str(law), "--report", str(tmp_path / "t.xlsx")], dumps(m))
+    assert r.returncode == 0, r.stderr
+    out = loads(r.stdout)
+    assert out.tables["cases"]["name"].tolist() == ["L1", "L2", "L3", "L4", "L5"]
+    comb = out.tables["combinations"]
+    uls = dict(zip(comb["case"][comb["name"] == "ULS"], comb["factor"][comb["name"] == "ULS"]))
+    assert uls == {"L1": 1.2, "L2": 1.2, "L3": 1.35, "L4": 1.2, "L5": 1.35}
+    assert "load totals" in r.stderr and "-2400.00" in r.stderr
+    assert (tmp_path / "t.xlsx").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "law_text, args, words",
+    [
+        ("0 20\n5 20\n", [], "covers lengths"),
+        ("0 20\n10 -3\n", [], "must be >= 0"),
+        ("0 20\n10 x\n", [], "not a number"),
+        ("0 20\n10 20\n", ["--roof-dead", "-1"], "--roof-dead must be >= 0"),
+        ("0 20\n10 20\n", ["--glass-thickness", "-0.01"], "--glass-thickness must be > 0"),
+        ("0 20\n10 20\n", ["-c", "X=1.0*L9"], "names case 'L9'"),
+    ],
+)
+def test_cli_bad_input(tmp_path, law_text, args, words):
+    law = tmp_path / "span.txt"
+    law.write_text(law_text)
+    out = tmp_path / "out.txt"
+    out.write_text("keep")
+    r = run(["-", "--span-law", str(law), "-o", str(out), *args], dumps(flat_wall()))
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0] and "Traceback" not in r.stderr
+    assert out.read_text() == "keep"
+
+
+def test_model_without_top_edge_is_refused():
+    m = flat_wall()
+    m.nodes["tags"] = np.array([t.replace("top", "") for t in m.nodes["tags"]])
+    with pytest.raises(InputError, match="tagged 'top'"):
+        L.generate(m, LAW, L.LoadSettings(), "law")
+
+
+def test_roof_span_table_in_model_is_used():
+    m = flat_wall()
+    m.tables["roof_span"] = Table({"length": [0.0, 10.0], "span": [20.0, 20.0]})
+    r = run(["-"], dumps(m))
+    assert r.returncode == 0, r.stderr
+    assert "roof" in r.stderr

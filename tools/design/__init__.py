@@ -1,0 +1,1 @@
+"""Loads, supports, sections, analysis driving and member design on a model."""

@@ -1,0 +1,329 @@
+"""Load cases L1..L5 and combinations of thesis 7.4.
+
+- L1 self-weight: gravity on every line (the solver integrates A x density x g).
+- L2/L3 roof dead/live load at the top-edge nodes: V = share x Q x span x tributary length.
+- L4 glass weight: thickness = largest cell span / 150, density 25 kN/m3, facade area per
+  node from the cells (or the thesis's 1.3 L^2 approximation).
+- L5 wind: pressure x facade area per node, horizontal, on the windward side.
+- SLS = L1+L2+L3+L4+L5; ULS = 1.2 L1 + 1.2 L2 + 1.35 L3 + 1.2 L4 + 1.35 L5.
+
+Forces in kN, lengths in m, pressures in kN/m2.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cellwall.formats.errors import InputError
+from cellwall.formats.model import Model, Table
+
+from .geometry import (
+    cell_diameters,
+    cell_edge_spans,
+    node_facade_areas,
+    node_mean_line_length,
+    node_normals_from_cells,
+    order_along_edge,
+    tributary_lengths,
+)
+
+G = 9.81  # m/s2
+
+SLS = {"L1": 1.0, "L2": 1.0, "L3": 1.0, "L4": 1.0, "L5": 1.0}
+ULS = {"L1": 1.2, "L2": 1.2, "L3": 1.35, "L4": 1.2, "L5": 1.35}
+
+
+@dataclass
+class LoadSettings:
+    """Every thesis value of 7.4, overridable."""
+
+    roof_dead: float = 24.0  # kN/m2: concrete 15 + light-weight 1 + soil 8
+    roof_live: float = 3.0  # kN/m2
+    roof_share: float = 0.5  # part of the roof span carried by this wall
+    glass_density: float = 25.0  # kN/m3
+    glass_ratio: float = 150.0  # maximum unsupported span / thickness
+    glass_span: str = "edge"  # edge: longest cell edge; diameter: longest vertex distance
+    glass_area: str = "cells"  # cells: actual cells; hex: 1.3 L^2 per node
+    glass_thickness: float | None = None  # m; None = from the largest cell span
+    wind_pressure: float = 1.0  # kN/m2
+    wind_direction: float = 90.0  # degrees in plan from +x, the direction the wind blows to
+    wind_all: bool = False  # load every node, not only the windward side
+    span_fit: bool = False  # stretch the span law's length axis to the top edge length
+    combinations: dict[str, dict[str, float]] = field(
+        default_factory=lambda: {"SLS": dict(SLS), "ULS": dict(ULS)}
+    )
+
+
+@dataclass
+class LoadReport:
+    totals: dict[str, np.ndarray]  # case -> (fx, fy, fz) in kN
+    glass_thickness: float
+    largest_span: float
+    top_length: float
+    top_nodes: int
+    roof_area: float
+
+
+def span_law_from_table(table: Table, source: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(length, span)`` arrays of a roof span law table, checked."""
+    length = np.asarray(table["length"], float)
+    span = np.asarray(table["span"], float)
+    if len(length) < 2:
+        raise InputError("a span law needs at least two (length, span) rows", source)
+    if not np.all(np.isfinite(length)) or not np.all(np.isfinite(span)):
+        raise InputError("span law values must be finite numbers", source)
+    if np.any(np.diff(length) <= 0):
+        k = int(np.flatnonzero(np.diff(length) <= 0)[0]) + 1
+        raise InputError("span law lengths must increase", source, k + 1)
+    if np.any(span < 0):
+        k = int(np.flatnonzero(span < 0)[0])
+        raise InputError(f"negative roof span {span[k]}", source, k + 1)
+    return length, span
+
+
+def read_span_law(path: str) -> tuple[np.ndarray, np.ndarray]:
+    """Read a two-column ``length span`` text file (m); ``#`` comments allowed."""
+    from pathlib import Path
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("no such file", path)
+    rows = []
+    for k, line in enumerate(p.read_text(errors="replace").splitlines(), start=1):
+        s = line.split("#", 1)[0].split()
+        if not s:
+            continue
+        if len(s) != 2:
+            raise InputError(f"expected 'length span', got {len(s)} values", path, k)
+        try:
+            rows.append((float(s[0]), float(s[1]), k))
+        except ValueError:
+            raise InputError(f"not a number: {line.strip()!r}", path, k) from None
+    if not rows:
+        raise InputError("empty span law", path)
+    arr = np.array(rows)
+    length, span, lines = arr[:, 0], arr[:, 1], arr[:, 2].astype(int)
+    bad = np.flatnonzero(np.diff(length) <= 0)
+    if len(bad):
+        raise InputError("span law lengths must increase", path, int(lines[bad[0] + 1]))
+    neg = np.flatnonzero(~(span >= 0) | ~np.isfinite(length))
+    if len(neg):
+        raise InputError(f"roof span must be >= 0, got {span[neg[0]]}", path, int(lines[neg[0]]))
+    if len(length) < 2:
+        raise InputError("a span law needs at least two (length, span) rows", path)
+    return length, span
+
+
+def roof_loads(
+    model: Model,
+    law: tuple[np.ndarray, np.ndarray],
+    s: LoadSettings,
+    law_source: str = "span law",
+) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """Roof dead and live nodal forces (n,) in kN (downwards positive), edge length, area.
+
+    The top-edge nodes (tag ``top``) are ordered along the edge; each carries
+    ``share x Q x span(L) x tributary length`` with L the length along the edge.
+    """
+    top = model.has_tag("top")
+    if not top.any():
+        raise InputError("the model has no node tagged 'top' (the roof edge)")
+    rows = order_along_edge(model, top)
+    length_at, trib = tributary_lengths(model.xyz[rows])
+    total = float(length_at[-1])
+    law_l, law_s = law
+    if s.span_fit:
+        law_l = law_l[0] + (law_l - law_l[0]) * (total / (law_l[-1] - law_l[0]))
+    tol = 1e-6 * max(total, 1.0)
+    if law_l[0] > tol or law_l[-1] < total - tol:
+        raise InputError(
+            f"the span law covers lengths {law_l[0]:g}..{law_l[-1]:g} m but the top edge is "
+            f"{total:.3f} m long (use --span-fit to stretch it)",
+            law_source,
+        )
+    span = np.interp(length_at, law_l, law_s)
+    area = span * trib
+    n = len(model.nodes)
+    dead = np.zeros(n)
+    live = np.zeros(n)
+    dead[rows] = s.roof_share * s.roof_dead * area
+    live[rows] = s.roof_share * s.roof_live * area
+    return dead, live, total, float(area.sum())
+
+
+def glass_thickness(model: Model, s: LoadSettings) -> tuple[float, float]:
+    """One glass thickness for the model (m) and the largest cell span (m) it follows."""
+    cells = model.cells["nodes"]
+    rows = model.node_index(cells.values)
+    f = cell_edge_spans if s.glass_span == "edge" else cell_diameters
+    span = float(f(model.xyz, cells, rows).max())
+    if s.glass_thickness is not None:
+        return s.glass_thickness, span
+    return span / s.glass_ratio, span
+
+
+def facade_areas(model: Model, s: LoadSettings) -> np.ndarray:
+    """Facade area per node (m2), by the cells or by the thesis's 1.3 L^2."""
+    if s.glass_area == "hex":
+        return 3 * np.sqrt(3) / 4 * node_mean_line_length(model) ** 2
+    return node_facade_areas(model)
+
+
+def generate(model: Model, law: tuple[np.ndarray, np.ndarray], s: LoadSettings, law_source: str):
+    """Add the cases L1..L5 and the combinations to ``model`` (in place); return a report."""
+    _check_settings(s)
+    if len(model.cells) == 0 and s.glass_area == "cells":
+        raise InputError("the model has no cells: the facade loads need them (or --glass-area hex)")
+    n = len(model.nodes)
+    ids = model.nodes["id"]
+    dead, live, top_len, roof_area = roof_loads(model, law, s, law_source)
+    t_glass, span = glass_thickness(model, s) if len(model.cells) else (s.glass_thickness, 0.0)
+    if t_glass is None:
+        raise InputError("no cells to size the glass: give --glass-thickness")
+    area = facade_areas(model, s)
+    glass = area * t_glass * s.glass_density
+    a = np.radians(s.wind_direction)
+    wdir = np.array([np.cos(a), np.sin(a), 0.0])
+    if s.wind_all:
+        windward = np.ones(n, bool)
+    else:
+        normals = _normals(model)
+        windward = normals @ wdir < 0  # the face looks against the wind
+    wind = np.where(windward, s.wind_pressure * area, 0.0)
+
+    cases = ["L1", "L2", "L3", "L4", "L5"]
+    kinds = ["dead", "dead", "live", "dead", "wind"]
+    titles = ["self-weight", "roof dead load", "roof live load", "glass weight", "wind"]
+    model.tables["cases"] = Table(
+        {"name": np.array(cases), "kind": np.array(kinds), "title": np.array(titles)}
+    )
+    model.tables["gravity"] = Table(
+        {"case": np.array(["L1"]), "gx": [0.0], "gy": [0.0], "gz": [-1.0]}
+    )
+    blocks = []
+    for case, fz in (("L2", -dead), ("L3", -live), ("L4", -glass)):
+        k = np.flatnonzero(fz)
+        blocks.append((case, k, np.zeros(len(k)), np.zeros(len(k)), fz[k]))
+    k = np.flatnonzero(wind)
+    blocks.append((case := "L5", k, wind[k] * wdir[0], wind[k] * wdir[1], np.zeros(len(k))))
+    del case
+    model.tables["loads"] = Table(
+        {
+            "case": np.concatenate([np.full(len(b[1]), b[0]) for b in blocks]).astype(str),
+            "node": np.concatenate([ids[b[1]] for b in blocks]),
+            "fx": np.concatenate([b[2] for b in blocks]),
+            "fy": np.concatenate([b[3] for b in blocks]),
+            "fz": np.concatenate([b[4] for b in blocks]),
+            "mx": np.zeros(sum(len(b[1]) for b in blocks)),
+            "my": np.zeros(sum(len(b[1]) for b in blocks)),
+            "mz": np.zeros(sum(len(b[1]) for b in blocks)),
+        }
+    )
+    set_combinations(model, s.combinations)
+    model.meta["glass_thickness"] = repr(float(t_glass))
+    totals = case_totals(model)
+    return LoadReport(totals, float(t_glass), span, top_len, int(model.has_tag("top").sum()),
+                      roof_area)
+
+
+def _normals(model: Model) -> np.ndarray:
+    if "nx" in model.nodes:
+        return np.column_stack([model.nodes["nx"], model.nodes["ny"], model.nodes["nz"]])
+    return node_normals_from_cells(model)
+
+
+def _check_settings(s: LoadSettings) -> None:
+    for name in ("roof_dead", "roof_live", "roof_share", "glass_density", "wind_pressure"):
+        v = getattr(s, name)
+        if not (np.isfinite(v) and v >= 0):
+            raise InputError(f"--{name.replace('_', '-')} must be >= 0, got {v}")
+    if not s.glass_ratio > 0:
+        raise InputError(f"--glass-ratio must be > 0, got {s.glass_ratio}")
+    if s.glass_thickness is not None and not s.glass_thickness > 0:
+        raise InputError(f"--glass-thickness must be > 0, got {s.glass_thickness}")
+
+
+def set_combinations(model: Model, combos: dict[str, dict[str, float]]) -> None:
+    """Write the ``combinations`` table; every case named must exist."""
+    known = set(model.tables["cases"]["name"].tolist()) if "cases" in model.tables else set()
+    names, cases, factors = [], [], []
+    for name, terms in combos.items():
+        for case, f in terms.items():
+            if case not in known:
+                raise InputError(
+                    f"combination {name} names case {case!r}, which the model does not have "
+                    f"(cases: {', '.join(sorted(known))})"
+                )
+            names.append(name)
+            cases.append(case)
+            factors.append(float(f))
+    model.tables["combinations"] = Table(
+        {"name": np.array(names, str), "case": np.array(cases, str), "factor": np.array(factors)}
+    )
+
+
+_TERM = re.compile(r"^\s*(?:([-+]?\d*\.?\d+(?:[eE][-+]?\d+)?)\s*\*?\s*)?([A-Za-z_]\w*)\s*$")
+
+
+def parse_combination(text: str) -> tuple[str, dict[str, float]]:
+    """``"NAME=1.2*L1+1.35*L3"`` -> ``("NAME", {"L1": 1.2, "L3": 1.35})``."""
+    if "=" not in text:
+        raise InputError(f"combination {text!r} must look like NAME=1.2*L1+1.35*L3")
+    name, expr = (x.strip() for x in text.split("=", 1))
+    if not re.fullmatch(r"[A-Za-z_]\w*", name):
+        raise InputError(f"combination name {name!r} must be a word")
+    terms: dict[str, float] = {}
+    for raw in re.split(r"(?=[+-])", expr.replace(" ", "")):
+        if not raw or raw in "+-":
+            continue
+        sign = -1.0 if raw.startswith("-") else 1.0
+        m = _TERM.match(raw.lstrip("+-"))
+        if not m:
+            raise InputError(f"cannot read the term {raw!r} of combination {name}")
+        f = float(m.group(1)) if m.group(1) else 1.0
+        terms[m.group(2)] = terms.get(m.group(2), 0.0) + sign * f
+    if not terms:
+        raise InputError(f"combination {name} has no terms")
+    return name, terms
+
+
+def self_weight_total(model: Model, line_area: np.ndarray, density: np.ndarray) -> float:
+    """Total self-weight (kN) of the lines: sum of A x L x density x g (kg/m3 -> kN)."""
+    ends = model.line_nodes()
+    xyz = model.xyz
+    length = np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1)
+    return float(np.sum(line_area * length * density) * G / 1000.0)
+
+
+def case_totals(model: Model, self_weight: float | None = None) -> dict[str, np.ndarray]:
+    """Total applied force (fx, fy, fz) in kN of every case and combination.
+
+    Gravity cases need ``self_weight`` (kN); without it their total is NaN.
+    """
+    out: dict[str, np.ndarray] = {}
+    cases = model.tables["cases"]["name"].tolist()
+    loads = model.tables.get("loads")
+    grav = model.tables.get("gravity")
+    for c in cases:
+        f = np.zeros(3)
+        if loads is not None and len(loads):
+            sel = loads["case"] == c
+            f += [loads["fx"][sel].sum(), loads["fy"][sel].sum(), loads["fz"][sel].sum()]
+        if grav is not None and len(grav):
+            sel = grav["case"] == c
+            if sel.any():
+                g = np.array([grav["gx"][sel].sum(), grav["gy"][sel].sum(), grav["gz"][sel].sum()])
+                f += g * (self_weight if self_weight is not None else np.nan)
+        out[c] = f
+    comb = model.tables.get("combinations")
+    if comb is not None:
+        for name in dict.fromkeys(comb["name"].tolist()):
+            sel = comb["name"] == name
+            out[name] = sum(
+                (f * out[c] for c, f in zip(comb["case"][sel], comb["factor"][sel], strict=True)),
+                np.zeros(3),
+            )
+    return out
