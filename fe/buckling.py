@@ -1,0 +1,109 @@
+"""Linear (eigenvalue) buckling analysis.
+
+Solves (K + lambda Kg(N)) phi = 0 for the smallest positive load factors
+lambda, with Kg the consistent geometric stiffness from the axial forces N of
+a chosen load case or combination. The problem is posed as
+-Kg phi = mu K phi, mu = 1/lambda, and the largest mu are found with
+``scipy.sparse.linalg.eigsh`` using the factorised K as the inverse
+operator (shift-invert about lambda^-1 = 0, reusing the static factor).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import assemble
+from .elements import apply_condensation, geometric_stiffness
+from .model import Frame
+from .static import CaseResult, LinearStatic
+
+__all__ = ["BucklingResult", "linear_buckling", "RepeatedFactorWarning"]
+
+
+class RepeatedFactorWarning(UserWarning):
+    """Two buckling factors agree to a relative gap below 1e-6."""
+
+
+@dataclass
+class BucklingResult:
+    """factors (k,): load factors ascending; modes (k, n, 6): global mode
+    shapes scaled to a largest translation of 1; axial_forces (m,) [kN,
+    tension +] used for Kg; backend of the factorisation."""
+
+    factors: np.ndarray
+    modes: np.ndarray
+    axial_forces: np.ndarray
+    backend: str
+
+
+def linear_buckling(
+    frame: Frame,
+    load: str | CaseResult,
+    n_modes: int = 6,
+    static: LinearStatic | None = None,
+    tol: float = 1e-10,
+    backend: str = "auto",
+) -> BucklingResult:
+    """The ``n_modes`` smallest positive buckling factors of ``frame``.
+
+    load: a load case / combination name of ``frame`` or a CaseResult;
+    static: a LinearStatic of the same frame to reuse its factorisation.
+    Warns RepeatedFactorWarning on near-repeated factors (relative gap < 1e-6).
+    """
+    from scipy.sparse.linalg import LinearOperator, eigsh
+
+    st = static if static is not None else LinearStatic(frame, backend=backend)
+    if isinstance(load, str):
+        if load in frame.load_cases:
+            res = st.solve_case(frame.load_cases[load], load)
+        else:
+            res = st.run()[load]
+    else:
+        res = load
+    es = st.es
+    f = res.end_forces
+    N = 0.5 * (f[:, 6] - f[:, 0])
+    p = es.props
+    kg = geometric_stiffness(es.L, N, p["A"], p["Iy"], p["Iz"])
+    if es.C is not None:
+        kg[es.released_idx] = apply_condensation(es.C, kg[es.released_idx])
+    Kg = assemble(es, st.dm, k_local=kg)
+    nf = st.dm.n_free
+    k = min(n_modes, nf - 1)
+    if k < 1:
+        raise ValueError("model too small for buckling analysis")
+    Minv = LinearOperator((nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()),
+                          dtype=float)
+    ncv = min(nf, max(2 * k + 1, k + 20))
+    mu, vec = eigsh(-Kg, k=k, M=st.K, Minv=Minv, which="LA", tol=tol, ncv=ncv)
+    order = np.argsort(-mu)
+    mu, vec = mu[order], vec[:, order]
+    pos = mu > 0
+    if not pos.any():
+        raise ValueError("no positive buckling factor: the load case puts no member in compression")
+    lam = 1.0 / mu[pos]
+    vec = vec[:, pos]
+    n = frame.n_nodes
+    modes = np.zeros((len(lam), 6 * n))
+    modes[:, st.dm.free] = vec.T
+    modes = modes.reshape(len(lam), n, 6)
+    for i in range(len(lam)):
+        a = np.abs(modes[i, :, :3])
+        j = np.unravel_index(np.argmax(a), a.shape)
+        s = modes[i, j[0], j[1]]
+        if s != 0:
+            modes[i] /= s
+    if len(lam) > 1:
+        gap = np.diff(lam) / lam[1:]
+        rep = np.flatnonzero(gap < 1e-6)
+        if rep.size:
+            warnings.warn(
+                "near-repeated buckling factors at mode index pairs "
+                f"{[(int(i), int(i) + 1) for i in rep]}; mode shapes are not unique",
+                RepeatedFactorWarning,
+                stacklevel=2,
+            )
+    return BucklingResult(factors=lam, modes=modes, axial_forces=N, backend=st.backend)

@@ -1,0 +1,177 @@
+"""Batched 3D two-node beam element matrices in local axes.
+
+DOF order per element: (ux, uy, uz, rx, ry, rz) at node i, then at node j.
+Bending in the local xy plane uses (uy, rz) with rz = d(uy)/dx; bending in
+the local xz plane uses (uz, ry) with ry = -d(uz)/dx. Units: kN, m, rad.
+All functions work on arrays over ``m`` elements and return (m, 12, 12).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "local_stiffness",
+    "geometric_stiffness",
+    "uniform_load_vector",
+    "condensation_matrices",
+    "apply_condensation",
+]
+
+_XY = np.array([1, 5, 7, 11])  # uy_i, rz_i, uy_j, rz_j
+_XZ = np.array([2, 4, 8, 10])  # uz_i, ry_i, uz_j, ry_j
+
+
+def _bending_block(EI: np.ndarray, L: np.ndarray, phi: np.ndarray, s: float) -> np.ndarray:
+    """4x4 bending block (m,4,4); s = +1 for the xy plane, -1 for xz."""
+    L2 = L * L
+    c = EI / ((1.0 + phi) * L2 * L)
+    b = np.empty((len(L), 4, 4))
+    b[:, 0, 0] = 12.0
+    b[:, 0, 1] = s * 6.0 * L
+    b[:, 0, 2] = -12.0
+    b[:, 0, 3] = s * 6.0 * L
+    b[:, 1, 1] = (4.0 + phi) * L2
+    b[:, 1, 2] = -s * 6.0 * L
+    b[:, 1, 3] = (2.0 - phi) * L2
+    b[:, 2, 2] = 12.0
+    b[:, 2, 3] = -s * 6.0 * L
+    b[:, 3, 3] = (4.0 + phi) * L2
+    iu = np.triu_indices(4, 1)
+    b[:, iu[1], iu[0]] = b[:, iu[0], iu[1]]
+    return b * c[:, None, None]
+
+
+def local_stiffness(
+    L: np.ndarray,
+    E: np.ndarray | float,
+    G: np.ndarray | float,
+    A: np.ndarray,
+    Iy: np.ndarray,
+    Iz: np.ndarray,
+    J: np.ndarray,
+    Asy: np.ndarray | None = None,
+    Asz: np.ndarray | None = None,
+    timoshenko: bool = False,
+) -> np.ndarray:
+    """Elastic stiffness (m,12,12) in local axes [kN/m, kN, kNm/rad].
+
+    Euler-Bernoulli by default; with ``timoshenko`` the shear parameters
+    phi_y = 12 E Iz / (G Asy L^2) and phi_z = 12 E Iy / (G Asz L^2) are used.
+    """
+    L = np.asarray(L, dtype=float)
+    m = len(L)
+    E = np.broadcast_to(np.asarray(E, dtype=float), (m,))
+    G = np.broadcast_to(np.asarray(G, dtype=float), (m,))
+    if timoshenko:
+        phi_y = 12.0 * E * Iz / (G * np.asarray(Asy) * L**2)
+        phi_z = 12.0 * E * Iy / (G * np.asarray(Asz) * L**2)
+    else:
+        phi_y = phi_z = np.zeros(m)
+    k = np.zeros((m, 12, 12))
+    ea = E * A / L
+    gj = G * J / L
+    k[:, 0, 0] = k[:, 6, 6] = ea
+    k[:, 0, 6] = k[:, 6, 0] = -ea
+    k[:, 3, 3] = k[:, 9, 9] = gj
+    k[:, 3, 9] = k[:, 9, 3] = -gj
+    k[:, _XY[:, None], _XY[None, :]] = _bending_block(E * Iz, L, phi_y, 1.0)
+    k[:, _XZ[:, None], _XZ[None, :]] = _bending_block(E * Iy, L, phi_z, -1.0)
+    return k
+
+
+def geometric_stiffness(
+    L: np.ndarray, N: np.ndarray, A: np.ndarray, Iy: np.ndarray, Iz: np.ndarray
+) -> np.ndarray:
+    """Consistent geometric stiffness (m,12,12) for axial force N [kN], tension +.
+
+    Standard 3D beam matrix (McGuire, Gallagher & Ziemian, Matrix Structural
+    Analysis, 2nd ed., eq. 9.19 without end moments): axial term N/L, bending
+    terms N/L * (6/5, L/10, 2L^2/15, -L^2/30) and the torsional term
+    N Ip / (A L) with Ip = Iy + Iz.
+    """
+    L = np.asarray(L, dtype=float)
+    m = len(L)
+    c = np.asarray(N, dtype=float) / L
+    g = np.zeros((m, 12, 12))
+    g[:, 0, 0] = g[:, 6, 6] = 1.0
+    g[:, 0, 6] = g[:, 6, 0] = -1.0
+    r = (np.asarray(Iy) + np.asarray(Iz)) / np.asarray(A)
+    g[:, 3, 3] = g[:, 9, 9] = r
+    g[:, 3, 9] = g[:, 9, 3] = -r
+    for idx, s in ((_XY, 1.0), (_XZ, -1.0)):
+        b = np.empty((m, 4, 4))
+        b[:, 0, 0] = 6.0 / 5.0
+        b[:, 0, 1] = s * L / 10.0
+        b[:, 0, 2] = -6.0 / 5.0
+        b[:, 0, 3] = s * L / 10.0
+        b[:, 1, 1] = 2.0 * L**2 / 15.0
+        b[:, 1, 2] = -s * L / 10.0
+        b[:, 1, 3] = -(L**2) / 30.0
+        b[:, 2, 2] = 6.0 / 5.0
+        b[:, 2, 3] = -s * L / 10.0
+        b[:, 3, 3] = 2.0 * L**2 / 15.0
+        iu = np.triu_indices(4, 1)
+        b[:, iu[1], iu[0]] = b[:, iu[0], iu[1]]
+        g[:, idx[:, None], idx[None, :]] = b
+    return g * c[:, None, None]
+
+
+def uniform_load_vector(L: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Consistent nodal loads (m,12) of a uniform load w (m,3) [kN/m] in local axes.
+
+    Fixed-end results: each end carries w L / 2; end moments from wy are
+    +wy L^2/12 (rz_i) and -wy L^2/12 (rz_j); from wz -wz L^2/12 (ry_i) and
+    +wz L^2/12 (ry_j). These are the loads applied to the nodes.
+    """
+    L = np.asarray(L, dtype=float)
+    w = np.asarray(w, dtype=float)
+    p = np.zeros((len(L), 12))
+    h = L / 2.0
+    q = L * L / 12.0
+    p[:, 0] = p[:, 6] = w[:, 0] * h
+    p[:, 1] = p[:, 7] = w[:, 1] * h
+    p[:, 2] = p[:, 8] = w[:, 2] * h
+    p[:, 5] = w[:, 1] * q
+    p[:, 11] = -w[:, 1] * q
+    p[:, 4] = -w[:, 2] * q
+    p[:, 10] = w[:, 2] * q
+    return p
+
+
+def condensation_matrices(k: np.ndarray, released: np.ndarray) -> np.ndarray:
+    """Static-condensation maps C (m,12,12) for end releases.
+
+    k (m,12,12) local stiffness; released (m,12) bool. The element end
+    displacements are ``C @ u`` with u the node displacements in local axes;
+    released rows of C express the released DOF through the kept ones so that
+    the released end force is zero. The condensed stiffness is ``C.T k C``
+    (a Schur complement; rows/cols of released DOFs are zero) and the
+    condensed load vector is ``C.T p``. DOFs are condensed one at a time, which
+    equals block condensation; a DOF with no stiffness left is simply dropped.
+    """
+    m = len(k)
+    C = np.broadcast_to(np.eye(12), (m, 12, 12)).copy()
+    kk = k.copy()
+    for d in range(12):
+        sel = np.flatnonzero(released[:, d])
+        if sel.size == 0:
+            continue
+        ks = kk[sel]
+        piv = ks[:, d, d]
+        scale = np.abs(np.einsum("eii->ei", ks)).max(axis=1)
+        ok = piv > 1e-12 * np.maximum(scale, np.finfo(float).tiny)
+        Cd = np.broadcast_to(np.eye(12), (sel.size, 12, 12)).copy()
+        row = np.where(ok[:, None], -ks[:, d, :] / np.where(ok, piv, 1.0)[:, None], 0.0)
+        row[:, d] = 0.0
+        Cd[:, d, :] = row
+        kk[sel] = np.einsum("eji,ejk,ekl->eil", Cd, ks, Cd)
+        C[sel] = C[sel] @ Cd
+    return C
+
+
+def apply_condensation(C: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """C.T a C for matrices (m,12,12) or C.T a for vectors (m,12)."""
+    if a.ndim == 2:
+        return np.einsum("eji,ej->ei", C, a)
+    return np.einsum("eji,ejk,ekl->eil", C, a, C)

@@ -1,0 +1,117 @@
+"""Detection of unstable models before and after factorisation.
+
+Checks, in order:
+1. nodes with free DOFs but no element and no spring;
+2. connected parts (scipy.sparse.csgraph.connected_components over the
+   elements) with no restraint at all (no fixed DOF and no spring);
+3. free DOFs with a zero diagonal stiffness (e.g. the rotation of a node
+   whose members are all released there);
+4. the pivot-ratio test diag(K)_i / pivot_i > max_ratio (as Nastran
+   MAXRATIO) that catches the remaining mechanisms; a factorisation that
+   reports exact singularity is repeated on a slightly regularised matrix to
+   find the offending DOFs.
+Every failure raises UnstableModelError naming 0-based nodes and DOFs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .assembly import DofMap
+from .errors import UnstableModelError, describe_dofs
+from .model import Frame
+from .solvers import Factorization, factorize
+
+__all__ = ["check_before_factorization", "check_factorization", "DEFAULT_MAX_RATIO"]
+
+DEFAULT_MAX_RATIO = 1e9
+
+
+def _free_to_node_dof(dm: DofMap, free_idx: np.ndarray) -> list[tuple[int, int]]:
+    g = np.flatnonzero(dm.free)[free_idx]
+    return [(int(a // 6), int(a % 6)) for a in g]
+
+
+def check_before_factorization(frame: Frame, dm: DofMap, K) -> None:
+    """Graph and diagonal checks; raise UnstableModelError on failure."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    n = frame.n_nodes
+    e = frame.elements
+    restrained = frame.fixed.any(axis=1)
+    if frame.springs is not None:
+        restrained |= (frame.springs != 0).any(axis=1)
+    used = np.zeros(n, dtype=bool)
+    used[e.ravel()] = True
+    lonely = np.flatnonzero(~used & ~frame.fixed.all(axis=1))
+    if frame.springs is not None:
+        sprung_all = ((frame.springs != 0) | frame.fixed).all(axis=1)
+        lonely = lonely[~sprung_all[lonely]]
+    if lonely.size:
+        raise UnstableModelError(
+            f"unstable model: {lonely.size} node(s) without elements have free DOFs: "
+            f"nodes {lonely[:20].tolist()}",
+            nodes=lonely.tolist(),
+        )
+    g = sp.coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
+    ncomp, label = connected_components(g, directed=False)
+    if ncomp > 1 or not restrained.any():
+        has = np.zeros(ncomp, dtype=bool)
+        has[label[restrained & used]] = True
+        comp_used = np.unique(label[used])
+        bad = [c for c in comp_used if not has[c]]
+        if bad:
+            parts = []
+            nodes_all = []
+            for c in bad[:5]:
+                nodes = np.flatnonzero(label == c)
+                nodes_all.extend(nodes.tolist())
+                parts.append(f"nodes {nodes[:10].tolist()}" + (" ..." if nodes.size > 10 else ""))
+            raise UnstableModelError(
+                f"unstable model: {len(bad)} part(s) have no support: " + "; ".join(parts),
+                nodes=nodes_all,
+            )
+    d = K.diagonal()
+    scale = np.abs(d).max() if d.size else 0.0
+    zero = np.flatnonzero(~(np.abs(d) > 1e-14 * scale))
+    if zero.size:
+        dofs = _free_to_node_dof(dm, zero)
+        raise UnstableModelError(
+            "unstable model: free DOF(s) with zero stiffness: " + describe_dofs(dofs),
+            nodes=sorted({a for a, _ in dofs}),
+            dofs=dofs,
+        )
+
+
+def check_factorization(
+    fac: Factorization, dm: DofMap, max_ratio: float = DEFAULT_MAX_RATIO
+) -> None:
+    """Pivot-ratio test; raise UnstableModelError naming the mechanism DOFs."""
+    ratio = fac.pivot_ratio
+    if fac.singular:
+        import scipy.sparse as sp
+
+        K = fac.K
+        reg = K + sp.diags(1e-10 * np.abs(K.diagonal())).tocsc()
+        f2 = factorize(reg.tocsc(), backend="superlu", check=True)
+        ratio = f2.pivot_ratio
+        bad = np.flatnonzero(ratio > 1e6)
+        dofs = _free_to_node_dof(dm, bad[np.argsort(-ratio[bad])])
+        raise UnstableModelError(
+            "unstable model: singular stiffness matrix (mechanism) at "
+            + (describe_dofs(dofs) if dofs else "unidentified DOFs"),
+            nodes=sorted({a for a, _ in dofs}),
+            dofs=dofs,
+        )
+    if np.all(np.isnan(ratio)):
+        return
+    bad = np.flatnonzero(ratio > max_ratio)
+    if bad.size:
+        dofs = _free_to_node_dof(dm, bad[np.argsort(-ratio[bad])])
+        raise UnstableModelError(
+            f"unstable model: mechanism, pivot ratio up to {ratio[bad].max():.3g} "
+            f"(> {max_ratio:.0e}) at " + describe_dofs(dofs),
+            nodes=sorted({a for a, _ in dofs}),
+            dofs=dofs,
+        )

@@ -1,0 +1,288 @@
+"""Linear static analysis of a Frame for all load cases and combinations.
+
+One factorisation of the free-DOF stiffness serves all load cases; a
+combination is the factored sum of its case results (exact in linear
+statics).
+
+Sign conventions
+----------------
+* displacements (n, 6): global (ux, uy, uz [m], rx, ry, rz [rad]).
+* reactions (n, 6): forces/moments [kN, kNm] the supports (fixed DOFs and
+  springs) apply to the structure, global axes; zero at unsupported DOFs.
+* end_forces (m, 12): member-end forces in local axes that the nodes apply
+  to the element, (Fx, Fy, Fz, Mx, My, Mz) at i then at j (stiffness-method
+  convention, f = k u - p with p the consistent member-load vector).
+  Internal forces (N tension +, Vy, Vz, T, My, Mz on the face whose outward
+  normal is +x) are ``-end_forces[:, :6]`` at the i-end and
+  ``+end_forces[:, 6:]`` at the j-end; see :func:`internal_forces`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assembly import DofMap, ElementSet, assemble, dof_map, element_set, to_global, to_local
+from .elements import apply_condensation, uniform_load_vector
+from .errors import UnstableModelError
+from .model import Frame, LoadCase
+from .solvers import Factorization, factorize
+from .stability import DEFAULT_MAX_RATIO, check_before_factorization, check_factorization
+
+__all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
+
+
+@dataclass
+class CaseResult:
+    """Results of one load case or combination (see module docstring for signs).
+
+    member_loads (m, 3): uniform member load in local axes [kN/m] (for
+    internal forces along elements); lengths (m,) [m];
+    applied_resultant / reaction_resultant (6,): total force [kN] and moment
+    about the global origin [kNm] of the applied loads / of the reactions.
+    """
+
+    name: str
+    displacements: np.ndarray
+    reactions: np.ndarray
+    end_forces: np.ndarray
+    member_loads: np.ndarray
+    lengths: np.ndarray
+    applied_resultant: np.ndarray
+    reaction_resultant: np.ndarray
+
+    _LINEAR = ("displacements", "reactions", "end_forces", "member_loads",
+               "applied_resultant", "reaction_resultant")
+
+    def __mul__(self, a: float) -> CaseResult:
+        vals = {k: float(a) * getattr(self, k) for k in self._LINEAR}
+        return CaseResult(name=self.name, lengths=self.lengths, **vals)
+
+    __rmul__ = __mul__
+
+    def __add__(self, other: CaseResult) -> CaseResult:
+        vals = {k: getattr(self, k) + getattr(other, k) for k in self._LINEAR}
+        return CaseResult(name=self.name, lengths=self.lengths, **vals)
+
+    def equilibrium(self) -> dict[str, np.ndarray | float]:
+        """Global equilibrium: applied + reactions should vanish.
+
+        Returns applied (6,), reactions (6,), residual (6,) [kN, kNm about
+        the origin] and relative_error = |residual| / max(|applied|, |reactions|).
+        """
+        res = self.applied_resultant + self.reaction_resultant
+        scale = max(np.abs(self.applied_resultant).max(), np.abs(self.reaction_resultant).max())
+        rel = float(np.abs(res).max() / scale) if scale > 0 else 0.0
+        return dict(
+            applied=self.applied_resultant,
+            reactions=self.reaction_resultant,
+            residual=res,
+            relative_error=rel,
+        )
+
+
+@dataclass
+class StaticResults:
+    """All case and combination results; ``results[name]`` looks up either.
+
+    backend: factorisation that ran; timings [s]; n_free: free DOFs.
+    """
+
+    cases: dict[str, CaseResult]
+    combinations: dict[str, CaseResult]
+    backend: str
+    n_free: int
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> CaseResult:
+        if name in self.cases:
+            return self.cases[name]
+        return self.combinations[name]
+
+    def names(self) -> list[str]:
+        return list(self.cases) + list(self.combinations)
+
+
+def _moment_about_origin(x: np.ndarray, f6: np.ndarray) -> np.ndarray:
+    return np.concatenate([f6[:, :3].sum(0), np.cross(x, f6[:, :3]).sum(0) + f6[:, 3:].sum(0)])
+
+
+class LinearStatic:
+    """Assembled and factorised linear static model.
+
+    ``LinearStatic(frame, backend="auto")`` assembles K and factorises it
+    (raising UnstableModelError for mechanisms); ``solve_case(case)``
+    returns a CaseResult; ``run()`` solves every case and combination.
+    """
+
+    def __init__(
+        self,
+        frame: Frame,
+        backend: str = "auto",
+        max_ratio: float = DEFAULT_MAX_RATIO,
+        check: bool = True,
+    ):
+        t0 = time.perf_counter()
+        self.frame = frame
+        self.es: ElementSet = element_set(frame)
+        self.dm: DofMap = dof_map(frame)
+        try:
+            self.K = assemble(self.es, self.dm, springs=frame.springs)
+        except MemoryError as exc:
+            from .errors import SolverMemoryError
+
+            raise SolverMemoryError(
+                f"out of memory assembling {frame.n_elements} elements"
+            ) from exc
+        t1 = time.perf_counter()
+        check_before_factorization(frame, self.dm, self.K)
+        self.fac: Factorization = factorize(self.K, backend=backend, check=check)
+        if check or self.fac.singular:
+            check_factorization(self.fac, self.dm, max_ratio)
+        t2 = time.perf_counter()
+        self.timings = {"assemble": t1 - t0, "factorize": t2 - t1}
+
+    @property
+    def backend(self) -> str:
+        return self.fac.backend
+
+    def member_loads_local(self, case: LoadCase) -> np.ndarray:
+        """Total uniform member load (m, 3) in local axes [kN/m] of a load case."""
+        m = self.frame.n_elements
+        w = np.zeros((m, 3))
+        R = self.es.R
+        if case.member_uniform is not None:
+            mu = np.asarray(case.member_uniform, dtype=float).reshape(m, 3)
+            w += mu if case.member_local else np.einsum("eij,ej->ei", R, mu)
+        if case.gravity is not None:
+            gvec = np.asarray(case.gravity, dtype=float).reshape(3)
+            wg = np.outer(self.es.props["A"] * self.frame.material.unit_weight, gvec)
+            w += np.einsum("eij,ej->ei", R, wg)
+        return w
+
+    def _case_loads(self, case: LoadCase):
+        n, m = self.frame.n_nodes, self.frame.n_elements
+        P = np.zeros((n, 6)) if case.nodal is None else np.asarray(case.nodal, float).reshape(n, 6)
+        w = self.member_loads_local(case)
+        p = uniform_load_vector(self.es.L, w)
+        if self.es.C is not None:
+            p[self.es.released_idx] = apply_condensation(self.es.C, p[self.es.released_idx])
+        pg = to_global(self.es.R, p)
+        F = P.ravel().copy()
+        F += np.bincount(self.es.edof.ravel(), weights=pg.ravel(), minlength=6 * n)
+        # resultant of applied loads about the origin
+        x = self.frame.nodes
+        wg = np.einsum("eji,ej->ei", self.es.R, w) * self.es.L[:, None]  # total force, global
+        mid = 0.5 * (x[self.frame.elements[:, 0]] + x[self.frame.elements[:, 1]])
+        applied = _moment_about_origin(x, P)
+        if m:
+            applied[:3] += wg.sum(0)
+            applied[3:] += np.cross(mid, wg).sum(0)
+        return P, w, p, F, applied
+
+    def solve_cases(self, cases: dict[str, LoadCase]) -> dict[str, CaseResult]:
+        """Solve several load cases with one multi-column back-substitution."""
+        if not cases:
+            return {}
+        frame, es, dm = self.frame, self.es, self.dm
+        n = frame.n_nodes
+        loads = {name: self._case_loads(c) for name, c in cases.items()}
+        B = np.stack([ld[3][dm.free] for ld in loads.values()], axis=1)
+        U = self.fac.solve(B)
+        U = np.asarray(U).reshape(dm.n_free, len(loads))
+        if not np.all(np.isfinite(U)):
+            raise UnstableModelError("unstable model: solution is not finite")
+        resid = self.K @ U - B
+        scale = np.abs(B).max(axis=0) + np.abs(self.K @ U).max(axis=0)
+        bad = np.abs(resid).max(axis=0) > 1e-6 * np.maximum(scale, np.finfo(float).tiny)
+        if bad.any():
+            raise UnstableModelError(
+                "unstable model: linear solve residual too large (ill-conditioned or "
+                "mechanism)"
+            )
+        out = {}
+        x = frame.nodes
+        for j, (name, (P, w, p, _F, applied)) in enumerate(loads.items()):
+            u = np.zeros(6 * n)
+            u[dm.free] = U[:, j]
+            ul = to_local(es.R, u[es.edof])
+            f = np.einsum("eij,ej->ei", es.k, ul) - p
+            fg = to_global(es.R, f)
+            S = np.bincount(es.edof.ravel(), weights=fg.ravel(), minlength=6 * n)
+            react = np.zeros(6 * n)
+            fixed = ~dm.free
+            react[fixed] = S[fixed] - P.ravel()[fixed]
+            if frame.springs is not None:
+                sv = frame.springs.ravel()
+                sel = dm.free & (sv != 0)
+                react[sel] = -sv[sel] * u[sel]
+            react = react.reshape(n, 6)
+            out[name] = CaseResult(
+                name=name,
+                displacements=u.reshape(n, 6),
+                reactions=react,
+                end_forces=f,
+                member_loads=w,
+                lengths=es.L,
+                applied_resultant=applied,
+                reaction_resultant=_moment_about_origin(x, react),
+            )
+        return out
+
+    def solve_case(self, case: LoadCase, name: str = "case") -> CaseResult:
+        return self.solve_cases({name: case})[name]
+
+    def run(self) -> StaticResults:
+        """Solve all load cases of the frame and form its combinations."""
+        t0 = time.perf_counter()
+        cases = self.solve_cases(self.frame.load_cases)
+        combos = {}
+        for cname, factors in self.frame.combinations.items():
+            missing = [c for c in factors if c not in cases]
+            if missing:
+                raise KeyError(f"combination {cname!r} refers to unknown case(s) {missing}")
+            acc = None
+            for c, fac in factors.items():
+                term = cases[c] * float(fac)
+                acc = term if acc is None else acc + term
+            if acc is None:
+                raise ValueError(f"combination {cname!r} is empty")
+            acc.name = cname
+            combos[cname] = acc
+        t1 = time.perf_counter()
+        timings = dict(self.timings, solve=t1 - t0)
+        return StaticResults(cases, combos, self.backend, self.dm.n_free, timings)
+
+
+def solve_static(
+    frame: Frame, backend: str = "auto", max_ratio: float = DEFAULT_MAX_RATIO
+) -> StaticResults:
+    """Assemble, factorise once, solve every load case and combination of ``frame``."""
+    return LinearStatic(frame, backend=backend, max_ratio=max_ratio).run()
+
+
+def internal_forces(result: CaseResult, stations: int | np.ndarray = 5) -> np.ndarray:
+    """Internal forces along elements, (m, s, 6) = (N, Vy, Vz, T, My, Mz).
+
+    Forces on the cut face whose outward normal is local +x, at distance
+    xi * L from node i; N is tension-positive. ``stations`` is a count of
+    equally spaced points including both ends, or an array of xi in [0, 1].
+    Units kN, kNm. From equilibrium of the part between node i and the cut
+    under the uniform member load w (local):
+    N = -Fx_i - wx s, Vy = -Fy_i - wy s, Vz = -Fz_i - wz s, T = -Mx_i,
+    My = -My_i - Fz_i s - wz s^2/2, Mz = -Mz_i + Fy_i s + wy s^2/2.
+    """
+    xi = np.linspace(0.0, 1.0, stations) if np.isscalar(stations) else np.asarray(stations)
+    s = result.lengths[:, None] * xi[None, :]
+    f = result.end_forces
+    w = result.member_loads
+    out = np.empty((len(f), len(xi), 6))
+    out[..., 0] = -f[:, None, 0] - w[:, None, 0] * s
+    out[..., 1] = -f[:, None, 1] - w[:, None, 1] * s
+    out[..., 2] = -f[:, None, 2] - w[:, None, 2] * s
+    out[..., 3] = -f[:, None, 3]
+    out[..., 4] = -f[:, None, 4] - f[:, None, 2] * s - w[:, None, 2] * s * s / 2.0
+    out[..., 5] = -f[:, None, 5] + f[:, None, 1] * s + w[:, None, 1] * s * s / 2.0
+    return out
