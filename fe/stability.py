@@ -84,10 +84,28 @@ def check_before_factorization(frame: Frame, dm: DofMap, K) -> None:
         )
 
 
+def _mechanism_dofs(fac: Factorization, candidates: np.ndarray) -> np.ndarray:
+    """Free DOFs moving in the mechanism: two inverse iterations from a random
+    start with the (regularised) factor, entries above 10 % of the largest."""
+    rng = np.random.default_rng(0)
+    x = rng.standard_normal(fac.K.shape[0])
+    for _ in range(2):
+        x = np.asarray(fac.solve(x)).ravel()
+        x /= np.abs(x).max()
+    moving = np.flatnonzero(np.abs(x) > 0.1)
+    if moving.size == 0:
+        moving = candidates
+    return moving[np.argsort(-np.abs(x[moving]))]
+
+
 def check_factorization(
     fac: Factorization, dm: DofMap, max_ratio: float = DEFAULT_MAX_RATIO
 ) -> None:
-    """Pivot-ratio test; raise UnstableModelError naming the mechanism DOFs."""
+    """Pivot-ratio test; raise UnstableModelError naming the mechanism DOFs.
+
+    The DOFs named are those that move in the mechanism (an approximate null
+    vector from inverse iteration), largest first.
+    """
     ratio = fac.pivot_ratio
     if fac.singular:
         import scipy.sparse as sp
@@ -95,11 +113,10 @@ def check_factorization(
         K = fac.K
         reg = K + sp.diags(1e-10 * np.abs(K.diagonal())).tocsc()
         f2 = factorize(reg.tocsc(), backend="superlu", check=True)
-        ratio = f2.pivot_ratio
-        bad = np.flatnonzero(ratio > 1e6)
-        dofs = _free_to_node_dof(dm, bad[np.argsort(-ratio[bad])])
+        bad = np.flatnonzero(f2.pivot_ratio > 1e6)
+        dofs = _free_to_node_dof(dm, _mechanism_dofs(f2, bad))
         raise UnstableModelError(
-            "unstable model: singular stiffness matrix (mechanism) at "
+            "unstable model: singular stiffness matrix, mechanism moving "
             + (describe_dofs(dofs) if dofs else "unidentified DOFs"),
             nodes=sorted({a for a, _ in dofs}),
             dofs=dofs,
@@ -108,10 +125,10 @@ def check_factorization(
         return
     bad = np.flatnonzero(ratio > max_ratio)
     if bad.size:
-        dofs = _free_to_node_dof(dm, bad[np.argsort(-ratio[bad])])
+        dofs = _free_to_node_dof(dm, _mechanism_dofs(fac, bad))
         raise UnstableModelError(
-            f"unstable model: mechanism, pivot ratio up to {ratio[bad].max():.3g} "
-            f"(> {max_ratio:.0e}) at " + describe_dofs(dofs),
+            f"unstable model: mechanism (pivot ratio up to {ratio[bad].max():.3g} > "
+            f"{max_ratio:.0e}) moving " + describe_dofs(dofs),
             nodes=sorted({a for a, _ in dofs}),
             dofs=dofs,
         )

@@ -1,0 +1,104 @@
+"""Euler buckling of a column, P_cr = pi^2 E I / (K L)^2 (Timoshenko & Gere,
+Theory of Elastic Stability, 2nd ed., ch. 2): K = 1 pinned-pinned, 2
+fixed-free, 0.5 fixed-fixed, 0.699156 fixed-pinned (root of tan(kL) = kL,
+kL = 4.493409457909064)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from cellwall.fe import (
+    Frame,
+    LoadCase,
+    RepeatedFactorWarning,
+    linear_buckling,
+    rhs,
+    subdivide,
+)
+
+L = 5.0
+SEC = rhs(0.3, 0.008, 0.2)  # Iz < Iy: the weak axis governs
+K_FIXED_PINNED = np.pi / 4.493409457909064
+
+
+def column(condition: str, n_lines: int = 1) -> Frame:
+    nodes = np.array([[0, 0, 0], [0, 0, L]], float)
+    fixed = np.zeros((2, 6), bool)
+    if condition == "pinned-pinned":
+        fixed[0, [0, 1, 2, 5]] = True  # rz = torsion of a vertical column
+        fixed[1, [0, 1]] = True
+    elif condition == "fixed-free":
+        fixed[0] = True
+    elif condition == "fixed-fixed":
+        fixed[0] = True
+        fixed[1, [0, 1, 3, 4, 5]] = True
+    elif condition == "fixed-pinned":
+        fixed[0] = True
+        fixed[1, [0, 1]] = True
+    P = np.zeros((2, 6))
+    P[1, 2] = -1.0  # unit compression
+    return Frame(nodes, [[0, 1]], SEC, fixed=fixed, load_cases={"P": LoadCase(nodal=P)})
+
+
+K_FACTOR = {"pinned-pinned": 1.0, "fixed-free": 2.0, "fixed-fixed": 0.5,
+            "fixed-pinned": K_FIXED_PINNED}
+
+
+def euler(condition: str) -> float:
+    return np.pi**2 * 210e6 * SEC.Iz / (K_FACTOR[condition] * L) ** 2
+
+
+@pytest.mark.parametrize("condition", list(K_FACTOR))
+def test_euler_column_8_elements(condition):
+    fr = subdivide(column(condition), 8).frame
+    res = linear_buckling(fr, "P", n_modes=3)
+    err = abs(res.factors[0] - euler(condition)) / euler(condition)
+    assert err < 1e-3, err
+    # mode shape: lateral (local y = global Y for a vertical member, weak axis Iz)
+    mode = res.modes[0]
+    assert np.abs(mode[:, 1]).max() == pytest.approx(1.0)
+    assert np.abs(mode[:, 0]).max() < 1e-6
+
+
+@pytest.mark.parametrize("condition", list(K_FACTOR))
+def test_euler_convergence_with_subdivision(condition):
+    """Error falls monotonically with k elements per member (h^4-type convergence)."""
+    errs = []
+    for k in (2, 4, 8, 16):
+        lam = linear_buckling(subdivide(column(condition), k).frame, "P", n_modes=2).factors[0]
+        errs.append(abs(lam - euler(condition)) / euler(condition))
+    print(condition, ["%.2e" % e for e in errs])
+    assert all(b < a for a, b in zip(errs[:-1], errs[1:], strict=True))
+    assert errs[2] < 1e-3 and errs[3] < 1e-4
+
+
+def test_second_factor_strong_axis():
+    """Pinned-pinned: the strong-axis factor pi^2 E Iy / L^2 also appears."""
+    fr = subdivide(column("pinned-pinned"), 16).frame
+    lam = linear_buckling(fr, "P", n_modes=4).factors
+    strong = np.pi**2 * 210e6 * SEC.Iy / L**2
+    assert np.min(np.abs(lam - strong)) / strong < 1e-4
+
+
+def test_repeated_factors_warn():
+    """A square section has equal factors about both axes -> warning."""
+    fr = subdivide(column("pinned-pinned"), 8).frame
+    fr.sections = [rhs(0.3, 0.008)]
+    with pytest.warns(RepeatedFactorWarning):
+        res = linear_buckling(fr, "P", n_modes=2)
+    assert res.factors[1] / res.factors[0] - 1 < 1e-6
+
+
+def test_subdivide_keeps_map_and_loads():
+    base = column("fixed-free")
+    base.load_cases["w"] = LoadCase(member_uniform=np.array([[1.0, 0.0, 0.0]]))
+    rf = subdivide(base, 4)
+    assert rf.frame.n_elements == 4 and rf.frame.n_nodes == 5
+    assert rf.element_line.tolist() == [0, 0, 0, 0]
+    assert rf.line_nodes.tolist() == [[0, 2, 3, 4, 1]]
+    assert np.allclose(rf.frame.nodes[rf.line_nodes[0], 2], np.linspace(0, L, 5))
+    assert rf.frame.load_cases["w"].member_uniform.shape == (4, 3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        subdivide(base, 1)
