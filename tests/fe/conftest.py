@@ -6,7 +6,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from cellwall.fe import Frame, rhs
 
 E = 210e6  # kN/m2

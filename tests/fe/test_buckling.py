@@ -7,7 +7,6 @@ import warnings
 
 import numpy as np
 import pytest
-
 from cellwall.fe import (
     Frame,
     LoadCase,
@@ -68,7 +67,7 @@ def test_euler_convergence_with_subdivision(condition):
     for k in (2, 4, 8, 16):
         lam = linear_buckling(subdivide(column(condition), k).frame, "P", n_modes=2).factors[0]
         errs.append(abs(lam - euler(condition)) / euler(condition))
-    print(condition, ["%.2e" % e for e in errs])
+    print(condition, [f"{e:.2e}" for e in errs])
     assert all(b < a for a, b in zip(errs[:-1], errs[1:], strict=True))
     assert errs[2] < 1e-3 and errs[3] < 1e-4
 

@@ -14,7 +14,6 @@ RHS 400 x 200 x 12 (D = 0.4 m along local z, B = 0.2 m, t = 0.012 m):
 
 import numpy as np
 import pytest
-
 from cellwall.fe import Frame, LoadCase, internal_forces, rhs, solve_static, von_mises
 
 A = 0.013824

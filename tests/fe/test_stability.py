@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from cellwall.fe import Frame, GeometryError, LoadCase, rhs, solve_static
 from cellwall.fe import UnstableModelError as UnstableError
 

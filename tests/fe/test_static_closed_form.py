@@ -9,7 +9,6 @@ All comparisons are to relative error < 1e-6.
 
 import numpy as np
 import pytest
-
 from cellwall.fe import Frame, LoadCase, generic_section, rhs, solve_static
 
 TOL = 1e-6
@@ -226,7 +225,10 @@ def test_releases_turn_fixed_span_into_simple(h, section):
     Pn = np.zeros((3, 6))
     Pn[1, 2] = -P
     Pn[1, 1] = P
-    fr.load_cases = {"p": LoadCase(nodal=Pn), "w": LoadCase(member_uniform=np.tile([0, 0, -W], (2, 1)))}
+    fr.load_cases = {
+        "p": LoadCase(nodal=Pn),
+        "w": LoadCase(member_uniform=np.tile([0, 0, -W], (2, 1))),
+    }
     r = solve_static(fr)
     u = r["p"].displacements[1]
     assert h.rel(u[2], -P * L**3 / (48 * h.E * section.Iy)) < TOL
@@ -256,7 +258,10 @@ def test_factored_combination(h, section):
     fr = cantilever(h, section)
     Pn = np.zeros((5, 6))
     Pn[-1, 2] = -P
-    fr.load_cases = {"G": LoadCase(nodal=Pn), "Q": LoadCase(member_uniform=np.tile([0, 0, -W], (4, 1)))}
+    fr.load_cases = {
+        "G": LoadCase(nodal=Pn),
+        "Q": LoadCase(member_uniform=np.tile([0, 0, -W], (4, 1))),
+    }
     fr.combinations = {"ULS": {"G": 1.35, "Q": 1.5}}
     r = solve_static(fr)
     EI = h.E * section.Iy
