@@ -151,8 +151,11 @@ def _areas(specs):
 
 def _totals_rows(model, totals):
     titles = dict(
-        zip(model.tables["cases"]["name"].tolist(), model.tables["cases"]["title"].tolist(),
-            strict=True)
+        zip(
+            model.tables["cases"]["name"].tolist(),
+            model.tables["cases"]["title"].tolist(),
+            strict=True,
+        )
     )
     rows = []
     for name, f in totals.items():

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+
 from cellwall.fe import Frame, rhs
 
 E = 210e6  # kN/m2

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from cellwall.fe import GeometryError, local_axes
 
 X, Y, Z = np.eye(3)

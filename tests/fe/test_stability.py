@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from cellwall.fe import Frame, GeometryError, LoadCase, rhs, solve_static
 from cellwall.fe import UnstableModelError as UnstableError
 
@@ -102,4 +103,3 @@ def test_stable_model_passes_checks():
     fixed[0] = True
     r = solve_static(Frame(nodes, el, SEC, fixed=fixed, load_cases=load(3)))
     assert np.isfinite(r["p"].displacements).all()
-

@@ -117,7 +117,8 @@ def test_cli_writes_cases_and_prints_totals(tmp_path):
     out = loads(r.stdout)
     assert out.tables["cases"]["name"].tolist() == ["L1", "L2", "L3", "L4", "L5"]
     comb = out.tables["combinations"]
-    uls = dict(zip(comb["case"][comb["name"] == "ULS"], comb["factor"][comb["name"] == "ULS"]))
+    sel = comb["name"] == "ULS"
+    uls = dict(zip(comb["case"][sel], comb["factor"][sel], strict=True))
     assert uls == {"L1": 1.2, "L2": 1.2, "L3": 1.35, "L4": 1.2, "L5": 1.35}
     assert "load totals" in r.stderr and "-2400.00" in r.stderr
     assert (tmp_path / "t.xlsx").stat().st_size > 0

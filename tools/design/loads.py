@@ -225,8 +225,9 @@ def generate(model: Model, law: tuple[np.ndarray, np.ndarray], s: LoadSettings, 
     set_combinations(model, s.combinations)
     model.meta["glass_thickness"] = repr(float(t_glass))
     totals = case_totals(model)
-    return LoadReport(totals, float(t_glass), span, top_len, int(model.has_tag("top").sum()),
-                      roof_area)
+    return LoadReport(
+        totals, float(t_glass), span, top_len, int(model.has_tag("top").sum()), roof_area
+    )
 
 
 def _normals(model: Model) -> np.ndarray:

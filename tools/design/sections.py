@@ -82,6 +82,7 @@ def table_specs(model: Model) -> dict[str, SectionSpec]:
     if t is None:
         return out
     for k in range(len(t)):
+
         def num(c: str, default: float = float("nan")) -> float:
             return float(t[c][k]) if c in t else default
 

@@ -1,0 +1,100 @@
+"""Text tables for stderr and the DXF of lines coloured by von Mises stress."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cellwall.formats.model import Model, Table
+
+
+def summary_text(t: Table) -> str:
+    head = (
+        f"  {'case':<6} {'applied Fz':>11} {'reaction Fz':>11} {'eq.err':>8} {'max|U|':>9} "
+        f"{'max|Uz|':>9} {'max vM':>8} {'line':>6} {'buckling':>9} {'steel':>8}"
+    )
+    units = f"  {'':<6} {'kN':>11} {'kN':>11} {'':>8} {'m':>9} {'m':>9} {'MPa':>8} {'':>6} {'':>9} {'t':>8}"
+    rows = [head, units]
+    for k in range(len(t)):
+        b = t["buckling_factor"][k]
+        rows.append(
+            f"  {t['case'][k]:<6} {t['applied_fz'][k]:11.1f} {t['reaction_fz'][k]:11.1f} "
+            f"{t['equilibrium_error'][k]:8.1e} {t['max_u'][k]:9.4f} {t['max_uz'][k]:9.4f} "
+            f"{t['max_von_mises'][k]:8.1f} {t['max_vm_line'][k]:6d} "
+            f"{'' if not np.isfinite(b) else f'{b:.3f}':>9} {t['steel_t'][k]:8.1f}"
+        )
+    return "\n".join(rows)
+
+
+def criteria_text(t: Table) -> str:
+    rows = [f"  {'criterion':<44} {'case':<5} {'value':>10} {'limit':>10} {'util':>6}  pass"]
+    for k in range(len(t)):
+        lim = t["limit"][k]
+        u = t["utilisation"][k]
+        rows.append(
+            f"  {t['criterion'][k]:<44} {t['case'][k]:<5} {t['value'][k]:10.4g} "
+            f"{'' if not np.isfinite(lim) else f'{lim:.4g}':>10} "
+            f"{'' if not np.isfinite(u) else f'{u:.2f}':>6}  {t['pass'][k]}"
+        )
+    return "\n".join(rows)
+
+
+STRESS_BANDS = 8
+
+
+def stress_colour(v: np.ndarray, vmax: float) -> np.ndarray:
+    """RGB (k, 3) ints: blue (0) -> green -> red (vmax and above)."""
+    s = np.clip(np.nan_to_num(v) / vmax, 0, 1)
+    r = np.clip(2 * s - 0.0, 0, 1) * 255
+    g = (1 - np.abs(2 * s - 1)) * 255
+    b = np.clip(1 - 2 * s, 0, 1) * 255
+    return np.column_stack([r, g, b]).astype(int)
+
+
+def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: float = 400.0):
+    """A DXF of the lines coloured by their maximum von Mises stress under ``case``.
+
+    Lines go on layers by stress band (``VM_000-050`` ... in MPa, band width
+    ``allowable / 8``, the last band everything above the allowable) with a true colour
+    from blue (0) to red (allowable); a legend is drawn beside the wall.
+    """
+    import ezdxf
+
+    from cellwall.formats.io import atomic_path
+
+    st = model.tables["stresses"]
+    if case not in set(st["case"].tolist()):
+        case = st["case"][0]
+    sel = st["case"] == case
+    vm = dict(zip(st["line"][sel].tolist(), st["von_mises"][sel].tolist(), strict=True))
+    lids = model.lines["id"]
+    v = np.array([vm.get(int(k), np.nan) for k in lids])
+    ends = model.line_nodes()
+    xyz = model.xyz
+    doc = ezdxf.new("R2010")
+    doc.header["$INSUNITS"] = 6  # metres
+    msp = doc.modelspace()
+    width = allowable / STRESS_BANDS
+    band = np.minimum((np.nan_to_num(v) // width).astype(int), STRESS_BANDS)
+    names = []
+    for b in range(STRESS_BANDS + 1):
+        lo = b * width
+        name = f"VM_{lo:03.0f}-{lo + width:03.0f}" if b < STRESS_BANDS else f"VM_{lo:03.0f}+"
+        names.append(name)
+        layer = doc.layers.add(name)
+        layer.rgb = tuple(int(c) for c in stress_colour(np.array([lo + width / 2]), allowable)[0])
+    rgb = stress_colour(v, allowable)
+    for k in range(len(lids)):
+        e = msp.add_line(
+            tuple(xyz[ends[k, 0]]), tuple(xyz[ends[k, 1]]), dxfattribs={"layer": names[band[k]]}
+        )
+        e.rgb = tuple(int(c) for c in rgb[k])
+    x0, y0, z0 = xyz[:, 0].max() + 5, xyz[:, 1].min(), xyz[:, 2].min()
+    msp.add_text(
+        f"von Mises [MPa], {case}", height=1.0, dxfattribs={"layer": "LEGEND"}
+    ).set_placement((x0, y0, z0 + (STRESS_BANDS + 2) * 1.5))
+    for b in range(STRESS_BANDS + 1):
+        txt = msp.add_text(names[b][3:], height=0.8, dxfattribs={"layer": "LEGEND"})
+        txt.set_placement((x0, y0, z0 + b * 1.5))
+        txt.rgb = tuple(int(c) for c in stress_colour(np.array([(b + 0.5) * width]), allowable)[0])
+    with atomic_path(path) as tmp:
+        doc.saveas(tmp)

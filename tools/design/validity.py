@@ -1,0 +1,76 @@
+"""Model validity checks before analysis (thesis 7.5 'model validity checking')."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cellwall.formats.errors import InputError
+from cellwall.formats.model import Model
+
+
+def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float = 10.0):
+    """Refuse what would make the analysis meaningless; return warnings for the rest.
+
+    Refused: coincident nodes (closer than ``tol`` m), repeated lines, nodes with no line,
+    parts of the lattice without any support. Warned: lines shorter than ``short`` or
+    longer than ``long`` times the median line length.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    ids = model.nodes["id"]
+    xyz = model.xyz
+    warnings: list[str] = []
+    pairs = cKDTree(xyz).query_pairs(tol, output_type="ndarray") if len(xyz) > 1 else []
+    if len(pairs):
+        a, b = ids[pairs[0]]
+        raise InputError(
+            f"{len(pairs)} pairs of coincident nodes (e.g. {a} and {b} closer than {tol:g} m); "
+            f"merge them with cw-convert --merge {tol:g}"
+        )
+    ends = model.line_nodes()
+    key = np.sort(ends, axis=1)
+    uniq, count = np.unique(key, axis=0, return_counts=True)
+    if (count > 1).any():
+        i, j = ids[uniq[np.flatnonzero(count > 1)[0]]]
+        raise InputError(
+            f"{int((count - 1).sum())} repeated lines (e.g. between nodes {i} and {j}); "
+            f"drop them with cw-convert --merge"
+        )
+    used = np.zeros(len(ids), bool)
+    used[ends.ravel()] = True
+    if not used.all():
+        lone = ids[~used]
+        raise InputError(
+            f"{len(lone)} nodes have no line (e.g. {', '.join(map(str, lone[:5]))}); "
+            f"remove them (cw-mesh clean) before the analysis"
+        )
+    length = np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1)
+    med = float(np.median(length))
+    for what, mask in (("shorter", length < short * med), ("longer", length > long * med)):
+        if mask.any():
+            k = int(np.flatnonzero(mask)[0])
+            f = short if what == "shorter" else long
+            warnings.append(
+                f"{int(mask.sum())} lines {what} than {f:g} x the median length {med:.3f} m "
+                f"(e.g. line {model.lines['id'][k]}, {length[k]:.3f} m)"
+            )
+    n = len(ids)
+    g = coo_matrix((np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(n, n))
+    ncomp, label = connected_components(g, directed=False)
+    sup = model.tables.get("supports")
+    supported = np.zeros(n, bool)
+    if sup is not None and len(sup):
+        rows = model.node_index(sup["node"])
+        supported[rows] = np.array([c != "000000" for c in sup["dofs"].astype(str).tolist()])
+    held = np.zeros(ncomp, bool)
+    held[label[supported]] = True
+    if not held.all():
+        free = np.flatnonzero(~held)
+        part = np.flatnonzero(label == free[0])
+        raise InputError(
+            f"{len(free)} part(s) of the lattice have no support (e.g. the {len(part)} nodes "
+            f"{', '.join(map(str, ids[part][:5]))}{'...' if len(part) > 5 else ''})"
+        )
+    return warnings
