@@ -12,7 +12,10 @@ def summary_text(t: Table) -> str:
         f"  {'case':<6} {'applied Fz':>11} {'reaction Fz':>11} {'eq.err':>8} {'max|U|':>9} "
         f"{'max|Uz|':>9} {'max vM':>8} {'line':>6} {'buckling':>9} {'steel':>8}"
     )
-    units = f"  {'':<6} {'kN':>11} {'kN':>11} {'':>8} {'m':>9} {'m':>9} {'MPa':>8} {'':>6} {'':>9} {'t':>8}"
+    units = (
+        f"  {'':<6} {'kN':>11} {'kN':>11} {'':>8} {'m':>9} {'m':>9} {'MPa':>8} {'':>6} "
+        f"{'':>9} {'t':>8}"
+    )
     rows = [head, units]
     for k in range(len(t)):
         b = t["buckling_factor"][k]

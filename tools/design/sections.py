@@ -81,21 +81,21 @@ def table_specs(model: Model) -> dict[str, SectionSpec]:
     out: dict[str, SectionSpec] = {}
     if t is None:
         return out
+
+    def num(c: str, k: int) -> float:
+        return float(t[c][k]) if c in t else float("nan")
+
     for k in range(len(t)):
-
-        def num(c: str, default: float = float("nan")) -> float:
-            return float(t[c][k]) if c in t else default
-
         spec = SectionSpec(
             name=str(t["name"][k]),
             shape=str(t["shape"][k]),
-            D=num("D"),
-            B=num("B"),
-            t=num("t"),
-            A=num("A"),
-            Iy=num("Iy"),
-            Iz=num("Iz"),
-            J=num("J"),
+            D=num("D", k),
+            B=num("B", k),
+            t=num("t", k),
+            A=num("A", k),
+            Iy=num("Iy", k),
+            Iz=num("Iz", k),
+            J=num("J", k),
             material=str(t["material"][k]),
         )
         out[spec.name] = check_rhs(spec, f"sections table row {k + 1}")
