@@ -63,8 +63,6 @@ SeedOpt = Annotated[
 
 def make_app(name: str) -> typer.Typer:
     """A one-command typer application for ``cw-NAME``."""
-    global _prog
-    _prog = name
     return typer.Typer(
         name=name,
         add_completion=False,
@@ -149,6 +147,8 @@ def guarded(fn):
 
 def run(app: typer.Typer) -> None:
     """Entry point: run ``app`` and map broken pipes to a quiet exit."""
+    global _prog
+    _prog = app.info.name or _prog
     try:
         app()
     except BrokenPipeError:

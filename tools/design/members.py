@@ -1,0 +1,310 @@
+"""Member design of thesis 7.6 and the design-case principle of 7.7.
+
+Sizing keeps the RHS outer size (D, B) and chooses the wall thickness t from a candidate
+list, lightest sufficient first (as a cross-section optimiser does): with the internal
+forces of the current analysis, each line (method ``line`` / ``stress``) or each region
+(method ``region``) takes the thinnest candidate whose von Mises stress stays within the
+allowable; the wall is re-analysed and the choice repeated until no line changes, an
+assignment repeats (oscillation: the thicker of the cycling choices is kept), or the
+iteration cap is reached. Then the buckling factor is checked; while it is below the
+minimum, the thinnest remaining candidate is dropped and sizing runs again.
+
+The design principle of 7.7 (:func:`uniform_reduction`) scales a uniform section with a
+fixed D/t until the first criterion fails, and reports the last passing section.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cellwall.formats.errors import InputError
+from cellwall.formats.model import Model
+
+from . import analysis as A
+from .sections import SectionSpec, rhs_name
+
+THESIS_THICKNESSES = (0.024, 0.018, 0.014, 0.008)  # m, thesis 7.6.3
+
+
+@dataclass
+class SizingSettings:
+    method: str = "stress"  # stress | line | region
+    candidates: tuple[float, ...] = THESIS_THICKNESSES
+    allowable: float = 400.0  # MPa
+    buckling_min: float = 6.0
+    case: str = "ULS"
+    max_iter: int = 10
+    regions: int = 3
+    region_axis: str = "z"
+    n_modes: int = 2
+    stations: int = 5
+    convention: str = "thin_walled"
+
+
+@dataclass
+class Iteration:
+    number: int
+    weight: float  # t
+    max_von_mises: float  # MPa
+    buckling: float
+    changed: int
+
+
+@dataclass
+class SizingResult:
+    analysis: A.Analysis
+    thickness: np.ndarray  # (m,) m
+    iterations: list[Iteration] = field(default_factory=list)
+    converged: bool = False
+    oscillation: bool = False
+    note: str = ""
+    start_weight: float = float("nan")
+    start_passes: bool = False
+
+
+def _stress_for(an: A.Analysis, t: float, case: str, settings: SizingSettings) -> np.ndarray:
+    """Max von Mises (m,) in MPa of every line if it had wall thickness ``t``,
+    under the current internal forces of ``case``."""
+    from cellwall.fe import internal_forces, rhs
+    from cellwall.fe.sections import section_arrays
+    from cellwall.fe.stresses import point_stresses
+
+    D = np.array([an.specs[k].D for k in an.section_index])
+    B = np.array([an.specs[k].B for k in an.section_index])
+    forces = internal_forces(an.results[case], settings.stations)
+    out = np.empty(len(D))
+    for (d, b), rows in _groups(D, B):
+        props = section_arrays([rhs(d, t, b)], np.zeros(len(rows), np.int64))
+        sig, txy, txz = point_stresses(forces[rows], props, settings.convention)
+        vm = np.sqrt(sig**2 + 3 * txy**2 + 3 * txz**2) / 1000.0
+        out[rows] = vm.reshape(len(rows), -1).max(axis=1)
+    return out
+
+
+def _groups(D, B):
+    key = np.column_stack([D, B])
+    uniq, inv = np.unique(key, axis=0, return_inverse=True)
+    for k, (d, b) in enumerate(uniq):
+        yield (float(d), float(b)), np.flatnonzero(inv.ravel() == k)
+
+
+def _analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
+    from .sections import assign
+
+    m = model.copy()
+    assign(m, specs, index)
+    an = A.build_frame(m, specs[0])
+    A.solve(
+        an,
+        [settings.case] if settings.buckling_min > 0 else [],
+        n_modes=settings.n_modes,
+        stations=settings.stations,
+        convention=settings.convention,
+    )
+    return an
+
+
+def _specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.ndarray]:
+    D = np.array([an.specs[k].D for k in an.section_index])
+    B = np.array([an.specs[k].B for k in an.section_index])
+    key = np.column_stack([D, B, t])
+    uniq, inv = np.unique(key, axis=0, return_inverse=True)
+    specs = [SectionSpec(name=rhs_name(d, tt, b), D=d, B=b, t=tt) for d, b, tt in uniq]
+    return specs, inv.ravel().astype(np.int64)
+
+
+def _weight(an: A.Analysis) -> float:
+    return A.steel_weight(an)
+
+
+def _buckling(an: A.Analysis, case: str) -> float:
+    b = an.buckling.get(case)
+    return float(b.factors[0]) if b is not None and len(b.factors) else np.inf
+
+
+def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None) -> SizingResult:
+    """Choose wall thicknesses by groups (see the module docstring)."""
+    if s.method not in ("stress", "line", "region"):
+        raise InputError(f"--method must be stress, line or region, got {s.method!r}")
+    cands = sorted({float(t) for t in s.candidates})
+    if not cands or min(cands) <= 0:
+        raise InputError("candidate thicknesses must be > 0")
+    start = A.build_frame(model, default)
+    if any(sp.shape.upper() != "RHS" for sp in start.specs):
+        raise InputError("member design needs RHS sections (D, B, t) on every line")
+    if s.case not in set(start.frame.combinations) | set(start.frame.load_cases):
+        raise InputError(f"the model has no case or combination {s.case!r} to design for")
+    dmin = min(min(sp.D, sp.B) for sp in start.specs)
+    if max(cands) >= dmin / 2:
+        raise InputError(f"candidate thickness {max(cands)} m does not fit the RHS ({dmin} m)")
+    an = _analyse(model, start.specs, start.section_index, s)
+    t_start = np.array([an.specs[k].t for k in an.section_index])
+    start_weight = _weight(an)
+    start_passes = _passes(an, s)
+    # the uniform start is a candidate too: sizing never needs to go above it
+    cands = sorted(set(cands) | set(np.unique(t_start).tolist()))
+    res = SizingResult(an, t_start, start_weight=start_weight, start_passes=start_passes)
+    res.iterations.append(
+        Iteration(
+            0, start_weight, float(np.nanmax(an.stresses[s.case].max)), _buckling(an, s.case), 0
+        )
+    )
+    lowest = 0
+    history: list[np.ndarray] = [t_start]
+    number = 0
+    while True:
+        t = history[-1]
+        for _ in range(s.max_iter):
+            number += 1
+            t_new = _choose(an, cands[lowest:], s)
+            changed = int(np.sum(t_new != t))
+            if changed == 0:
+                res.converged = True
+                break
+            seen = [k for k, h in enumerate(history) if np.array_equal(h, t_new)]
+            if seen:
+                cycle = np.array(history[seen[0] :] + [t])
+                t_new = cycle.max(axis=0)
+                res.oscillation = True
+            specs, index = _specs_for(an, t_new)
+            an = _analyse(model, specs, index, s)
+            history.append(t_new)
+            t = t_new
+            res.iterations.append(
+                Iteration(
+                    number,
+                    _weight(an),
+                    float(np.nanmax(an.stresses[s.case].max)),
+                    _buckling(an, s.case),
+                    changed,
+                )
+            )
+            if log:
+                log(res.iterations[-1])
+            if res.oscillation:
+                res.converged = _choose_is_stable(an, cands[lowest:], s, t)
+                break
+        if _buckling(an, s.case) >= s.buckling_min or lowest >= len(cands) - 1:
+            break
+        lowest += 1  # buckling governs: drop the thinnest remaining candidate
+        history = [t]
+        res.note = f"buckling governs: thinnest candidate raised to {cands[lowest] * 1000:g} mm"
+    res.analysis, res.thickness = an, history[-1]
+    if start_passes and _weight(an) > start_weight:
+        res.note = "the uniform start passes and is lighter: kept"
+        res.analysis = _analyse(model, start.specs, start.section_index, s)
+        res.thickness = t_start
+    return res
+
+
+def _choose_is_stable(an, cands, s, t) -> bool:
+    return bool(np.array_equal(_choose(an, cands, s), t))
+
+
+def _choose(an: A.Analysis, cands: list[float], s: SizingSettings) -> np.ndarray:
+    """The lightest sufficient candidate for every line (or every region)."""
+    m = len(an.section_index)
+    vm = np.stack([_stress_for(an, t, s.case, s) for t in cands])  # (c, m)
+    ok = vm <= s.allowable
+    if s.method == "region":
+        label = region_labels(an, s.regions, s.region_axis)
+        ok_region = np.ones((len(cands), s.regions), bool)
+        for r in range(s.regions):
+            ok_region[:, r] = ok[:, label == r].all(axis=1) if (label == r).any() else True
+        ok = ok_region[:, label]
+    first = np.where(ok.any(axis=0), ok.argmax(axis=0), len(cands) - 1)
+    return np.asarray(cands)[first].reshape(m)
+
+
+def region_labels(an: A.Analysis, n: int, axis: str) -> np.ndarray:
+    """Equal bands of the wall along ``axis`` (z: height, u: unfolded length, x, y)."""
+    nodes = an.model.nodes
+    e = an.frame.elements
+    if axis == "u" and "u" in nodes:
+        c = np.asarray(nodes["u"], float)
+    else:
+        c = an.frame.nodes[:, "xyz".index(axis if axis in "xyz" else "z")]
+    mid = 0.5 * (c[e[:, 0]] + c[e[:, 1]])
+    lo, hi = mid.min(), mid.max()
+    return np.minimum(((mid - lo) / max(hi - lo, 1e-12) * n).astype(int), n - 1)
+
+
+def _passes(an: A.Analysis, s: SizingSettings) -> bool:
+    vm = float(np.nanmax(an.stresses[s.case].max))
+    return vm <= s.allowable and _buckling(an, s.case) >= s.buckling_min
+
+
+@dataclass
+class ReductionResult:
+    scale: float  # of the starting D and t
+    section: SectionSpec
+    governing: str
+    analysis: A.Analysis
+    trials: list[tuple[float, float, float, bool]]  # scale, max vM, buckling, passes
+
+
+def uniform_reduction(
+    model: Model, start: SectionSpec, s: SizingSettings, tol: float = 0.01, log=None
+) -> ReductionResult:
+    """Thesis 7.7: reduce a uniform RHS (fixed D/t) until a criterion fails.
+
+    Bisection on the scale factor of (D, B, t) to ``tol``; returns the last passing
+    section and the criterion that fails just below it.
+    """
+    trials: list[tuple[float, float, float, bool]] = []
+    cache: dict[float, A.Analysis] = {}
+
+    def run(scale: float) -> bool:
+        sp = SectionSpec(
+            name=rhs_name(start.D * scale, start.t * scale, start.B * scale),
+            D=start.D * scale,
+            B=start.B * scale,
+            t=start.t * scale,
+        )
+        m = model.copy()
+        m.lines["section"] = np.full(len(m.lines), "-")
+        m.tables.pop("sections", None)
+        an = _analyse(m, [sp], np.zeros(len(m.lines), np.int64), s)
+        cache[scale] = an
+        vm = float(np.nanmax(an.stresses[s.case].max))
+        bf = _buckling(an, s.case)
+        ok = vm <= s.allowable and bf >= s.buckling_min
+        trials.append((scale, vm, bf, ok))
+        if log:
+            log(trials[-1])
+        return ok
+
+    hi = 1.0
+    if run(hi):
+        lo = hi
+        hi = 0.5
+        while run(hi):
+            lo, hi = hi, hi / 2
+            if hi < 0.05:
+                raise InputError("the section still passes at 5 % of its size: check the loads")
+        good, bad = lo, hi
+    else:
+        bad = hi
+        good = hi * 1.5
+        while not run(good):
+            bad, good = good, good * 1.5
+            if good > 8:
+                raise InputError("no uniform section up to 8 x the start passes the criteria")
+    while (good - bad) / good > tol:
+        mid = 0.5 * (good + bad)
+        if run(mid):
+            good = mid
+        else:
+            bad = mid
+    an_bad = cache[bad]
+    vm = float(np.nanmax(an_bad.stresses[s.case].max))
+    bf = _buckling(an_bad, s.case)
+    fails = []
+    if vm > s.allowable:
+        fails.append(f"von Mises {vm:.0f} MPa > {s.allowable:g}")
+    if bf < s.buckling_min:
+        fails.append(f"buckling factor {bf:.2f} < {s.buckling_min:g}")
+    sp = cache[good].specs[0]
+    return ReductionResult(good, sp, " and ".join(fails) or "-", cache[good], trials)
