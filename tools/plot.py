@@ -1,0 +1,93 @@
+"""cw-plot: PNG pictures of a model (pattern, stresses, deformed shape, buckling, groups)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from . import cli
+
+app = cli.make_app("cw-plot")
+
+HELP = """Draw one picture of a model as PNG (matplotlib).
+
+\b
+pattern   the unfolded pattern (lines, boundary tags, cell size field)
+stress    the 3-D wall, lines coloured by von Mises stress under --case
+deformed  undeformed and deformed shape magnified --scale times (thesis figures: x100)
+buckling  buckling mode --mode of --case
+groups    lines coloured by section (member groups)
+segments  the fabrication segments of a surface file (cw-loft --segments)
+
+The title names the model (--name, default the input file name) and the load case."""
+
+
+@app.command(help=HELP)
+@cli.guarded
+def plot(
+    input: cli.InputArg = "-",
+    output: Annotated[str, typer.Option("-o", "--output", help="PNG file to write.")] = "",
+    kind: Annotated[
+        str, typer.Option(help="pattern, stress, deformed, buckling, groups, segments.")
+    ] = "pattern",
+    case: Annotated[str, typer.Option(help="Load case or combination.")] = "ULS",
+    scale: Annotated[float, typer.Option(help="Displacement magnification (deformed).")] = 100.0,
+    mode: Annotated[int, typer.Option(help="Buckling mode number.")] = 1,
+    allowable: Annotated[float, typer.Option(help="Top of the stress colour scale (MPa).")] = 400.0,
+    name: Annotated[str | None, typer.Option(help="Model name for the title.")] = None,
+    from_: cli.FromOpt = None,
+    quiet: cli.QuietOpt = False,
+    verbose: cli.VerboseOpt = False,
+    version: cli.VersionOpt = None,
+) -> None:
+    cli.setup(quiet, verbose)
+    from pathlib import Path
+
+    from cellwall.formats.errors import InputError
+
+    from . import pictures as P
+
+    if kind not in P.KINDS:
+        raise InputError(f"--kind must be one of {', '.join(P.KINDS)}, got {kind!r}")
+    if not output or not output.lower().endswith(".png"):
+        raise InputError("give the picture file with -o NAME.png")
+    model = cli.read_input(input, from_)
+    title = name or (Path(input).stem if input != "-" else "model")
+    need = {
+        "stress": "stresses",
+        "deformed": "displacements",
+        "buckling": "modes",
+        "segments": "segments",
+    }
+    table = need.get(kind)
+    if table and table not in model.tables:
+        raise InputError(
+            f"--kind {kind} needs the {table} table, which the model lacks",
+            input if input != "-" else "<stdin>",
+        )
+    if kind in ("stress", "deformed", "buckling"):
+        cases = set(model.tables[table]["case"].astype(str).tolist())
+        if case not in cases:
+            raise InputError(f"no results for case {case!r} (have: {', '.join(sorted(cases))})")
+    if kind == "pattern":
+        P.pattern(model, output, title)
+    elif kind == "stress":
+        P.stress(model, output, title, case, allowable)
+    elif kind == "deformed":
+        P.deformed(model, output, title, case, scale)
+    elif kind == "buckling":
+        P.buckling(model, output, title, case, mode)
+    elif kind == "groups":
+        P.groups(model, output, title)
+    else:
+        P.segments(model, output, title)
+    cli.info(f"wrote {output}")
+
+
+def main() -> None:
+    cli.run(app)
+
+
+if __name__ == "__main__":
+    main()
