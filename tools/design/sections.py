@@ -46,7 +46,7 @@ def rhs_name(D: float, t: float, B: float | None = None) -> str:
     """``RHS600x20`` for D = 0.6 m, t = 0.02 m (B = D), else ``RHS600x400x20``."""
 
     def mm(v: float) -> str:
-        return f"{v * 1000:.6g}"
+        return f"{v * 1000:.2f}".rstrip("0").rstrip(".")
 
     if B is None or abs(B - D) < 1e-12:
         return f"RHS{mm(D)}x{mm(t)}"

@@ -1,0 +1,43 @@
+"""cw-compare: one row per solved model, values taken from the model's own tables."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+
+import numpy as np
+
+from cellwall.formats.native import dumps
+from cellwall.tools.design import loads as L
+from cellwall.tools.solve import prepare_supports
+
+from .walls import flat_wall
+
+
+def test_rows_come_from_the_summary_and_provenance(tmp_path):
+    m = flat_wall(10, 4, 5, 2)
+    m.provenance += ["cw-grid rect --size-u 2 --size-v 2 -o g.txt", "cw-mesh check g.txt"]
+    L.generate(m, (np.array([0.0, 10.0]), np.array([20.0, 20.0])), L.LoadSettings(), "law")
+    prepare_supports(m, None)
+    src = tmp_path / "a.txt"
+    src.write_text(dumps(m))
+    solved = tmp_path / "solved.txt"
+    r = subprocess.run(["cw-solve", str(src), "-o", str(solved), "-q"], capture_output=True)
+    assert r.returncode == 0
+    out = tmp_path / "t.csv"
+    r = subprocess.run(
+        ["cw-compare", str(solved), "-o", str(out), "--md", str(tmp_path / "t.md")],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 1
+    row = rows[0]
+    assert row["pattern"] == "rect+check"
+    assert "--size-u 2" in row["parameters"]
+    assert float(row["L2_kN"]) == 2400.0  # 12 x 20 m x 10 m
+    assert float(row["mean_line_m"]) == 2.0
+    assert float(row["glass_mm"]) == round(2 / 150 * 1000, 2)
+    assert row["sections"] == "RHS600x20"
+    assert (tmp_path / "t.md").read_text().startswith("| model |")
