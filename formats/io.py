@@ -60,6 +60,15 @@ def read_model(path: str, fmt: str | None = None, **options) -> Model:
             raise InputError("no such file", src)
         if p.is_dir():
             raise InputError("is a directory, not a file", src)
+    try:
+        return _read(path, fmt, src, options)
+    except InputError as e:
+        if e.source is None:  # e.g. a consistency error located by line only
+            raise e.located(src) from None
+        raise
+
+
+def _read(path: str, fmt: str, src: str, options: dict) -> Model:
     if fmt == "native":
         from .native import loads
 

@@ -322,8 +322,7 @@ def _parse_ragged(name, names, kinds, rows, row_line, source) -> Table:
         t = row.split()
         if len(t) < nfix + 1 or not t[nfix].isdigit() or len(t) != nfix + 1 + int(t[nfix]):
             raise InputError(
-                f"[{name}] row must be {' '.join(names[:-1])} then a count and that many "
-                f"node ids",
+                f"[{name}] row must be {' '.join(names[:-1])} then a count and that many node ids",
                 source,
                 row_line(r),
             )

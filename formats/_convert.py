@@ -1,0 +1,71 @@
+"""Column conversion shared by the carriers: strings -> numbers, with the bad row located.
+
+Conversions are vectorised; only when one fails is the column walked again to find the
+first bad value, so that the error can name its line (or cell, or entity).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .errors import InputError
+from .model import Model
+from .validate import check
+
+
+def to_int(
+    tokens: Sequence[str], what: str, source: str, place_of: Callable[[int], str | int]
+) -> np.ndarray:
+    """Integers from string tokens; a bad token raises :class:`InputError` at its place."""
+    if len(tokens) == 0:
+        return np.zeros(0, np.int64)
+    try:
+        return np.asarray(tokens, dtype=str).astype(np.int64)
+    except (ValueError, OverflowError):
+        pass
+    for k, s in enumerate(tokens):
+        try:
+            int(s)
+        except (ValueError, OverflowError):
+            raise InputError(f"{what} must be an integer, got {s!r}", source, place_of(k)) from None
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def to_float(
+    tokens: Sequence[str], what: str, source: str, place_of: Callable[[int], str | int]
+) -> np.ndarray:
+    """Finite floats from string tokens; a bad or non-finite token raises at its place."""
+    if len(tokens) == 0:
+        return np.zeros(0, float)
+    try:
+        a = np.asarray(tokens, dtype=str).astype(float)
+    except (ValueError, OverflowError):
+        a = None
+    if a is not None and np.isfinite(a).all():
+        return a
+    for k, s in enumerate(tokens):
+        try:
+            v = float(s)
+        except (ValueError, OverflowError):
+            raise InputError(f"{what} must be a number, got {s!r}", source, place_of(k)) from None
+        if not np.isfinite(v):
+            raise InputError(f"{what} must be finite, got {s!r}", source, place_of(k))
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def require_consistent(
+    model: Model, locate: Callable[[str, int], tuple[str, str | int | None]]
+) -> Model:
+    """Raise the first consistency problem of ``model`` at ``locate(table, row)``.
+
+    ``locate`` returns ``(source, place)``: the carrier knows which file (or sheet) and
+    which line (or cell, or entity) holds a table row.
+    """
+    problems = check(model)
+    if problems:
+        p = problems[0]
+        source, place = locate(p.table, p.row)
+        raise InputError(p.message, source, place)
+    return model

@@ -1,0 +1,406 @@
+"""VTU / VTK (meshio): the model for ParaView and mesh tools.
+
+Written: points = nodes; a ``line`` block for the lines; ``triangle``, ``quad`` and
+``polygon`` blocks (one per vertex count) for the cells. Point data: ``node_id``, one 0/1
+array ``tag_<name>`` per tag, ``normal`` (if the nodes have nx ny nz), and per result case
+``U_<case>`` / ``R_<case>`` (displacements, rotations), ``F_<case>`` / ``M_<case>``
+(reactions), ``mode<k>_<case>`` / ``mode<k>_rot_<case>`` (buckling modes). Cell data:
+``line_id`` and ``cell_id`` (-1 where not applicable), ``section`` (index into the field
+data legend ``section:<name>``), ``von_mises_<case>`` (the largest value over a line's
+stations, MPa). Names are escaped like native strings (``%20`` for a space).
+
+Read back: ids, tags, normals, lines with sections, cells, and the results above. A mesh
+from another program reads too (ids numbered from 1); vertex cells are skipped.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .model import Model, Ragged, Table, lookup
+
+POLY_TYPES = {3: "triangle", 4: "quad"}
+RESULT_VECTORS = {
+    "displacements": (("U", ("ux", "uy", "uz")), ("R", ("rx", "ry", "rz"))),
+    "reactions": (("F", ("fx", "fy", "fz")), ("M", ("mx", "my", "mz"))),
+}
+RESERVED = ("node_id", "normal")
+
+
+def _fmt(path: str) -> str:
+    return "vtk" if Path(path).suffix.lower() == ".vtk" else "vtu"
+
+
+def _esc(name: str) -> str:
+    from .native import _escape
+
+    return _escape([str(name)])[0]
+
+
+def _unesc(name: str) -> str:
+    from .native import _unescape
+
+    return str(_unescape([name])[0])
+
+
+# -- writing -------------------------------------------------------------------------------
+def write_mesh(model: Model, path: str) -> None:
+    """Write ``model`` as VTU or VTK (by the extension of ``path``)."""
+    import meshio
+
+    mesh, legend = to_meshio(model)
+    fmt = _fmt(path)
+    if fmt == "vtk":
+        # meshio writes no legacy field data: the legend rides as 0/1 cell arrays
+        sec = mesh.cell_data.get("section", [])
+        for k, s in enumerate(legend):
+            mesh.cell_data[f"section:{_esc(s)}"] = [(a == k).astype(np.uint8) for a in sec]
+        meshio.write(path, mesh, file_format="vtk", binary=True)
+    else:
+        meshio.write(path, mesh, file_format="vtu")
+        if legend:
+            _add_vtu_legend(path, legend)
+
+
+def _add_vtu_legend(path: str, legend: list[str]) -> None:
+    """meshio writes no VTU field data: insert the section legend as ``<FieldData>``."""
+    from xml.sax.saxutils import quoteattr
+
+    arrays = "".join(
+        f'<DataArray type="Int32" Name={quoteattr("section:" + _esc(s))} '
+        f'NumberOfTuples="1" format="ascii">{k}</DataArray>'
+        for k, s in enumerate(legend)
+    )
+    data = Path(path).read_bytes()
+    tag = b"<UnstructuredGrid>"
+    at = data.index(tag) + len(tag)
+    Path(path).write_bytes(data[:at] + f"<FieldData>{arrays}</FieldData>".encode() + data[at:])
+
+
+def to_meshio(model: Model):
+    """A ``meshio.Mesh`` of ``model`` and the section legend (index -> name)."""
+    import meshio
+
+    nodes, lines, cells = model.nodes, model.lines, model.cells
+    n = len(nodes)
+    blocks: list[tuple[str, np.ndarray]] = []
+    line_id, cell_id, section, von_mises = [], [], [], {}
+    legend: list[str] = []
+    stress = _line_stresses(model)
+    if len(lines):
+        blocks.append(("line", model.line_nodes()))
+        line_id.append(lines["id"].astype(np.int64))
+        cell_id.append(np.full(len(lines), -1, np.int64))
+        legend_arr, sec_idx = np.unique(np.asarray(lines["section"], str), return_inverse=True)
+        legend = legend_arr.tolist()
+        section.append(sec_idx.ravel().astype(np.int32))
+    cell_row = None
+    if len(cells):
+        rag: Ragged = cells["nodes"]
+        counts = rag.counts
+        order = np.argsort(counts, kind="stable")
+        if not np.array_equal(order, np.arange(len(order))):
+            cell_row = order
+        vidx = model.node_index(rag.values)
+        for c in np.unique(counts):
+            rows = order[counts[order] == c]
+            starts = rag.offsets[rows]
+            conn = vidx[starts[:, None] + np.arange(c)]
+            blocks.append((POLY_TYPES.get(int(c), "polygon"), conn))
+            line_id.append(np.full(len(rows), -1, np.int64))
+            cell_id.append(cells["id"][rows].astype(np.int64))
+            section.append(np.full(len(rows), -1, np.int32))
+    cell_data: dict[str, list[np.ndarray]] = {}
+    if blocks:
+        cell_data = {"line_id": line_id, "cell_id": cell_id, "section": section}
+        sizes = [len(b[1]) for b in blocks]
+        for case, vm in stress.items():
+            parts = [vm] + [np.full(s, np.nan) for s in sizes[1:]]
+            von_mises[f"von_mises_{_esc(case)}"] = parts
+        cell_data.update(von_mises)
+        if cell_row is not None:
+            pad = [np.full(sizes[0], -1, np.int64)] if len(lines) else []
+            rows = [cell_row[o : o + s] for o, s in _splits(sizes[len(pad) :])]
+            cell_data["cell_row"] = pad + [r.astype(np.int64) for r in rows]
+    point_data = {"node_id": nodes["id"].astype(np.int64)}
+    tags = np.asarray(nodes["tags"], str)
+    for t in _tag_order(tags):
+        point_data[f"tag_{_esc(t)}"] = _has(tags, t).astype(np.uint8)
+    if all(c in nodes for c in ("nx", "ny", "nz")):
+        point_data["normal"] = np.column_stack([nodes["nx"], nodes["ny"], nodes["nz"]])
+    point_data.update(_node_results(model, n))
+    mesh = meshio.Mesh(model.xyz, blocks, point_data=point_data, cell_data=cell_data)
+    return mesh, legend
+
+
+def _splits(sizes):
+    o = 0
+    for s in sizes:
+        yield o, s
+        o += s
+
+
+def _tag_order(tags: np.ndarray) -> list[str]:
+    """Tag names in order of first appearance."""
+    seen: dict[str, None] = {}
+    for s in dict.fromkeys(tags.tolist()):
+        for t in s.split(","):
+            if t:
+                seen.setdefault(t, None)
+    return list(seen)
+
+
+def _has(tags: np.ndarray, tag: str) -> np.ndarray:
+    from .model import has_tag
+
+    return has_tag(tags, tag) if len(tags) else np.zeros(0, bool)
+
+
+def _cases(col) -> list[str]:
+    return list(dict.fromkeys(np.asarray(col, str).tolist()))
+
+
+def _node_results(model: Model, n: int) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    ids = model.nodes["id"]
+    for table, vectors in RESULT_VECTORS.items():
+        t = model.table(table)
+        if t is None or not len(t):
+            continue
+        case = np.asarray(t["case"], str)
+        for c in _cases(case):
+            sel = case == c
+            rows = model.node_index(t["node"][sel])
+            for prefix, comps in vectors:
+                v = np.full((n, 3), np.nan)
+                v[rows] = np.column_stack([t[k][sel] for k in comps])
+                out[f"{prefix}_{_esc(c)}"] = v
+    t = model.table("modes")
+    if t is not None and len(t):
+        case = np.asarray(t["case"], str)
+        key = list(dict.fromkeys(zip(case.tolist(), t["mode"].tolist(), strict=True)))
+        for c, k in key:
+            sel = (case == c) & (t["mode"] == k)
+            rows = model.node_index(t["node"][sel])
+            for suffix, comps in (("", ("ux", "uy", "uz")), ("_rot", ("rx", "ry", "rz"))):
+                v = np.full((n, 3), np.nan)
+                v[rows] = np.column_stack([t[q][sel] for q in comps])
+                out[f"mode{k}{suffix}_{_esc(c)}"] = v
+    return out
+
+
+def _line_stresses(model: Model) -> dict[str, np.ndarray]:
+    """Per case, the largest von Mises stress of each line (MPa; NaN where none)."""
+    t = model.table("stresses")
+    lines = model.lines
+    if t is None or not len(t) or not len(lines):
+        return {}
+    case = np.asarray(t["case"], str)
+    out = {}
+    for c in _cases(case):
+        sel = case == c
+        pos, ok = lookup(lines["id"], t["line"][sel])
+        vm = np.full(len(lines), -np.inf)
+        np.maximum.at(vm, pos[ok], np.asarray(t["von_mises"][sel], float)[ok])
+        vm[np.isneginf(vm)] = np.nan
+        out[c] = vm
+    return out
+
+
+# -- reading -------------------------------------------------------------------------------
+def read_mesh(path: str) -> Model:
+    """Read a VTU/VTK file (written here or by another program) into a model."""
+    import meshio
+
+    fmt = _fmt(path)
+    with open(path, "rb") as f:
+        head = f.read(256)
+    if fmt == "vtu" and b"<VTKFile" not in head and b"<?xml" not in head:
+        raise InputError("not a VTU file (no <VTKFile> XML header)", path, 1)
+    if fmt == "vtk" and not head.startswith(b"# vtk DataFile"):
+        raise InputError("not a legacy VTK file (first line must be '# vtk DataFile ...')", path, 1)
+    try:
+        mesh = meshio.read(path, file_format=fmt)
+    except Exception as e:  # meshio raises many kinds for a broken file
+        line = getattr(e, "position", (None,))[0]
+        msg = " ".join(str(e).split()) or type(e).__name__
+        raise InputError(f"cannot read this {fmt.upper()} file: {msg}", path, line) from None
+    return from_meshio(mesh, path)
+
+
+def from_meshio(mesh, source: str = "<mesh>") -> Model:
+    """A model from a ``meshio.Mesh`` (the layout of :func:`to_meshio`, or any mesh)."""
+    pts = np.asarray(mesh.points, float)
+    if pts.ndim != 2 or pts.shape[1] not in (2, 3):
+        raise InputError("points must have 2 or 3 coordinates", source)
+    n = len(pts)
+    xyz = np.zeros((n, 3))
+    xyz[:, : pts.shape[1]] = pts
+    pd = {k: np.asarray(v) for k, v in mesh.point_data.items()}
+    ids = pd["node_id"].astype(np.int64).ravel() if "node_id" in pd else np.arange(1, n + 1)
+    tag_names = [k for k in pd if k.startswith("tag_") and pd[k].ndim == 1]
+    tags = _tags_from_bits(n, [(_unesc(k[4:]), pd[k] > 0) for k in tag_names])
+    nodes = Table({"id": ids, "x": xyz[:, 0], "y": xyz[:, 1], "z": xyz[:, 2], "tags": tags})
+    if "normal" in pd and pd["normal"].shape == (n, 3):
+        for k, c in enumerate(("nx", "ny", "nz")):
+            nodes[c] = pd["normal"][:, k].astype(float)
+
+    legend = {}
+    for k, v in (mesh.field_data or {}).items():
+        if k.startswith("section:"):
+            legend[int(np.asarray(v).ravel()[0])] = _unesc(k[8:])
+    cd = mesh.cell_data
+    if not legend and "section" in cd:  # legacy VTK: the legend as 0/1 cell arrays
+        for k, arrs in cd.items():
+            if k.startswith("section:") and len(arrs):
+                hit = np.flatnonzero(np.asarray(arrs[0]).ravel() > 0)
+                if len(hit):
+                    legend[int(np.asarray(cd["section"][0]).ravel()[hit[0]])] = _unesc(k[8:])
+    line_parts, cell_parts = [], []
+    for b, block in enumerate(mesh.cells):
+        data = np.asarray(block.data)
+        if block.type == "line":
+            line_parts.append((b, data))
+        elif block.type in ("triangle", "quad", "polygon"):
+            cell_parts.append((b, data))
+        elif block.type != "vertex":
+            raise InputError(
+                f"cell block {b} has type {block.type!r}, which a cellwall model cannot carry "
+                "(lines, triangles, quads and polygons only)",
+                source,
+            )
+
+    def field(name: str, b: int, m: int, default):
+        arrs = cd.get(name)
+        if arrs is None:
+            return default(m)
+        return np.asarray(arrs[b]).ravel()
+
+    tables: dict[str, Table] = {"nodes": nodes}
+    if line_parts:
+        conn = np.concatenate([d for _, d in line_parts]).astype(np.int64)
+        m = len(conn)
+        lid = np.concatenate(
+            [field("line_id", b, len(d), lambda k: np.full(k, -1)) for b, d in line_parts]
+        ).astype(np.int64)
+        if (lid < 0).any() or "line_id" not in cd:
+            lid = np.arange(1, m + 1)
+        sidx = np.concatenate(
+            [field("section", b, len(d), lambda k: np.full(k, -1)) for b, d in line_parts]
+        ).astype(np.int64)
+        names = np.array(
+            [legend.get(int(s), "-") for s in range(sidx.max(initial=-1) + 1)] or ["-"]
+        )
+        sec = np.where(sidx >= 0, names[np.clip(sidx, 0, None)], "-").astype(str)
+        tables["lines"] = Table(
+            {"id": lid, "i": ids[conn[:, 0]], "j": ids[conn[:, 1]], "section": sec}
+        )
+        stresses = _stresses_from(cd, [b for b, _ in line_parts], tables["lines"]["id"])
+        if stresses is not None:
+            tables["stresses"] = stresses
+    if cell_parts:
+        counts = np.concatenate([np.full(len(d), d.shape[1]) for _, d in cell_parts])
+        values = np.concatenate([d.ravel() for _, d in cell_parts]).astype(np.int64)
+        cid = np.concatenate(
+            [field("cell_id", b, len(d), lambda k: np.full(k, -1)) for b, d in cell_parts]
+        ).astype(np.int64)
+        if (cid < 0).any() or "cell_id" not in cd:
+            cid = np.arange(1, len(counts) + 1)
+        offsets = np.zeros(len(counts) + 1, np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        rag = Ragged(offsets, ids[values])
+        if "cell_row" in cd:
+            row = np.concatenate([np.asarray(cd["cell_row"][b]).ravel() for b, _ in cell_parts])
+            inv = np.empty_like(row)
+            inv[row] = np.arange(len(row))
+            cid = cid[inv]
+            rag = _reorder(rag, inv)
+        tables["cells"] = Table({"id": cid, "nodes": rag})
+    tables.update(_results_from(pd, ids))
+    model = Model(tables)
+    from ._convert import require_consistent
+
+    return require_consistent(model, lambda t, r: (source, f"{t} row {r + 1}" if r >= 0 else None))
+
+
+def _reorder(rag: Ragged, order: np.ndarray) -> Ragged:
+    counts = rag.counts[order]
+    offsets = np.zeros(len(order) + 1, np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    starts = rag.offsets[order]
+    idx = np.repeat(starts - offsets[:-1], counts) + np.arange(offsets[-1])
+    return Ragged(offsets, rag.values[idx])
+
+
+def _tags_from_bits(n: int, bits: list[tuple[str, np.ndarray]]) -> np.ndarray:
+    if not bits or n == 0:
+        return np.full(n, "", dtype="<U1") if n else np.zeros(0, "<U1")
+    mat = np.column_stack([b for _, b in bits]).astype(bool)
+    uniq, inv = np.unique(mat, axis=0, return_inverse=True)
+    names = [",".join(t for (t, _), on in zip(bits, row, strict=True) if on) for row in uniq]
+    return np.asarray(names, dtype=str)[inv.ravel()]
+
+
+_RESULT = re.compile(r"^(U|R|F|M)_(.+)$")
+_MODE = re.compile(r"^mode(\d+)(_rot)?_(.+)$")
+
+
+def _results_from(pd: dict, ids: np.ndarray) -> dict[str, Table]:
+    out: dict[str, Table] = {}
+    for table, ((p1, c1), (p2, c2)) in RESULT_VECTORS.items():
+        rows = []
+        for k, v in pd.items():
+            m = _RESULT.match(k)
+            if not m or m.group(1) != p1 or f"{p2}_{m.group(2)}" not in pd or v.ndim != 2:
+                continue
+            w = pd[f"{p2}_{m.group(2)}"]
+            ok = np.isfinite(v).all(axis=1)
+            rows.append((_unesc(m.group(2)), ids[ok], v[ok], w[ok]))
+        if rows:
+            cols = {"case": np.concatenate([np.full(len(r[1]), r[0]) for r in rows]).astype(str)}
+            cols["node"] = np.concatenate([r[1] for r in rows])
+            for q, name in enumerate(c1):
+                cols[name] = np.concatenate([r[2][:, q] for r in rows]).astype(float)
+            for q, name in enumerate(c2):
+                cols[name] = np.concatenate([r[3][:, q] for r in rows]).astype(float)
+            out[table] = Table(cols)
+    modes = []
+    for k, v in pd.items():
+        m = _MODE.match(k)
+        if m and not m.group(2) and f"mode{m.group(1)}_rot_{m.group(3)}" in pd:
+            w = pd[f"mode{m.group(1)}_rot_{m.group(3)}"]
+            ok = np.isfinite(v).all(axis=1)
+            modes.append((_unesc(m.group(3)), int(m.group(1)), ids[ok], v[ok], w[ok]))
+    if modes:
+        cols = {"case": np.concatenate([np.full(len(r[2]), r[0]) for r in modes]).astype(str)}
+        cols["mode"] = np.concatenate([np.full(len(r[2]), r[1]) for r in modes]).astype(np.int64)
+        cols["node"] = np.concatenate([r[2] for r in modes])
+        for q, name in enumerate(("ux", "uy", "uz")):
+            cols[name] = np.concatenate([r[3][:, q] for r in modes]).astype(float)
+        for q, name in enumerate(("rx", "ry", "rz")):
+            cols[name] = np.concatenate([r[4][:, q] for r in modes]).astype(float)
+        out["modes"] = Table(cols)
+    return out
+
+
+def _stresses_from(cd: dict, blocks: list[int], line_ids: np.ndarray) -> Table | None:
+    parts = []
+    for k, arrs in cd.items():
+        if not k.startswith("von_mises_"):
+            continue
+        vm = np.concatenate([np.asarray(arrs[b], float).ravel() for b in blocks])
+        ok = np.isfinite(vm)
+        parts.append((_unesc(k[10:]), line_ids[ok], vm[ok]))
+    if not parts:
+        return None
+    return Table(
+        {
+            "case": np.concatenate([np.full(len(p[1]), p[0]) for p in parts]).astype(str),
+            "line": np.concatenate([p[1] for p in parts]).astype(np.int64),
+            "von_mises": np.concatenate([p[2] for p in parts]),
+        }
+    )
