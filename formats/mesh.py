@@ -166,7 +166,6 @@ def _cases(col) -> list[str]:
 
 def _node_results(model: Model, n: int) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
-    ids = model.nodes["id"]
     for table, vectors in RESULT_VECTORS.items():
         t = model.table(table)
         if t is None or not len(t):

@@ -219,7 +219,7 @@ def _read_sheet(sheet: str, rows: list[tuple], path: str) -> Table:
     for c, name in enumerate(fixed):
         col = [r[c] if c < len(r) else None for r in data]
         kind = kind_of(sheet, name, None) if _known(sheet, name) else _infer(col)
-        table[name] = _convert(col, kind, sheet, c, numbers, path)
+        table[name] = _convert(col, kind, sheet, c, numbers, path, name)
     if ragged:
         table["nodes"] = _read_ragged(data, len(fixed), sheet, numbers, path)
     return table, numbers
@@ -238,7 +238,9 @@ def _infer(col: list) -> str:
     return "str"
 
 
-def _convert(col: list, kind: str, sheet: str, c: int, numbers: list[int], path: str):
+def _convert(
+    col: list, kind: str, sheet: str, c: int, numbers: list[int], path: str, name: str = "n"
+):
     if kind in ("str", "tags"):
         out = []
         for v in col:
@@ -260,14 +262,14 @@ def _convert(col: list, kind: str, sheet: str, c: int, numbers: list[int], path:
     for k, v in enumerate(col):
         place = _place(sheet, c, numbers[k])
         if v is None:
-            raise InputError("empty cell where a number is needed", path, place)
+            raise InputError(f"column '{name}': empty cell where a number is needed", path, place)
         try:
             x = float(v) if kind == "float" else int(float(v)) if _int_like(v) else int(v)
         except (TypeError, ValueError, OverflowError):
             what = "an integer" if kind == "int" else "a number"
-            raise InputError(f"must be {what}, got {v!r}", path, place) from None
+            raise InputError(f"column '{name}' must be {what}, got {v!r}", path, place) from None
         if kind == "float" and not np.isfinite(x):
-            raise InputError(f"must be finite, got {v!r}", path, place)
+            raise InputError(f"column '{name}' must be finite, got {v!r}", path, place)
     return np.array([float(v) if kind == "float" else int(float(v)) for v in col], dtype=dt)
 
 

@@ -1,0 +1,333 @@
+"""DXF (R2010, via ezdxf) for CAD: the model as 3D LINEs, POINTs and faces.
+
+Written: nodes as POINTs on layer ``NODES``; lines as 3D LINEs on layer
+``LINES_<section>`` (characters a layer name cannot hold become ``_``); cells as 3DFACEs
+(3 or 4 vertices; a triangle repeats its last vertex) or MESH entities (5 or more) on
+layer ``CELLS``. ``$INSUNITS`` is 6 (metres). Every entity carries XDATA of the
+application ``CELLWALL``: ``node id tags``, ``line id i j section``, ``cell id n v1 ..
+vn`` (strings escaped as in the native format), so a cellwall DXF reads back exactly.
+
+A DXF drawn by hand (LINEs, LWPOLYLINEs, POLYLINEs, POINTs, 3DFACEs without that XDATA)
+reads too: the end points are merged within ``tol`` metres into nodes numbered 1.. in
+drawing order, polylines become one line per segment, each line's section is its layer
+name, zero-length and repeated lines are dropped (thesis 7.1).
+
+The document skeleton (header, tables, objects) is made by ezdxf; the entities, which are
+most of a large file, are formatted directly as DXF text (ezdxf would take minutes at a
+few hundred thousand entities) and the result is what ezdxf itself reads and audits clean.
+"""
+
+from __future__ import annotations
+
+import io
+import itertools
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .model import Model, Ragged, Table
+
+APPID = "CELLWALL"
+INSUNITS_METRES = 6
+_BAD_LAYER = re.compile(r'[<>/\\":;?*|=`,\x00-\x1f]')
+INT32 = 2**31 - 1
+
+_HEAD = "  0\n{kind}\n  5\n%X\n330\n{owner}\n100\nAcDbEntity\n  8\n%s\n100\n{sub}\n"
+_XD = f"1001\n{APPID}\n"
+
+
+def layer_name(section: str) -> str:
+    """The layer of the lines of ``section``."""
+    return "LINES_" + (_BAD_LAYER.sub("_", section) or "_")
+
+
+def _esc(values) -> list[str]:
+    from .native import _escape
+
+    return _escape([str(v) for v in values])
+
+
+def _unesc(s: str) -> str:
+    from .native import _unescape
+
+    return str(_unescape([s])[0])
+
+
+# -- writing -------------------------------------------------------------------------------
+def write_dxf(model: Model, path: str) -> None:
+    """Write ``model`` as a DXF R2010 file at ``path``."""
+    Path(path).write_text(dxf_text(model), encoding="utf-8")
+
+
+def dxf_text(model: Model) -> str:
+    """The DXF text of ``model``."""
+    import ezdxf
+
+    for name in ("nodes", "lines", "cells"):
+        ids = model.tables[name]["id"]
+        if len(ids) and (ids.max() > INT32 or ids.min() < -INT32):
+            raise InputError(f"{name} ids beyond 32 bits cannot be stored in DXF XDATA")
+    doc = ezdxf.new("R2010", setup=False)
+    doc.header["$INSUNITS"] = INSUNITS_METRES
+    doc.header["$MEASUREMENT"] = 1
+    doc.appids.add(APPID)
+    sections = np.asarray(model.lines["section"], dtype=str)
+    uniq, sec_idx = np.unique(sections, return_inverse=True)
+    layers = [layer_name(s) for s in uniq.tolist()]
+    for name in ["NODES", "CELLS", *dict.fromkeys(layers)]:
+        if name not in doc.layers:
+            doc.layers.add(name)
+    owner = doc.modelspace().block_record.dxf.handle
+    buf = io.StringIO()
+    doc.write(buf)
+    text = buf.getvalue()
+    m = re.search(r"\$HANDSEED\n  5\n([0-9A-Fa-f]+)\n", text)
+    seed = int(m.group(1), 16)
+    parts, seed = _entities(model, owner, seed, np.asarray(layers)[sec_idx.ravel()])
+    text = text[: m.start(1)] + f"{seed:X}" + text[m.end(1) :]
+    at = text.index("ENTITIES\n") + len("ENTITIES\n")
+    return text[:at] + parts + text[at:]
+
+
+def _chain(*cols) -> tuple:
+    return tuple(itertools.chain.from_iterable(zip(*cols, strict=True)))
+
+
+def _entities(model: Model, owner: str, seed: int, line_layers: np.ndarray) -> tuple[str, int]:
+    nodes, lines, cells = model.nodes, model.lines, model.cells
+    out = []
+    n = len(nodes)
+    x, y, z = (np.asarray(nodes[c], float).tolist() for c in ("x", "y", "z"))
+    if n:
+        tmpl = _HEAD.format(kind="POINT", owner=owner, sub="AcDbPoint") + (
+            f" 10\n%r\n 20\n%r\n 30\n%r\n{_XD}1000\nnode\n1071\n%d\n1000\n%s\n"
+        )
+        handles = range(seed, seed + n)
+        seed += n
+        ids = nodes["id"].tolist()
+        tags = _esc(nodes["tags"].tolist())
+        out.append((tmpl * n) % _chain(handles, ["NODES"] * n, x, y, z, ids, tags))
+    m = len(lines)
+    if m:
+        ends = model.line_nodes()
+        xyz = model.xyz
+        a, b = xyz[ends[:, 0]], xyz[ends[:, 1]]
+        tmpl = _HEAD.format(kind="LINE", owner=owner, sub="AcDbLine") + (
+            " 10\n%r\n 20\n%r\n 30\n%r\n 11\n%r\n 21\n%r\n 31\n%r\n"
+            f"{_XD}1000\nline\n1071\n%d\n1071\n%d\n1071\n%d\n1000\n%s\n"
+        )
+        handles = range(seed, seed + m)
+        seed += m
+        cols = [a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]]
+        cols = [c.tolist() for c in cols]
+        sec = _esc(np.asarray(lines["section"], str).tolist())
+        ij = [lines["id"].tolist(), lines["i"].tolist(), lines["j"].tolist()]
+        out.append((tmpl * m) % _chain(handles, line_layers.tolist(), *cols, *ij, sec))
+    if len(cells):
+        out.append(_cells_text(model, owner, seed))
+        seed += len(cells)
+    return "".join(out), seed
+
+
+def _cells_text(model: Model, owner: str, seed: int) -> str:
+    cells = model.cells
+    rag: Ragged = cells["nodes"]
+    counts = rag.counts
+    vidx = model.node_index(rag.values)
+    xyz = model.xyz
+    ids = cells["id"]
+    texts = np.empty(len(cells), dtype=object)
+    handles = np.arange(seed, seed + len(cells))
+    for c in np.unique(counts).tolist():
+        rows = np.flatnonzero(counts == c)
+        conn = vidx[rag.offsets[rows][:, None] + np.arange(c)]
+        vids = rag.values[rag.offsets[rows][:, None] + np.arange(c)]
+        xd = f"{_XD}1000\ncell\n1071\n%d\n1070\n{c}\n" + "1071\n%d\n" * c
+        if c <= 4:
+            tmpl = _HEAD.format(kind="3DFACE", owner=owner, sub="AcDbFace")
+            corner = [conn[:, min(k, c - 1)] for k in range(4)]
+            tmpl += "".join(f" 1{k}\n%r\n 2{k}\n%r\n 3{k}\n%r\n" for k in range(4)) + xd
+            coords = [xyz[v, q].tolist() for v in corner for q in range(3)]
+        else:
+            tmpl = _HEAD.format(kind="MESH", owner=owner, sub="AcDbSubDMesh")
+            tmpl += f" 71\n2\n 72\n0\n 91\n0\n 92\n{c}\n" + " 10\n%r\n 20\n%r\n 30\n%r\n" * c
+            tmpl += f" 93\n{c + 1}\n 90\n{c}\n" + "".join(f" 90\n{k}\n" for k in range(c))
+            tmpl += " 94\n0\n 95\n0\n 90\n0\n" + xd
+            coords = [xyz[conn[:, k], q].tolist() for k in range(c) for q in range(3)]
+        cols = [handles[rows].tolist(), ["CELLS"] * len(rows), *coords, ids[rows].tolist()]
+        cols += [vids[:, k].tolist() for k in range(c)]
+        texts[rows] = [tmpl % t for t in zip(*cols, strict=True)]
+    return "".join(texts.tolist())
+
+
+# -- reading -------------------------------------------------------------------------------
+def read_dxf(path: str, tol: float = 1e-6) -> Model:
+    """Read a DXF: exactly when written by cellwall, else by merging end points within ``tol``."""
+    doc = _open(path)
+    msp = doc.modelspace()
+    kinds = ("POINT", "LINE", "3DFACE", "MESH", "LWPOLYLINE", "POLYLINE")
+    entities = [e for e in msp if e.dxftype() in kinds]
+    if not entities and APPID in doc.appids:
+        return Model()  # an empty cellwall model
+    if not entities:
+        raise InputError(
+            "no POINT, LINE, LWPOLYLINE, POLYLINE, 3DFACE or MESH entities in the model space",
+            path,
+        )
+    tagged = [e.has_xdata(APPID) for e in entities]
+    if all(tagged):
+        return _read_exact(entities, path)
+    return _read_drawn(entities, path, tol)
+
+
+def _open(path: str):
+    import ezdxf
+
+    with open(path, "rb") as f:
+        head = f.read(4096)
+    if b"\x00" in head and not head.startswith(b"AutoCAD Binary DXF"):
+        raise InputError("not a DXF file (binary data)", path, 1)
+    if not head.strip():
+        raise InputError("empty file (expected a DXF drawing)", path)
+    try:
+        return ezdxf.readfile(path)
+    except ezdxf.DXFStructureError as e:
+        msg = " ".join(str(e).split())
+        m = re.search(r"line (\d+)", msg)
+        raise InputError(
+            f"not a valid DXF file: {msg}", path, int(m.group(1)) if m else None
+        ) from None
+    except Exception as e:  # ezdxf raises several kinds for a damaged file
+        msg = " ".join(str(e).split()) or type(e).__name__
+        if "is not a DXF file" in msg:
+            msg = "no DXF group code / value structure found"
+        raise InputError(f"not a readable DXF file: {msg}", path) from None
+
+
+def _where(e) -> str:
+    return f"{e.dxftype()} entity #{e.dxf.handle}"
+
+
+def _xdata(e, path: str) -> list:
+    return [t.value for t in e.get_xdata(APPID)]
+
+
+def _read_exact(entities, path: str) -> Model:
+    node_rows, line_rows, cell_rows = [], [], []
+    for e in entities:
+        xd = _xdata(e, path)
+        kind = xd[0] if xd else None
+        try:
+            if kind == "node":
+                p = e.dxf.location
+                node_rows.append((int(xd[1]), p.x, p.y, p.z, _unesc(str(xd[2])), e))
+            elif kind == "line":
+                line_rows.append((int(xd[1]), int(xd[2]), int(xd[3]), _unesc(str(xd[4])), e))
+            elif kind == "cell":
+                cnt = int(xd[2])
+                vs = [int(v) for v in xd[3 : 3 + cnt]]
+                if len(vs) != cnt:
+                    raise ValueError(f"{cnt} vertex ids announced, {len(vs)} found")
+                cell_rows.append((int(xd[1]), vs, e))
+            else:
+                raise ValueError(f"unknown record kind {kind!r}")
+        except (ValueError, IndexError, TypeError) as err:
+            raise InputError(f"bad {APPID} XDATA ({err})", path, _where(e)) from None
+    xyz = np.array([r[1:4] for r in node_rows], float).reshape(-1, 3)
+    nodes = Table(
+        {
+            "id": np.array([r[0] for r in node_rows], np.int64),
+            "x": xyz[:, 0],
+            "y": xyz[:, 1],
+            "z": xyz[:, 2],
+            "tags": np.array([r[4] for r in node_rows] or [""], str)[: len(node_rows)],
+        }
+    )
+    lines = Table(
+        {
+            "id": np.array([r[0] for r in line_rows], np.int64),
+            "i": np.array([r[1] for r in line_rows], np.int64),
+            "j": np.array([r[2] for r in line_rows], np.int64),
+            "section": np.array([r[3] for r in line_rows] or [""], str)[: len(line_rows)],
+        }
+    )
+    cells = Table(
+        {
+            "id": np.array([r[0] for r in cell_rows], np.int64),
+            "nodes": Ragged.from_lists(r[1] for r in cell_rows),
+        }
+    )
+    model = Model({"nodes": nodes, "lines": lines, "cells": cells})
+    ents = {"nodes": node_rows, "lines": line_rows, "cells": cell_rows}
+    from ._convert import require_consistent
+
+    return require_consistent(
+        model, lambda t, r: (path, _where(ents[t][r][-1]) if t in ents and r >= 0 else None)
+    )
+
+
+def _read_drawn(entities, path: str, tol: float) -> Model:
+    from .clean import merge_nodes
+
+    pts: list[tuple[float, float, float]] = []
+    segs: list[tuple[int, int]] = []
+    seg_layer: list[str] = []
+    faces: list[list[int]] = []
+
+    def add(p) -> int:
+        pts.append((float(p[0]), float(p[1]), float(p[2]) if len(p) > 2 else 0.0))
+        return len(pts) - 1
+
+    for e in entities:
+        t = e.dxftype()
+        layer = e.dxf.layer
+        if t == "POINT":
+            add(e.dxf.location)
+        elif t == "LINE":
+            segs.append((add(e.dxf.start), add(e.dxf.end)))
+            seg_layer.append(layer)
+        elif t in ("LWPOLYLINE", "POLYLINE"):
+            if t == "POLYLINE" and (e.is_poly_face_mesh or e.is_polygon_mesh):
+                continue
+            vs = list(e.vertices_in_wcs()) if t == "LWPOLYLINE" else list(e.points_in_wcs())
+            ks = [add(v) for v in vs]
+            if e.is_closed and len(ks) > 2:
+                ks.append(ks[0])
+            for a, b in itertools.pairwise(ks):
+                segs.append((a, b))
+                seg_layer.append(layer)
+        elif t == "3DFACE":
+            vs = [e.dxf.get(f"vtx{k}") for k in range(4)]
+            uniq = [v for k, v in enumerate(vs) if v is not None and (k == 0 or v != vs[k - 1])]
+            if len(uniq) > 1 and uniq[-1] == uniq[0]:
+                uniq.pop()
+            faces.append([add(v) for v in uniq])
+        if pts and not all(np.isfinite(pts[-1])):
+            raise InputError("non-finite coordinate", path, _where(e))
+    n = len(pts)
+    ids = np.arange(1, n + 1)
+    segs_a = np.asarray(segs, np.int64).reshape(-1, 2) + 1
+    model = Model.from_arrays(
+        ids,
+        np.asarray(pts, float).reshape(-1, 3),
+        lines=segs_a,
+        cells=faces,
+        section=seg_layer,
+    )
+    model, _ = merge_nodes(model, tol)
+    # renumber the surviving nodes 1.. in drawing order
+    old = model.nodes["id"]
+    new = np.arange(1, len(old) + 1)
+    remap = np.zeros(n + 1, np.int64)
+    remap[old] = new
+    model.nodes["id"] = new
+    if len(model.lines):
+        model.lines["i"] = remap[model.lines["i"]]
+        model.lines["j"] = remap[model.lines["j"]]
+        model.lines["id"] = np.arange(1, len(model.lines) + 1)
+    if len(model.cells):
+        model.cells["nodes"] = model.cells["nodes"].map_values(lambda v: remap[v])
+        model.cells["id"] = np.arange(1, len(model.cells) + 1)
+    return model
