@@ -303,7 +303,7 @@ def _read_drawn(entities, path: str, tol: float) -> Model:
             uniq = [v for k, v in enumerate(vs) if v is not None and (k == 0 or v != vs[k - 1])]
             if len(uniq) > 1 and uniq[-1] == uniq[0]:
                 uniq.pop()
-            faces.append([add(v) for v in uniq])
+            faces.append([add(v) + 1 for v in uniq])
         if pts and not all(np.isfinite(pts[-1])):
             raise InputError("non-finite coordinate", path, _where(e))
     n = len(pts)

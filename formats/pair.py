@@ -179,6 +179,13 @@ def write_pair(model: Model, path: str, conn: str | None = None) -> list[str]:
     from .io import atomic_paths
 
     nodes_path, conn_path = partner_paths(path, conn)
+    import os
+
+    for p in (nodes_path, conn_path):  # fail before anything is replaced
+        if Path(p).is_dir():
+            raise InputError("is a directory, cannot write the pair here", p)
+        if Path(p).exists() and not os.access(p, os.W_OK):
+            raise InputError("permission denied", p)
     nodes_text, conn_text = dumps_pair(model)
     with atomic_paths([nodes_path, conn_path]) as (tn, tc):
         Path(tn).write_text(nodes_text, encoding="utf-8")
