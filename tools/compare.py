@@ -95,8 +95,8 @@ def row(model, name: str, case: str = "ULS") -> dict[str, object]:
     return r
 
 
-def markdown(rows: list[dict[str, object]]) -> str:
-    head = [c for c, _ in COLUMNS]
+def markdown(rows: list[dict[str, object]], head: list[str] | None = None) -> str:
+    head = head or [c for c, _ in COLUMNS]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         lines.append("| " + " | ".join(str(r[c]) for c in head) + " |")
@@ -113,6 +113,18 @@ def compare(
         list[str] | None, typer.Option(help="Row names, one per model (default: file stems).")
     ] = None,
     case: Annotated[str, typer.Option(help="Combination the results columns report.")] = "ULS",
+    params: Annotated[
+        str | None,
+        typer.Option(help="A sweep's parameter CSV: its columns join the rows by variant name."),
+    ] = None,
+    png: Annotated[
+        str | None,
+        typer.Option(help="Plot steel weight and max von Mises against --x (PNG)."),
+    ] = None,
+    x: Annotated[str, typer.Option(help="Column for the plot's horizontal axis.")] = "grid.size",
+    series: Annotated[str, typer.Option(help="Column that splits the plot into series.")] = (
+        "grid.rsc"
+    ),
     quiet: cli.QuietOpt = False,
     verbose: cli.VerboseOpt = False,
     version: cli.VersionOpt = None,
@@ -131,8 +143,12 @@ def compare(
     for k, path in enumerate(models):
         m = read_model(path)
         rows.append(row(m, name[k] if name else Path(path).stem, case))
+    fields = [c for c, _ in COLUMNS]
+    if params:
+        extra = join_params(rows, params)
+        fields = fields[:1] + extra + fields[1:]
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=[c for c, _ in COLUMNS], lineterminator="\n")
+    w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
     w.writeheader()
     w.writerows(rows)
     target = cli.resolve_output(output)
@@ -144,8 +160,75 @@ def compare(
         cli.info(f"wrote {target} ({len(rows)} models)")
     if md:
         with atomic_path(md) as tmp:
-            Path(tmp).write_text(markdown(rows))
+            Path(tmp).write_text(markdown(rows, fields))
         cli.info(f"wrote {md}")
+    if png:
+        plot_sweep(rows, png, x, series)
+        cli.info(f"wrote {png}")
+
+
+def join_params(rows: list[dict[str, object]], path: str) -> list[str]:
+    """Add the parameter columns of ``path`` (CSV with a ``variant`` column) to the rows."""
+    import csv
+
+    from cellwall.formats.errors import InputError
+
+    try:
+        with open(path, newline="") as f:
+            table = list(csv.DictReader(f))
+    except OSError as e:
+        raise InputError(f"cannot read: {e.strerror}", path) from None
+    if not table or "variant" not in table[0]:
+        raise InputError("a parameter table needs a 'variant' column", path, 1)
+    by_name = {r["variant"]: r for r in table}
+    extra = [c for c in table[0] if c != "variant"]
+    for r in rows:
+        p = by_name.get(str(r["model"]), {})
+        for c in extra:
+            r[c] = p.get(c, "")
+    return extra
+
+
+def plot_sweep(rows, path: str, x: str, series: str) -> None:
+    """Steel weight and max von Mises against ``x``, one line per value of ``series``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from cellwall.formats.errors import InputError
+    from cellwall.formats.io import atomic_path
+
+    def num(v):
+        try:
+            return float(v)
+        except (TypeError, ValueError):
+            return None
+
+    pts = [r for r in rows if num(r.get(x)) is not None and num(r.get("steel_t")) is not None]
+    if not pts:
+        raise InputError(f"no row has numbers in the columns {x!r} and steel_t to plot")
+    groups: dict[str, list] = {}
+    for r in pts:
+        groups.setdefault(str(r.get(series, "")), []).append(r)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
+    for label, rs in sorted(groups.items()):
+        rs = sorted(rs, key=lambda r: num(r[x]))
+        xs = [num(r[x]) for r in rs]
+        name = f"{series} = {label}" if label else "all"
+        axes[0].plot(xs, [num(r["steel_t"]) for r in rs], "o-", label=name)
+        axes[1].plot(xs, [num(r["max_vm_MPa"]) for r in rs], "o-", label=name)
+    axes[0].set_ylabel("steel weight [t]")
+    axes[1].set_ylabel("max von Mises, ULS [MPa]")
+    for ax in axes:
+        ax.set_xlabel(x)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"sweep: {len(pts)} variants")
+    fig.tight_layout()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
 
 
 def main() -> None:

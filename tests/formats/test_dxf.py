@@ -9,12 +9,13 @@ from pathlib import Path
 import ezdxf
 import numpy as np
 import pytest
+from ezdxf.lldxf.validator import is_valid_layer_name
+
 from cellwall.formats._samples import grid_model, model_differences, tagged_model
 from cellwall.formats.dxf import APPID, layer_name, read_dxf
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model
-from ezdxf.lldxf.validator import is_valid_layer_name
 
 GEOMETRY = ("nodes", "lines", "cells")
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from cellwall.formats._samples import grid_model, model_differences, tagged_model
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model

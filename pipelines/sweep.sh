@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Run a parameter sweep: pipelines/sweep.sh PARAMS.csv OUTDIR [CORES] [snakemake options...]
+#
+# Every row of PARAMS.csv is a variant (see pipelines/sweep/Snakefile for the columns).
+# Snakemake runs the variants on CORES cores (default 2), keeps going past a failed
+# variant, and this script then collects every finished variant into OUTDIR/summary.csv
+# and OUTDIR/summary.md (one row per variant, with its parameters), plots steel weight
+# and max von Mises against the grid size (OUTDIR/sweep.png) and lists the failures in
+# OUTDIR/failures.txt. Exit status 0 when every variant finished, 1 when some failed.
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+params=${1:?usage: pipelines/sweep.sh PARAMS.csv OUTDIR [CORES] [snakemake options...]}
+out=${2:?usage: pipelines/sweep.sh PARAMS.csv OUTDIR [CORES] [snakemake options...]}
+cores=${3:-2}
+shift $(( $# < 3 ? $# : 3 ))
+[ -f "$params" ] || { echo "sweep.sh: $params: no such file" >&2; exit 2; }
+command -v snakemake >/dev/null || { echo "sweep.sh: snakemake is not installed (pip install 'cellwall[sweep]')" >&2; exit 2; }
+mkdir -p "$out"
+snakemake -s "$here/sweep/Snakefile" --config params="$params" out="$out" \
+    --cores "$cores" --keep-going --rerun-incomplete --quiet rules "$@" \
+    2> "$out/snakemake.log"
+status=$?
+python3 - "$params" "$out" <<'PY'
+import csv, pathlib, sys
+params, out = sys.argv[1], pathlib.Path(sys.argv[2])
+rows = list(csv.DictReader(open(params, newline="")))
+done, failed = [], []
+steps = ["grid", "mesh", "uvmap", "loads", "solve", "members"]
+for r in rows:
+    v = r["variant"]
+    want = "designed.txt" if (r.get("members.method") or "").strip() else "solved.txt"
+    if (out / v / want).exists():
+        done.append(str(out / v / want))
+        continue
+    step = next((s for s in steps if (out / v / f"{s}.log").exists()
+                 and not (out / v / {"grid": "grid.txt", "mesh": "pattern.txt", "uvmap": "wall.txt",
+                                      "loads": "loaded.txt", "solve": "solved.txt",
+                                      "members": "designed.txt"}[s]).exists()), "?")
+    log = out / v / f"{step}.log"
+    last = log.read_text().strip().splitlines()[-1:] if log.exists() else ["not run"]
+    failed.append(f"{v}: step {step}: {last[0] if last else 'no message'}")
+(out / "done.txt").write_text("\n".join(done) + ("\n" if done else ""))
+(out / "failures.txt").write_text("\n".join(failed) + ("\n" if failed else ""))
+PY
+mapfile -t models < "$out/done.txt"
+if [ "${#models[@]}" -gt 0 ]; then
+    names=()
+    for m in "${models[@]}"; do names+=(--name "$(basename "$(dirname "$m")")"); done
+    cw-compare "${models[@]}" "${names[@]}" --params "$params" -o "$out/summary.csv" \
+        --md "$out/summary.md" --png "$out/sweep.png" -q || { echo "sweep.sh: collecting the summary failed" >&2; exit 1; }
+fi
+n_failed=$(grep -c . "$out/failures.txt" || true)
+echo "sweep.sh: ${#models[@]} variants finished, $n_failed failed; summary in $out/summary.csv" >&2
+if [ "$n_failed" -gt 0 ]; then
+    sed 's/^/sweep.sh: failed: /' "$out/failures.txt" >&2
+    exit 1
+fi
+[ "$status" -eq 0 ] || { echo "sweep.sh: snakemake failed (see $out/snakemake.log)" >&2; exit 1; }
+exit 0
