@@ -160,3 +160,21 @@ def test_roof_span_table_in_model_is_used():
     r = run(["-"], dumps(m))
     assert r.returncode == 0, r.stderr
     assert "roof" in r.stderr
+
+
+def test_roof_lengths_are_measured_in_plan():
+    # a rising top edge (z = 4 + 0.5 x): the roof area is span x plan length, not x 3D length
+    m = flat_wall(width=10, height=4, nx=5, nz=2)
+    top = m.has_tag("top")
+    z = m.nodes["z"].copy()
+    z[top] = 4 + 0.5 * m.nodes["x"][top]
+    m.nodes["z"] = z
+    L.generate(m, LAW, L.LoadSettings(), "law")
+    assert totals(m)["L2"][2] == pytest.approx(-12 * 20 * 10, rel=1e-12)
+
+
+def test_domain_models_are_refused():
+    m = flat_wall()
+    m.meta["space"] = "domain"
+    with pytest.raises(InputError, match="cw-uvmap"):
+        L.generate(m, LAW, L.LoadSettings(), "law")

@@ -126,13 +126,22 @@ def roof_loads(
     """Roof dead and live nodal forces (n,) in kN (downwards positive), edge length, area.
 
     The top-edge nodes (tag ``top``) are ordered along the edge; each carries
-    ``share x Q x span(L) x tributary length`` with L the length along the edge.
+    ``share x Q x span(L) x tributary length``. Lengths are measured in plan (the
+    edge projected on the ground, as the roof is drawn on the floor plans, thesis 7.4):
+    L is the plan length along the edge from its first node, and the tributary length
+    half of each neighbouring plan segment, so that span x tributary length is the
+    roof area the node carries.
     """
     top = model.has_tag("top")
     if not top.any():
         raise InputError("the model has no node tagged 'top' (the roof edge)")
+    if model.meta.get("space") == "domain":
+        raise InputError(
+            "the model lies in the unfolded domain (meta space domain): map it onto the "
+            "wall surface first (cw-uvmap)"
+        )
     rows = order_along_edge(model, top)
-    length_at, trib = tributary_lengths(model.xyz[rows])
+    length_at, trib = tributary_lengths(model.xyz[rows][:, :2])
     total = float(length_at[-1])
     law_l, law_s = law
     if s.span_fit:
