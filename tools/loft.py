@@ -1,0 +1,182 @@
+"""cw-loft: the wall surface from its bottom and top boundary curves (thesis 6.1), its
+unfolded domain (6.4.3) and the fabrication segments; the SNHM default with no input."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from . import cli
+
+app = cli.make_app("cw-loft")
+
+HELP = (
+    "Loft the ruled wall surface between a bottom and a top curve and write the surface "
+    "file that cw-grid, cw-mesh, cw-uvmap and cw-loads read.\n\n"
+    "Curves: two control-point files BOTTOM TOP (one 'x y z' per line, in sequence along "
+    "the curve, both in the same direction, as exported from Rhino), or one DXF holding "
+    "both (SPLINE, POLYLINE or LINE chain; layers BOTTOM and TOP unless --bottom-layer/"
+    "--top-layer). No curves: the built-in SNHM reconstruction. Curves are B-splines by "
+    "poles with clamped uniform knots. Units: m."
+)
+
+
+@app.command(help=HELP)
+@cli.guarded
+def loft(
+    curves: Annotated[
+        list[str] | None,
+        typer.Argument(help="BOTTOM TOP point files, or one DXF; none = the SNHM default."),
+    ] = None,
+    output: cli.OutputOpt = None,
+    degree: Annotated[int, typer.Option(help="Degree of the B-spline curves.")] = 3,
+    top_law: Annotated[
+        str | None,
+        typer.Option(
+            "--top-law",
+            metavar="FILE|thesis",
+            help="Impose the top heights by a law of plan length along the top curve: a "
+            "'length height' table file (m, piecewise linear) or 'thesis' for "
+            "Z = 15 + 18 L/118 (L <= 118 m), else 33 m.",
+        ),
+    ] = None,
+    roof_span: Annotated[
+        str | None,
+        typer.Option(
+            "--roof-span",
+            metavar="FILE",
+            help="Roof span law: 'length span' table (m) against plan length along the top "
+            "edge, for the roof loads (thesis 7.4).",
+        ),
+    ] = None,
+    bottom_layer: Annotated[str, typer.Option(help="DXF layer of the bottom curve.")] = "BOTTOM",
+    top_layer: Annotated[str, typer.Option(help="DXF layer of the top curve.")] = "TOP",
+    dxf: Annotated[
+        str | None,
+        typer.Option(
+            "--dxf",
+            metavar="PATH",
+            help="Also write a DXF of the curves, rulings and the domain outline (in u, v).",
+        ),
+    ] = None,
+    segments: Annotated[
+        tuple[int, int] | None,
+        typer.Option(
+            "--segments",
+            metavar="NU NV",
+            help="Cut the surface into NU x NV fabrication pieces (thesis 6.1); write them "
+            "with --segments-xlsx and/or --segments-dxf.",
+        ),
+    ] = None,
+    segments_xlsx: Annotated[
+        str | None, typer.Option(metavar="PATH", help="Pieces to xlsx, one row per piece.")
+    ] = None,
+    segments_dxf: Annotated[
+        str | None, typer.Option(metavar="PATH", help="Pieces to DXF, one layer per piece.")
+    ] = None,
+    quiet: cli.QuietOpt = False,
+    verbose: cli.VerboseOpt = False,
+    version: cli.VersionOpt = None,
+) -> None:
+    cli.setup(quiet, verbose)
+    from cellwall.formats.errors import InputError
+
+    if segments is not None and not (segments_xlsx or segments_dxf):
+        raise InputError("--segments needs --segments-xlsx PATH and/or --segments-dxf PATH")
+    if segments is None and (segments_xlsx or segments_dxf):
+        raise InputError("--segments-xlsx/--segments-dxf need --segments NU NV")
+    if segments is not None and min(segments) < 1:
+        raise InputError("--segments NU NV must be positive integers")
+    target = cli.resolve_output(output)
+    surface = _surface(curves or [], degree, top_law, roof_span, bottom_layer, top_layer)
+
+    from cellwall.formats.io import atomic_path, write_model
+    from cellwall.tools.surface.file import to_model
+
+    model = to_model(surface)
+    fig = surface.figures()
+    cli.info(
+        f"{model.meta.get('name', 'surface')}: wall length {fig['top_length']:.2f} m along the "
+        f"top, {fig['L_inner']:.2f} m at the base; height {fig['z_bottom']:.2f} to "
+        f"{fig['H_max']:.2f} m; area {fig['area']:.1f} m2"
+    )
+    cli.detail(f"top edge height {fig['H_min_top']:.3f} .. {fig['H_max']:.3f} m")
+    cli.detail(
+        f"lean from vertical (outward +) min/mean/max {fig['lean_min_deg']:.3f} / "
+        f"{fig['lean_mean_deg']:.3f} / {fig['lean_max_deg']:.3f} deg"
+    )
+    cli.detail(
+        f"developability: normal twist along a ruling up to {fig['twist_max_deg']:.4f} deg "
+        "(0 = developable)"
+    )
+    cli.detail(
+        f"mapping increment: L_inner {fig['L_inner']:.4f} m, L_outer {fig['L_outer']:.4f} m "
+        f"(cut at H_max {fig['H_max']:.3f} m)"
+    )
+    pieces = None
+    if segments is not None:
+        from cellwall.tools.surface.segments import segments as cut
+
+        pieces = cut(surface, *segments)
+        total = sum(p.area for p in pieces)
+        cli.info(f"{len(pieces)} segments, total area {total:.1f} m2")
+    model.provenance.append(cli.command_line())
+    for f in write_model(model, target, "native"):
+        cli.info(f"wrote {f}")
+    if dxf:
+        from cellwall.tools.surface.drawing import surface_dxf
+
+        with atomic_path(dxf) as tmp:
+            surface_dxf(surface, tmp)
+        cli.info(f"wrote {dxf}")
+    if pieces is not None:
+        from cellwall.tools.surface.drawing import segments_dxf as seg_dxf
+        from cellwall.tools.surface.segments import segments_xlsx as seg_xlsx
+
+        for path, writer in ((segments_xlsx, seg_xlsx), (segments_dxf, seg_dxf)):
+            if path:
+                with atomic_path(path) as tmp:
+                    writer(pieces, tmp)
+                cli.info(f"wrote {path}")
+
+
+def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
+    from cellwall.formats.errors import InputError
+    from cellwall.tools.surface.build import loft as build
+    from cellwall.tools.surface.build import read_law
+    from cellwall.tools.surface.curves import read_dxf_curves, read_point_file
+    from cellwall.tools.surface.snhm import THESIS_LAW_TABLE
+
+    law = None
+    if top_law == "thesis":
+        law = THESIS_LAW_TABLE.copy()
+    elif top_law is not None:
+        law = read_law(top_law, ("length", "height"))
+    span = read_law(roof_span, ("length", "span")) if roof_span else None
+    if not curves:
+        if law is not None or degree != 3:
+            cli.warn("no curves given: --top-law and --degree ignored (the SNHM default)")
+        from cellwall.tools.surface import snhm_surface
+
+        surface = snhm_surface()
+        if span is not None:
+            surface.roof_span = span
+        cli.detail("no curves given: the built-in SNHM reconstruction (see docs/surface.md)")
+        return surface
+    if len(curves) == 1 and curves[0].lower().endswith(".dxf"):
+        bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer)
+    elif len(curves) == 2:
+        bottom, top = read_point_file(curves[0]), read_point_file(curves[1])
+    else:
+        raise InputError(f"give two point files BOTTOM TOP or one DXF ({len(curves)} inputs given)")
+    name = {"name": "surface", "source": " ".join(curves)}
+    return build(bottom, top, degree, law, span, name)
+
+
+def main() -> None:
+    cli.run(app)
+
+
+if __name__ == "__main__":
+    main()

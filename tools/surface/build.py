@@ -1,0 +1,99 @@
+"""Lofting: the surface from two curves by poles, with the top heights optionally imposed
+by a law of plan length along the top curve (thesis 6.1)."""
+
+from __future__ import annotations
+
+import numpy as np
+from cellwall.formats.errors import InputError
+
+from .bspline import curve_by_poles, fit_poles, plan_length
+from .curves import CurvePoints, check_poles
+from .surface import Surface
+
+
+def read_law(path: str, columns: tuple[str, str] = ("length", "height")) -> np.ndarray:
+    """A piecewise-linear law: two numbers per line (``length value``), m; ``#`` comments."""
+    rows = []
+    with open(path, encoding="utf-8-sig") as f:
+        for no, raw in enumerate(f, start=1):
+            line = raw.split("#", 1)[0].replace(",", " ").split()
+            if not line:
+                continue
+            if len(line) != 2:
+                raise InputError(f"expected two numbers: {' '.join(columns)}", path, no)
+            try:
+                rows.append((float(line[0]), float(line[1]), no))
+            except ValueError:
+                if not rows and not all(_isnum(x) for x in line):
+                    continue  # a header row
+                raise InputError(f"not a number in {raw.strip()[:40]!r}", path, no) from None
+    if len(rows) < 2:
+        raise InputError(f"a law needs at least two rows of {' '.join(columns)}", path)
+    law = np.array([r[:2] for r in rows])
+    bad = np.flatnonzero(np.diff(law[:, 0]) <= 0)
+    if len(bad):
+        raise InputError(f"{columns[0]} must increase down the file", path, rows[bad[0] + 1][2])
+    return law
+
+
+def _isnum(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def impose_top_law(top_poles: np.ndarray, law: np.ndarray, degree: int = 3) -> np.ndarray:
+    """Top poles with z refitted so that z(t) follows ``law`` of the plan length along the
+    curve (x, y poles unchanged, so the plan and its lengths are unchanged)."""
+    curve = curve_by_poles(top_poles, degree)
+    n = 16 * len(top_poles) + 1
+    length = plan_length(curve, n)
+    t = np.linspace(0.0, 1.0, n)
+    z = np.interp(length, law[:, 0], law[:, 1])
+    out = top_poles.copy()
+    out[:, 2] = fit_poles(t, z, len(top_poles), degree)
+    lo, hi = law[:, 1].min(), law[:, 1].max()
+    out[:, 2] = np.clip(out[:, 2], lo, hi)  # convex hull: no overshoot at the law's kinks
+    return out
+
+
+def loft(
+    bottom: CurvePoints,
+    top: CurvePoints,
+    degree: int = 3,
+    top_law: np.ndarray | None = None,
+    roof_span: np.ndarray | None = None,
+    meta: dict[str, str] | None = None,
+) -> Surface:
+    """The ruled surface between the curves; InputError for unusable curves."""
+    if degree < 1 or degree > 7:
+        raise InputError(f"degree {degree} is not in 1..7")
+    check_poles(bottom, degree, "bottom")
+    check_poles(top, degree, "top")
+    top_poles = top.points
+    if top_law is not None:
+        top_poles = impose_top_law(top_poles, top_law, degree)
+    surface = Surface(bottom.points.copy(), top_poles, degree, top_law, roof_span, meta or {})
+    t = np.linspace(0.0, 1.0, 4097)
+    height = surface.top(t)[:, 2] - surface.bottom(t)[:, 2]
+    if height.min() <= 1e-6:
+        k = int(np.argmin(height))
+        pole = int(round(t[k] * (len(top_poles) - 1)))
+        raise InputError(
+            f"top curve is not above the bottom curve here (height {height[k]:.3f} m at "
+            f"t = {t[k]:.3f}); give the bottom curve first, then the top",
+            top.source,
+            top.place_of(pole),
+        )
+    b0, b1 = surface.bottom(np.array([0.0, 1.0])), surface.top(np.array([0.0, 1.0]))
+    if np.linalg.norm(b0[0, :2] - b1[0, :2]) > np.linalg.norm(b0[0, :2] - b1[1, :2]) and (
+        np.linalg.norm(b0[1, :2] - b1[1, :2]) > np.linalg.norm(b0[1, :2] - b1[0, :2])
+    ):
+        raise InputError(
+            "top curve runs the other way round from the bottom curve (the rulings would "
+            "cross): list both curves' points in the same direction",
+            top.source,
+        )
+    return surface

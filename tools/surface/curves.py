@@ -1,0 +1,202 @@
+"""Reading boundary curves: control-point files (one ``x y z`` per line, in sequence along
+the curve, as Rhino exports them) and DXF curves (SPLINE, POLYLINE/LWPOLYLINE, LINE
+chains) by layer. Every problem is an InputError naming the file and line or entity."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from cellwall.formats.errors import InputError
+
+
+@dataclass
+class CurvePoints:
+    """Poles of one curve, where they came from, and the place of each pole."""
+
+    points: np.ndarray  # (n, 3), m
+    source: str
+    places: list  # line number (int) or entity description (str) of each pole
+
+    def place_of(self, k: int):
+        return self.places[min(max(k, 0), len(self.places) - 1)]
+
+
+def _numbers(fields: list[str]) -> list[float]:
+    return [float(f) for f in fields]
+
+
+def read_point_file(path: str) -> CurvePoints:
+    """``x y z`` per line (spaces, tabs or commas; ``#`` comments; decimal commas when
+    the fields are space-separated, as in '16,47 21,94 15,56')."""
+    try:
+        with open(path, encoding="utf-8-sig") as f:
+            text = f.read()
+    except UnicodeDecodeError:
+        raise InputError("not a text file of x y z control points", path) from None
+    pts, lines = [], []
+    for no, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        fields = line.replace("\t", " ").split()
+        if len(fields) == 3 and all(f.count(",") == 1 and "." not in f for f in fields):
+            fields = [f.replace(",", ".") for f in fields]  # decimal commas
+        elif len(fields) == 1 or "," in line:
+            fields = [f for f in line.replace(",", " ").split()]
+        if len(fields) != 3:
+            raise InputError(
+                f"expected 3 numbers x y z, found {len(fields)} fields: {line[:40]!r}", path, no
+            )
+        try:
+            xyz = _numbers(fields)
+        except ValueError:
+            raise InputError(f"not a number in {line[:40]!r}", path, no) from None
+        if not np.isfinite(xyz).all():
+            raise InputError(f"non-finite coordinate in {line[:40]!r}", path, no)
+        pts.append(xyz)
+        lines.append(no)
+    if not pts:
+        raise InputError("no control points (expected one x y z per line)", path)
+    return CurvePoints(np.array(pts, dtype=float), path, lines)
+
+
+def read_dxf_curves(path: str, bottom_layer: str, top_layer: str) -> tuple[CurvePoints, ...]:
+    """The bottom and top curves of a DXF, each the single curve on its layer."""
+    import ezdxf
+
+    try:
+        doc = ezdxf.readfile(path)
+    except (OSError, ezdxf.DXFStructureError) as e:
+        raise InputError(f"not a readable DXF ({e})", path) from None
+    msp = doc.modelspace()
+    found = {}
+    layers = sorted({e.dxf.layer for e in msp})
+    for role, layer in (("bottom", bottom_layer), ("top", top_layer)):
+        ents = [e for e in msp if e.dxf.layer.lower() == layer.lower()]
+        ents = [e for e in ents if e.dxftype() in ("SPLINE", "POLYLINE", "LWPOLYLINE", "LINE")]
+        if not ents:
+            raise InputError(
+                f"no {role} curve: no SPLINE, POLYLINE or LINE on layer {layer!r} "
+                f"(layers present: {', '.join(layers) or 'none'}; "
+                f"choose with --{role}-layer)",
+                path,
+            )
+        found[role] = _entities_to_points(ents, path)
+    return found["bottom"], found["top"]
+
+
+def _entities_to_points(ents, path: str) -> CurvePoints:
+    kinds = {e.dxftype() for e in ents}
+    if kinds != {"LINE"} and len(ents) > 1:
+        names = ", ".join(f"{e.dxftype()} #{e.dxf.handle}" for e in ents[:4])
+        raise InputError(f"several curves on one layer ({names}); keep one per layer", path)
+    e = ents[0]
+    where = f"{e.dxftype()} entity #{e.dxf.handle}"
+    if e.dxftype() == "SPLINE":
+        pts = np.array([tuple(p) for p in e.control_points], dtype=float)
+        if len(pts) == 0:
+            pts = np.array([tuple(p) for p in e.fit_points], dtype=float)
+    elif e.dxftype() == "LWPOLYLINE":
+        z = float(e.dxf.elevation)
+        pts = np.array([(p[0], p[1], z) for p in e.get_points("xy")], dtype=float)
+    elif e.dxftype() == "POLYLINE":
+        pts = np.array([tuple(v.dxf.location) for v in e.vertices], dtype=float)
+    else:
+        return _line_chain(ents, path)
+    return CurvePoints(pts, path, [where] * len(pts))
+
+
+def _line_chain(ents, path: str, tol: float = 1e-6) -> CurvePoints:
+    """Order LINE entities into one open chain by matching end points."""
+    seg = np.array([(tuple(e.dxf.start), tuple(e.dxf.end)) for e in ents], dtype=float)
+    names = [f"LINE entity #{e.dxf.handle}" for e in ents]
+    ends = seg.reshape(-1, 3)
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(ends)
+    pairs = tree.query_pairs(tol, output_type="ndarray")
+    degree = np.zeros(len(ends), dtype=int)
+    partner = np.full(len(ends), -1)
+    for a, b in pairs:
+        if a // 2 != b // 2:
+            degree[a] += 1
+            degree[b] += 1
+            partner[a], partner[b] = b, a
+    if (degree > 1).any():
+        k = int(np.flatnonzero(degree > 1)[0]) // 2
+        raise InputError("LINE chain branches here; a curve must be one open chain", path, names[k])
+    free = np.flatnonzero(degree == 0)
+    if len(free) != 2:
+        k = int(free[2]) // 2 if len(free) > 2 else 0
+        raise InputError("LINE entities do not form one open chain", path, names[k])
+    cur = int(free[0])
+    pts, places = [], []
+    for _ in range(len(ents)):
+        s = cur // 2
+        pts.append(ends[cur])
+        places.append(names[s])
+        other = cur ^ 1
+        cur = partner[other]
+        if cur < 0:
+            pts.append(ends[other])
+            places.append(names[s])
+            break
+    return CurvePoints(np.array(pts), path, places)
+
+
+def check_poles(curve: CurvePoints, degree: int, role: str) -> None:
+    """Enough poles, no repeated pole, no self-crossing in plan."""
+    n = len(curve.points)
+    if n < degree + 1:
+        raise InputError(
+            f"{role} curve has {n} control points; a degree-{degree} curve needs at least "
+            f"{degree + 1}",
+            curve.source,
+        )
+    gap = np.linalg.norm(np.diff(curve.points, axis=0), axis=1)
+    if (gap < 1e-9).any():
+        k = int(np.flatnonzero(gap < 1e-9)[0]) + 1
+        raise InputError(
+            f"{role} control point repeats the one before it", curve.source, curve.place_of(k)
+        )
+    crossing = _self_crossing(curve.points, degree)
+    if crossing is not None:
+        raise InputError(
+            f"{role} curve crosses itself in plan here: are the points listed in sequence "
+            "along the curve?",
+            curve.source,
+            curve.place_of(crossing),
+        )
+
+
+def _self_crossing(poles: np.ndarray, degree: int) -> int | None:
+    """Index of the pole nearest the first plan self-crossing of the curve, or None."""
+    from scipy.spatial import cKDTree
+
+    from .bspline import curve_by_poles
+
+    c = curve_by_poles(poles, degree)
+    p = c(np.linspace(0.0, 1.0, max(400, 16 * len(poles))))[:, :2]
+    a, b = p[:-1], p[1:]
+    mid = (a + b) / 2
+    half = np.linalg.norm(b - a, axis=1).max()
+    pairs = cKDTree(mid).query_pairs(2 * half + 1e-12, output_type="ndarray")
+    if len(pairs) == 0:
+        return None
+    i, j = pairs.min(axis=1), pairs.max(axis=1)
+    keep = j - i > 1
+    i, j = i[keep], j[keep]
+
+    def orient(p, q, r):
+        return np.sign(
+            (q[:, 0] - p[:, 0]) * (r[:, 1] - p[:, 1]) - (q[:, 1] - p[:, 1]) * (r[:, 0] - p[:, 0])
+        )
+
+    hit = (orient(a[i], b[i], a[j]) * orient(a[i], b[i], b[j]) < 0) & (
+        orient(a[j], b[j], a[i]) * orient(a[j], b[j], b[i]) < 0
+    )
+    if not hit.any():
+        return None
+    where = mid[i[hit][0]]
+    return int(np.argmin(np.linalg.norm(poles[:, :2] - where, axis=1)))

@@ -1,0 +1,262 @@
+"""The ruled (lofted) surface between a bottom and a top curve, and its horizontal cuts.
+
+A ruling joins ``B(t)`` and ``C(t)`` (same curve parameter ``t``). The horizontal plane at
+height ``z`` cuts the ruling at ``s = (z - Bz) / (Cz - Bz)``, so the cut curve is, in plan,
+
+    q(t; z) = P(t) + z Q(t),   P = Bxy - Bz / Dz * Dxy,   Q = Dxy / Dz,   D = C - B
+
+(rulings extended as straight lines beyond the curves where needed). Its plan length from
+the left edge is ``l(t; z) = int_0^t |P' + z Q'| dt``. ``P`` and ``Q`` are held as degree-7
+polynomials on fine sub-intervals of the knot spans (exact when ``Dz`` is constant);
+``l(t_k; z)`` at each break point is a Chebyshev series in ``z``; inside a sub-interval the
+length is integrated by Gauss-Legendre. Mapping is vectorised Newton on these.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.polynomial import chebyshev as cheb
+from scipy.interpolate import BSpline
+
+_DEG = 7  # degree of the local polynomials of P and Q
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+
+
+class OutsideSurface(ValueError):
+    """Points that fall outside the (slightly extended) surface; ``index`` names them."""
+
+    def __init__(self, message: str, index: np.ndarray):
+        super().__init__(message)
+        self.index = index
+
+
+def _break_points(bottom: BSpline, top: BSpline, min_pieces: int = 2048) -> np.ndarray:
+    knots = np.unique(np.concatenate([bottom.t, top.t]))
+    knots = knots[(knots >= 0.0) & (knots <= 1.0)]
+    r = max(1, int(np.ceil(min_pieces / (len(knots) - 1))))
+    frac = np.arange(r) / r
+    inner = (knots[:-1, None] + np.diff(knots)[:, None] * frac).ravel()
+    return np.concatenate([inner, [1.0]])
+
+
+class RuledSurface:
+    """Numerics of the ruled surface ``B(t) + s (C(t) - B(t))``, t, s in [0, 1]; metres."""
+
+    def __init__(self, bottom: BSpline, top: BSpline):
+        self.bottom, self.top = bottom, top
+        self.tk = _break_points(bottom, top)
+        self.h = np.diff(self.tk)
+        k = len(self.h)
+        # Chebyshev points inside each sub-interval; fit P, Q there.
+        xs = np.cos(np.pi * (np.arange(_DEG + 1) + 0.5) / (_DEG + 1))
+        t = (self.tk[:-1, None] + (xs + 1) / 2 * self.h[:, None]).ravel()
+        pq = self._pq_exact(t).reshape(k, _DEG + 1, 4)
+        vinv = np.linalg.inv(np.polynomial.polynomial.polyvander(xs, _DEG))
+        self.coef = np.einsum("pj,kjc->kpc", vinv, pq)  # (k, deg+1, 4) ascending powers
+        self.dcoef = self.coef[:, 1:, :] * np.arange(1, _DEG + 1)[None, :, None]
+        self.ddcoef = self.dcoef[:, 1:, :] * np.arange(1, _DEG)[None, :, None]
+        dz = self.top(self.tk)[:, 2] - self.bottom(self.tk)[:, 2]
+        self.min_height = float(dz.min())
+        self.z_bottom = float(self.bottom(self.tk)[:, 2].min())
+        self.z_top = float(self.top(self.tk)[:, 2].max())
+        pad = 0.05 * (self.z_top - self.z_bottom)
+        self.z_lo, self.z_hi = self.z_bottom - pad, self.z_top + pad
+        self._build_length_series()
+        self.L_inner = float(self.cut_length(np.array([self.z_bottom]))[0])
+        self.L_outer = float(self.cut_length(np.array([self.z_top]))[0])
+        self._build_guess_table()
+
+    # -- exact quantities from the B-splines -------------------------------------------------
+    def _pq_exact(self, t: np.ndarray) -> np.ndarray:
+        b, c = self.bottom(t), self.top(t)
+        d = c - b
+        q = d[:, :2] / d[:, 2:3]
+        p = b[:, :2] - b[:, 2:3] * q
+        return np.hstack([p, q])
+
+    # -- local polynomials ----------------------------------------------------------------------
+    def _locate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        k = np.clip(np.searchsorted(self.tk, t, side="right") - 1, 0, len(self.h) - 1)
+        x = 2.0 * (t - self.tk[k]) / self.h[k] - 1.0
+        return k, x
+
+    @staticmethod
+    def _horner(coef: np.ndarray, k: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """Evaluate the (k, p, 4) polynomials at local x; x may be (n,) or (n, g)."""
+        c = coef[k]  # (n, p, 4)
+        if x.ndim == 1:
+            out = c[:, -1, :].copy()
+            for p in range(c.shape[1] - 2, -1, -1):
+                out = out * x[:, None] + c[:, p, :]
+            return out
+        out = np.broadcast_to(c[:, None, -1, :], (*x.shape, 4)).copy()
+        for p in range(c.shape[1] - 2, -1, -1):
+            out *= x[..., None]
+            out += c[:, None, p, :]
+        return out
+
+    def pq(self, t: np.ndarray, nu: int = 0) -> np.ndarray:
+        """(n, 4) = Px, Py, Qx, Qy (or their ``nu``-th t-derivative) at parameters ``t``."""
+        t = np.asarray(t, dtype=float)
+        k, x = self._locate(t)
+        coef = (self.coef, self.dcoef, self.ddcoef)[nu]
+        return self._horner(coef, k, x) * (2.0 / self.h[k, None]) ** nu
+
+    def point(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """(n, 3) surface points on the cut at height ``z`` at parameter ``t``."""
+        v = self.pq(t)
+        return np.column_stack([v[:, 0] + z * v[:, 2], v[:, 1] + z * v[:, 3], z])
+
+    def tangent(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """(n, 2) plan derivative dq/dt of the cut at height ``z``."""
+        d = self.pq(t, 1)
+        return np.column_stack([d[:, 0] + z * d[:, 2], d[:, 1] + z * d[:, 3]])
+
+    def speed(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """|dq/dt| of the cut at height z (m per unit t)."""
+        return np.linalg.norm(self.tangent(t, z), axis=1)
+
+    def _partial(self, k: np.ndarray, t: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """Plan length of the cut at z from break point ``tk[k]`` to ``t`` (Gauss)."""
+        a = self.tk[k]
+        frac = (t - a) / self.h[k]  # in local units
+        x = frac[:, None] * (_GAUSS_X[None, :] + 1.0) - 1.0  # (n, g) local coordinates
+        d = self._horner(self.dcoef, k, x)  # (n, g, 4), d/dx
+        vx = d[..., 0] + z[:, None] * d[..., 2]
+        vy = d[..., 1] + z[:, None] * d[..., 3]
+        f = np.sqrt(vx * vx + vy * vy)  # |dq/dx|
+        return (f @ _GAUSS_W) * frac  # dx-interval length = 2*frac, Gauss weight half
+
+    # -- cumulative lengths at break points: Chebyshev series in z -------------------------
+    def _zeta(self, z: np.ndarray) -> np.ndarray:
+        return (2.0 * z - (self.z_lo + self.z_hi)) / (self.z_hi - self.z_lo)
+
+    def _build_length_series(self) -> None:
+        k = len(self.h)
+        kk = np.repeat(np.arange(k), 1)
+        for m in (16, 24, 32, 48, 64):
+            nodes = np.cos(np.pi * (np.arange(m) + 0.5) / m)
+            zs = self.z_lo + (nodes + 1) / 2 * (self.z_hi - self.z_lo)
+            seg = np.empty((k, m))
+            for j, z in enumerate(zs):
+                seg[:, j] = self._partial(kk, self.tk[1:], np.full(k, z))
+            cum = np.vstack([np.zeros((1, m)), np.cumsum(seg, axis=0)])  # (k+1, m)
+            coef = np.linalg.solve(cheb.chebvander(nodes, m - 1), cum.T).T  # (k+1, m)
+            tail = np.abs(coef[-1, -3:]).max()
+            if tail < 1e-13 * max(abs(coef[-1, 0]), 1.0):
+                break
+        self.lcoef = coef
+        self.series_tail = float(tail)
+
+    def _series(self, k: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """l(tk[k]; z) by Clenshaw on the gathered coefficient rows."""
+        x = self._zeta(z)
+        c = self.lcoef
+        b1 = np.zeros_like(x)
+        b2 = np.zeros_like(x)
+        for j in range(c.shape[1] - 1, 0, -1):
+            b1, b2 = 2.0 * x * b1 - b2 + c[k, j], b1
+        return x * b1 - b2 + c[k, 0]
+
+    def length(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """Plan length l(t; z) along the horizontal cut at height z from t = 0, m."""
+        t = np.asarray(t, dtype=float)
+        z = np.asarray(z, dtype=float)
+        k, _ = self._locate(t)
+        return self._series(k, z) + self._partial(k, t, z)
+
+    def cut_length(self, z: np.ndarray) -> np.ndarray:
+        """Plan length of the whole cut (t from 0 to 1) at height z, m."""
+        z = np.asarray(z, dtype=float)
+        return self._series(np.full(z.shape, len(self.h)), z)
+
+    # -- inverse of l(.; z) -------------------------------------------------------------------
+    def _build_guess_table(self) -> None:
+        self.gz = np.linspace(self.z_lo, self.z_hi, 65)
+        self.glam = np.linspace(0.0, 1.0, 4097)
+        rows = []
+        kall = np.arange(len(self.tk))
+        for z in self.gz:
+            lk = self._series(kall, np.full(len(kall), z))
+            rows.append(np.interp(self.glam, lk / lk[-1], self.tk))
+        self.gt = np.array(rows)
+
+    def _guess_t(self, ell: np.ndarray, z: np.ndarray) -> np.ndarray:
+        lam = ell / self.cut_length(z)
+        fj = np.clip((z - self.gz[0]) / (self.gz[1] - self.gz[0]), 0, len(self.gz) - 1.000001)
+        j = fj.astype(np.int64)
+        wj = fj - j
+        fi = np.clip(lam, 0.0, 1.0) * (len(self.glam) - 1)
+        i = np.minimum(fi.astype(np.int64), len(self.glam) - 2)
+        wi = fi - i
+        g = self.gt
+        t0 = (1 - wi) * g[j, i] + wi * g[j, i + 1]
+        t1 = (1 - wi) * g[j + 1, i] + wi * g[j + 1, i + 1]
+        t = (1 - wj) * t0 + wj * t1
+        # outside [0, 1] in length: extrapolate along the end speed
+        lo, hi = lam < 0, lam > 1
+        if lo.any() or hi.any():
+            lt = self.cut_length(z)
+            t = np.where(lo, ell / self.speed(np.zeros_like(z), z), t)
+            t = np.where(hi, 1.0 + (ell - lt) / self.speed(np.ones_like(z), z), t)
+        return t
+
+    def solve_t(self, ell: np.ndarray, z: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+        """The parameter t where the cut at height z has plan length ``ell`` from t = 0."""
+        ell = np.asarray(ell, dtype=float)
+        z = np.asarray(z, dtype=float)
+        t = self._guess_t(ell, z)
+        scale = max(self.L_inner, self.L_outer)
+        for _ in range(12):
+            f = self.length(t, z) - ell
+            t = t - f / self.speed(t, z)
+            if np.abs(f).max(initial=0.0) < tol * scale:
+                break
+        return t
+
+    # -- plan-nearest parameter of a point on its cut ----------------------------------------
+    def project_t(self, xyz: np.ndarray, t0: np.ndarray | None = None) -> np.ndarray:
+        """Parameter t of the point of the cut at height z nearest (in plan) to ``xyz``."""
+        xyz = np.asarray(xyz, dtype=float)
+        z = xyz[:, 2]
+        if t0 is None:
+            t0 = self._nearest_sample(xyz)
+        t = t0
+        for _ in range(30):
+            v = self.pq(t)
+            d1 = self.pq(t, 1)
+            d2 = self.pq(t, 2)
+            r = np.column_stack(
+                [v[:, 0] + z * v[:, 2] - xyz[:, 0], v[:, 1] + z * v[:, 3] - xyz[:, 1]]
+            )
+            q1 = np.column_stack([d1[:, 0] + z * d1[:, 2], d1[:, 1] + z * d1[:, 3]])
+            q2 = np.column_stack([d2[:, 0] + z * d2[:, 2], d2[:, 1] + z * d2[:, 3]])
+            g = (r * q1).sum(1)
+            gp = (q1 * q1).sum(1) + (r * q2).sum(1)
+            step = g / np.where(gp > 0, gp, (q1 * q1).sum(1))
+            t = t - step
+            if np.abs(step).max(initial=0.0) < 1e-15:
+                break
+        return t
+
+    def _nearest_sample(self, xyz: np.ndarray) -> np.ndarray:
+        from scipy.spatial import cKDTree
+
+        if not hasattr(self, "_tree"):
+            ts = np.linspace(-0.02, 1.02, 4 * len(self.h) + 1)
+            zs = np.linspace(self.z_lo, self.z_hi, 33)
+            tt, zz = np.meshgrid(ts, zs, indexing="ij")
+            pts = self.point(tt.ravel(), zz.ravel())
+            self._tree = cKDTree(pts)
+            self._tree_t = tt.ravel()
+        _, idx = self._tree.query(xyz)
+        return self._tree_t[idx]
+
+    # -- normals --------------------------------------------------------------------------------
+    def raw_normals(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """Unit normals dp/dt x dp/dz (right of the curve direction, seen from above)."""
+        v = self.pq(t)
+        d = self.pq(t, 1)
+        qx, qy = d[:, 0] + z * d[:, 2], d[:, 1] + z * d[:, 3]
+        n = np.column_stack([qy, -qx, qx * v[:, 3] - qy * v[:, 2]])
+        return n / np.linalg.norm(n, axis=1, keepdims=True)

@@ -1,0 +1,77 @@
+"""cw-uvmap: map a model from the unfolded domain onto the 3D wall surface (thesis 6.4.3),
+or back with --inverse; node ids, order and connectivity are kept unchanged."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from . import cli
+
+app = cli.make_app("cw-uvmap")
+
+HELP = (
+    "Map a 2D pattern model (x = u, the scaled length along the wall, y = v, the height; "
+    "z = 0) onto the wall surface, as thesis 6.4.3: the horizontal cut at height v, the "
+    "length along it u * L_scaled(v) / L_inner. Writes x y z, node normals nx ny nz "
+    "(outer face), line orientation vectors vx vy vz (local y normal to the surface) and "
+    "keeps u v as node columns. Node ids, order and connectivity are unchanged. "
+    "Prints the length distortion (3D / 2D line length) on stderr. Units: m."
+)
+
+
+@app.command(help=HELP)
+@cli.guarded
+def uvmap(
+    input: cli.InputArg = "-",
+    output: cli.OutputOpt = None,
+    surface: Annotated[
+        str | None,
+        typer.Option(
+            "--surface", metavar="FILE", help="Surface file from cw-loft (default: SNHM)."
+        ),
+    ] = None,
+    method: Annotated[
+        str,
+        typer.Option(
+            help="thesis: the cut-length increment of 6.4.3; exact: unroll the ruled "
+            "strips isometrically (domain = the development; see docs/surface.md)."
+        ),
+    ] = "thesis",
+    inverse: Annotated[
+        bool, typer.Option("--inverse", help="Unfold a 3D model back to the domain.")
+    ] = False,
+    from_: cli.FromOpt = None,
+    to: cli.ToOpt = None,
+    quiet: cli.QuietOpt = False,
+    verbose: cli.VerboseOpt = False,
+    version: cli.VersionOpt = None,
+) -> None:
+    cli.setup(quiet, verbose)
+    from cellwall.formats.errors import InputError
+
+    if method not in ("thesis", "exact"):
+        raise InputError(f"--method {method!r}: choose thesis or exact")
+    target = cli.resolve_output(output)
+    model = cli.read_input(input, from_)
+    source = "<stdin>" if input == "-" else input
+    from cellwall.tools.surface import load_surface
+    from cellwall.tools.surface.mapping import map_model, unmap_model
+
+    surf = load_surface(surface)
+    if inverse:
+        out, report = unmap_model(model, surf, method, source)
+    else:
+        out, report = map_model(model, surf, method, source)
+    for line in report:
+        cli.info(line)
+    cli.write_output(out, target, to)
+
+
+def main() -> None:
+    cli.run(app)
+
+
+if __name__ == "__main__":
+    main()
