@@ -18,7 +18,7 @@ def clamped_knots(n_poles: int, degree: int) -> np.ndarray:
 def curve_by_poles(poles: np.ndarray, degree: int = 3) -> BSpline:
     """The clamped B-spline curve with ``poles`` (n, d) as control points, t in [0, 1]."""
     poles = np.asarray(poles, dtype=float)
-    return BSpline(clamped_knots(len(poles), degree), poles, degree, extrapolate=False)
+    return BSpline(clamped_knots(len(poles), degree), poles, degree, extrapolate=True)
 
 
 def fit_poles(t: np.ndarray, points: np.ndarray, n_poles: int, degree: int = 3) -> np.ndarray:

@@ -43,9 +43,9 @@ def to_model(surface: Surface) -> Model:
     return Model(tables, meta)
 
 
-def domain_tables(surface: Surface) -> dict[str, Table]:
+def domain_tables(surface: Surface, method: str = "thesis") -> dict[str, Table]:
     """The ``domain`` (and ``roof_span``) tables to copy into pattern models."""
-    uv, edges = surface.domain()
+    uv, edges = surface.domain(method=method)
     out = {
         "domain": Table(
             {
@@ -63,10 +63,10 @@ def domain_tables(surface: Surface) -> dict[str, Table]:
     return out
 
 
-def model_with_domain(model: Model, surface: Surface) -> Model:
+def model_with_domain(model: Model, surface: Surface, method: str = "thesis") -> Model:
     """A copy of ``model`` carrying the surface's domain (and roof span) tables."""
     out = model.copy()
-    out.tables.update(domain_tables(surface))
+    out.tables.update(domain_tables(surface, method))
     return out
 
 

@@ -52,11 +52,7 @@ def map_model(
     uv = xyz[:, :2].copy()
     report = []
     try:
-        p3 = surface.to_3d(uv, method)
-        normals = surface.normals(uv, method)
-        ij = model.line_nodes()
-        mid = (uv[ij[:, 0]] + uv[ij[:, 1]]) / 2 if len(ij) else np.zeros((0, 2))
-        mid_n = surface.normals(mid, method) if len(ij) else np.zeros((0, 3))
+        p3, normals = surface.map_points(uv, method)
     except OutsideSurface as e:
         raise _outside(model, e, uv, surface, source) from None
     if method == "thesis" and len(uv):
@@ -74,7 +70,10 @@ def map_model(
     nodes["x"], nodes["y"], nodes["z"] = p3[:, 0], p3[:, 1], p3[:, 2]
     nodes["nx"], nodes["ny"], nodes["nz"] = normals[:, 0], normals[:, 1], normals[:, 2]
     nodes["u"], nodes["v"] = uv[:, 0], uv[:, 1]
+    ij = model.line_nodes()
     if len(ij):
+        # local y: the mean of the end normals, made perpendicular to the member
+        mid_n = normals[ij[:, 0]] + normals[ij[:, 1]]
         e = p3[ij[:, 1]] - p3[ij[:, 0]]
         l3 = np.linalg.norm(e, axis=1)
         l2 = np.linalg.norm(uv[ij[:, 1]] - uv[ij[:, 0]], axis=1)
@@ -90,7 +89,7 @@ def map_model(
                 f"length distortion 3D/2D over {int(ok.sum())} lines: min {r.min():.5f}, "
                 f"mean {r.mean():.5f}, max {r.max():.5f}"
             )
-    for name, table in domain_tables(surface).items():
+    for name, table in domain_tables(surface, method).items():
         out.tables.setdefault(name, table)
     out.meta["space"] = "3d"
     out.meta["mapping"] = method
@@ -132,6 +131,6 @@ def unmap_model(
     nodes["x"], nodes["y"], nodes["z"] = uv[:, 0], uv[:, 1], np.zeros(len(uv))
     out.meta["space"] = "domain"
     out.meta.pop("mapping", None)
-    for name, table in domain_tables(surface).items():
+    for name, table in domain_tables(surface, method).items():
         out.tables.setdefault(name, table)
     return out, report

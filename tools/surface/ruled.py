@@ -39,6 +39,22 @@ def _break_points(bottom: BSpline, top: BSpline, min_pieces: int = 2048) -> np.n
     return np.concatenate([inner, [1.0]])
 
 
+def _columns(coef: np.ndarray) -> list[list[np.ndarray]]:
+    """Contiguous 1-D columns [power][component] of a (k, p, 4) coefficient array (cached)."""
+    key = id(coef)
+    hit = _COLUMN_CACHE.get(key)
+    if hit is None or hit[0] is not coef:
+        cols = [
+            [np.ascontiguousarray(coef[:, p, c]) for c in range(4)] for p in range(coef.shape[1])
+        ]
+        hit = (coef, cols)
+        _COLUMN_CACHE[key] = hit
+    return hit[1]
+
+
+_COLUMN_CACHE: dict[int, tuple] = {}
+
+
 class RuledSurface:
     """Numerics of the ruled surface ``B(t) + s (C(t) - B(t))``, t, s in [0, 1]; metres."""
 
@@ -55,6 +71,11 @@ class RuledSurface:
         self.coef = np.einsum("pj,kjc->kpc", vinv, pq)  # (k, deg+1, 4) ascending powers
         self.dcoef = self.coef[:, 1:, :] * np.arange(1, _DEG + 1)[None, :, None]
         self.ddcoef = self.dcoef[:, 1:, :] * np.arange(1, _DEG)[None, :, None]
+        kb = np.arange(k + 1)
+        ones = np.ones(k + 1)
+        dk = self._horner(self.dcoef, np.minimum(kb, k - 1), np.where(kb < k, -ones, ones))
+        self.dk = dk * (2.0 / self.h[np.minimum(kb, k - 1), None])  # dP/dt, dQ/dt at tk
+        self.dkT = np.ascontiguousarray(self.dk.T)
         dz = self.top(self.tk)[:, 2] - self.bottom(self.tk)[:, 2]
         self.min_height = float(dz.min())
         self.z_bottom = float(self.bottom(self.tk)[:, 2].min())
@@ -82,25 +103,46 @@ class RuledSurface:
 
     @staticmethod
     def _horner(coef: np.ndarray, k: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """Evaluate the (k, p, 4) polynomials at local x; x may be (n,) or (n, g)."""
-        c = coef[k]  # (n, p, 4)
-        if x.ndim == 1:
-            out = c[:, -1, :].copy()
-            for p in range(c.shape[1] - 2, -1, -1):
-                out = out * x[:, None] + c[:, p, :]
-            return out
-        out = np.broadcast_to(c[:, None, -1, :], (*x.shape, 4)).copy()
-        for p in range(c.shape[1] - 2, -1, -1):
+        """Evaluate the (k, p, 4) polynomials at local x (n,): (n, 4).
+
+        Works on contiguous 1-D coefficient columns (np.take), which is several times
+        faster than gathering (n, p, 4) blocks."""
+        cols = _columns(coef)
+        out = np.empty((len(k), 4))
+        for c in range(4):
+            acc = np.take(cols[-1][c], k)
+            for p in range(len(cols) - 2, -1, -1):
+                acc *= x
+                acc += np.take(cols[p][c], k)
+            out[:, c] = acc
+        return out
+
+    @staticmethod
+    def _horner_grid(coef: np.ndarray, k: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """The same at local x (n, g): (n, g, 4)."""
+        out = np.broadcast_to(coef[k, None, -1, :], (*x.shape, 4)).copy()
+        for p in range(coef.shape[1] - 2, -1, -1):
             out *= x[..., None]
-            out += c[:, None, p, :]
+            out += coef[k, None, p, :]
         return out
 
     def pq(self, t: np.ndarray, nu: int = 0) -> np.ndarray:
-        """(n, 4) = Px, Py, Qx, Qy (or their ``nu``-th t-derivative) at parameters ``t``."""
+        """(n, 4) = Px, Py, Qx, Qy (or their ``nu``-th t-derivative) at parameters ``t``.
+
+        Beyond t in [0, 1] the surface continues along the end tangents (linearly)."""
         t = np.asarray(t, dtype=float)
-        k, x = self._locate(t)
+        tc = np.clip(t, 0.0, 1.0)
+        k, x = self._locate(tc)
         coef = (self.coef, self.dcoef, self.ddcoef)[nu]
-        return self._horner(coef, k, x) * (2.0 / self.h[k, None]) ** nu
+        out = self._horner(coef, k, x) * (2.0 / self.h[k, None]) ** nu
+        off = t - tc
+        if nu == 0 and off.any():
+            m = off != 0
+            d = self._horner(self.dcoef, k[m], x[m]) * (2.0 / self.h[k[m], None])
+            out[m] += off[m, None] * d
+        if nu == 2:
+            out[off != 0] = 0.0
+        return out
 
     def point(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
         """(n, 3) surface points on the cut at height ``z`` at parameter ``t``."""
@@ -121,7 +163,7 @@ class RuledSurface:
         a = self.tk[k]
         frac = (t - a) / self.h[k]  # in local units
         x = frac[:, None] * (_GAUSS_X[None, :] + 1.0) - 1.0  # (n, g) local coordinates
-        d = self._horner(self.dcoef, k, x)  # (n, g, 4), d/dx
+        d = self._horner_grid(self.dcoef, k, x)  # (n, g, 4), d/dx
         vx = d[..., 0] + z[:, None] * d[..., 2]
         vy = d[..., 1] + z[:, None] * d[..., 3]
         f = np.sqrt(vx * vx + vy * vy)  # |dq/dx|
@@ -146,29 +188,64 @@ class RuledSurface:
             if tail < 1e-13 * max(abs(coef[-1, 0]), 1.0):
                 break
         self.lcoef = coef
+        self.lcoefT = np.ascontiguousarray(coef.T)
         self.series_tail = float(tail)
 
     def _series(self, k: np.ndarray, z: np.ndarray) -> np.ndarray:
         """l(tk[k]; z) by Clenshaw on the gathered coefficient rows."""
-        x = self._zeta(z)
-        c = self.lcoef
-        b1 = np.zeros_like(x)
-        b2 = np.zeros_like(x)
-        for j in range(c.shape[1] - 1, 0, -1):
-            b1, b2 = 2.0 * x * b1 - b2 + c[k, j], b1
-        return x * b1 - b2 + c[k, 0]
+        x2 = 2.0 * self._zeta(z)
+        c = self.lcoefT
+        b1 = np.zeros_like(x2)
+        b2 = np.zeros_like(x2)
+        for j in range(c.shape[0] - 1, 0, -1):
+            b1, b2 = x2 * b1 - b2 + np.take(c[j], k), b1
+        return 0.5 * x2 * b1 - b2 + np.take(c[0], k)
+
+    def _break_speed(self, k: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """|dq/dt| at break point tk[k] on the cut at height z."""
+        d = self.dkT
+        vx = np.take(d[0], k) + z * np.take(d[2], k)
+        vy = np.take(d[1], k) + z * np.take(d[3], k)
+        return np.sqrt(vx * vx + vy * vy)
+
+    def _hermite(self, k, tau, z, lk=None, lk1=None):
+        """l(t; z) and dl/dt at t = tk[k] + tau h[k]: the cubic Hermite interpolant of the
+        series values and the exact speeds at the sub-interval's two break points."""
+        h = self.h[k]
+        if lk is None:
+            lk, lk1 = self._series(k, z), self._series(k + 1, z)
+        fk = self._break_speed(k, z) * h
+        fk1 = self._break_speed(k + 1, z) * h
+        t2 = tau * tau
+        t3 = t2 * tau
+        ell = (
+            (2 * t3 - 3 * t2 + 1) * lk
+            + (t3 - 2 * t2 + tau) * fk
+            + (3 * t2 - 2 * t3) * lk1
+            + (t3 - t2) * fk1
+        )
+        dl = (
+            (6 * t2 - 6 * tau) * (lk - lk1) + (3 * t2 - 4 * tau + 1) * fk + (3 * t2 - 2 * tau) * fk1
+        )
+        return ell, dl / h
 
     def length(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
         """Plan length l(t; z) along the horizontal cut at height z from t = 0, m."""
         t = np.asarray(t, dtype=float)
         z = np.asarray(z, dtype=float)
-        k, _ = self._locate(t)
-        return self._series(k, z) + self._partial(k, t, z)
+        tc = np.clip(t, 0.0, 1.0)
+        k, x = self._locate(tc)
+        ell = self._hermite(k, (x + 1) / 2, z)[0]
+        off = t - tc
+        if off.any():  # the surface continues along its end tangents
+            end = np.where(off < 0, 0, len(self.h))
+            ell = ell + off * self._break_speed(end, z)
+        return ell
 
     def cut_length(self, z: np.ndarray) -> np.ndarray:
         """Plan length of the whole cut (t from 0 to 1) at height z, m."""
         z = np.asarray(z, dtype=float)
-        return self._series(np.full(z.shape, len(self.h)), z)
+        return cheb.chebval(self._zeta(z), self.lcoef[-1])
 
     # -- inverse of l(.; z) -------------------------------------------------------------------
     def _build_guess_table(self) -> None:
@@ -192,26 +269,41 @@ class RuledSurface:
         g = self.gt
         t0 = (1 - wi) * g[j, i] + wi * g[j, i + 1]
         t1 = (1 - wi) * g[j + 1, i] + wi * g[j + 1, i + 1]
-        t = (1 - wj) * t0 + wj * t1
-        # outside [0, 1] in length: extrapolate along the end speed
-        lo, hi = lam < 0, lam > 1
-        if lo.any() or hi.any():
-            lt = self.cut_length(z)
-            t = np.where(lo, ell / self.speed(np.zeros_like(z), z), t)
-            t = np.where(hi, 1.0 + (ell - lt) / self.speed(np.ones_like(z), z), t)
-        return t
+        return (1 - wj) * t0 + wj * t1
 
     def solve_t(self, ell: np.ndarray, z: np.ndarray, tol: float = 1e-12) -> np.ndarray:
         """The parameter t where the cut at height z has plan length ``ell`` from t = 0."""
         ell = np.asarray(ell, dtype=float)
         z = np.asarray(z, dtype=float)
-        t = self._guess_t(ell, z)
-        scale = max(self.L_inner, self.L_outer)
-        for _ in range(12):
-            f = self.length(t, z) - ell
-            t = t - f / self.speed(t, z)
-            if np.abs(f).max(initial=0.0) < tol * scale:
+        k, _ = self._locate(self._guess_t(ell, z))
+        last = len(self.h) - 1
+        lk, lk1 = self._series(k, z), self._series(k + 1, z)
+        for _ in range(len(self.h)):  # move to the sub-interval holding ell
+            down = (ell < lk) & (k > 0)
+            up = (ell > lk1) & (k < last)
+            if not (down.any() or up.any()):
                 break
+            move = down | up
+            k = np.where(down, k - 1, np.where(up, k + 1, k))
+            km = k[move]
+            lk[move], lk1[move] = self._series(km, z[move]), self._series(km + 1, z[move])
+        span = np.where(lk1 > lk, lk1 - lk, 1.0)
+        tau = (ell - lk) / span
+        scale = max(self.L_inner, self.L_outer)
+        for _ in range(20):
+            f, dl = self._hermite(k, tau, z, lk, lk1)
+            step = (f - ell) / (dl * self.h[k])
+            tau = tau - step
+            if np.abs(f - ell).max(initial=0.0) < tol * scale:
+                break
+        t = self.tk[k] + tau * self.h[k]
+        total = lk1  # at the last sub-interval: the whole cut
+        lo = ell < 0
+        hi = (k == last) & (ell > total)
+        if lo.any() or hi.any():
+            t = np.where(lo, ell / self._break_speed(np.zeros_like(k), z), t)
+            end = np.full_like(k, len(self.h))
+            t = np.where(hi, 1.0 + (ell - total) / self._break_speed(end, z), t)
         return t
 
     # -- plan-nearest parameter of a point on its cut ----------------------------------------
@@ -243,8 +335,8 @@ class RuledSurface:
         from scipy.spatial import cKDTree
 
         if not hasattr(self, "_tree"):
-            ts = np.linspace(-0.02, 1.02, 4 * len(self.h) + 1)
-            zs = np.linspace(self.z_lo, self.z_hi, 33)
+            ts = self.tk
+            zs = np.linspace(self.z_lo, self.z_hi, 9)
             tt, zz = np.meshgrid(ts, zs, indexing="ij")
             pts = self.point(tt.ravel(), zz.ravel())
             self._tree = cKDTree(pts)

@@ -128,12 +128,22 @@ class Surface:
         t = self.ruled.project_t(xyz)
         return np.linalg.norm(self.ruled.point(t, xyz[:, 2])[:, :2] - xyz[:, :2], axis=1)
 
+    def map_points(self, uv: np.ndarray, method: str = "thesis") -> tuple[np.ndarray, np.ndarray]:
+        """Surface points (n, 3) and outer unit normals (n, 3) of domain points, one solve."""
+        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
+        if method == "exact":
+            t, s = self.development.locate(uv)
+            b, c = self.bottom(t), self.top(t)
+            xyz = b + s[:, None] * (c - b)
+        else:
+            _check_method(method)
+            t = self.locate(uv)
+            xyz = self.ruled.point(t, uv[:, 1])
+        return xyz, self.orientation * self.ruled.raw_normals(t, xyz[:, 2])
+
     def normals(self, uv: np.ndarray, method: str = "thesis") -> np.ndarray:
         """(n, 3) unit normals on the outer face (the side the wall leans to)."""
-        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
-        xyz = self.to_3d(uv, method)
-        t = self.ruled.project_t(xyz) if method == "exact" else self.locate(uv)
-        return self.orientation * self.ruled.raw_normals(t, xyz[:, 2])
+        return self.map_points(uv, method)[1]
 
     def normals_at(self, xyz: np.ndarray) -> np.ndarray:
         """(n, 3) outer unit normals at surface points."""
@@ -159,9 +169,12 @@ class Surface:
         uv = self._edge_uv(t, self.top(t)[:, 2])
         return np.column_stack([t, uv])
 
-    def domain(self, n_edge: int = 257) -> tuple[np.ndarray, list[str]]:
+    def domain(self, n_edge: int = 257, method: str = "thesis") -> tuple[np.ndarray, list[str]]:
         """The domain polygon (k, 2), counter-clockwise, and the tag of each edge
         (from a vertex to the next): bottom, right, top, left."""
+        if method == "exact":
+            return self.development.domain(n_edge)
+        _check_method(method)
         t = np.linspace(0.0, 1.0, n_edge)
         bz = self.bottom(t)[:, 2]
         tz = self.top(t)[:, 2]
