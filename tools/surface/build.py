@@ -44,18 +44,24 @@ def _isnum(s: str) -> bool:
     return True
 
 
-def impose_top_law(top_poles: np.ndarray, law: np.ndarray, degree: int = 3) -> np.ndarray:
-    """Top poles with z refitted so that z(t) follows ``law`` of the plan length along the
-    curve (x, y poles unchanged, so the plan and its lengths are unchanged)."""
+def impose_top_law(
+    top_poles: np.ndarray, law: np.ndarray, degree: int = 3, pole_spacing: float = 1.0
+) -> np.ndarray:
+    """Top poles whose heights follow ``law`` of the plan length along the curve.
+
+    The curve is refitted at its own parameter (plan from the given curve, z from the
+    law) with at least one pole per ``pole_spacing`` metres of plan length, so that the
+    law's corners are followed closely; the plan moves by far less than a millimetre."""
     curve = curve_by_poles(top_poles, degree)
-    n = 16 * len(top_poles) + 1
-    length = plan_length(curve, n)
+    total = float(plan_length(curve, 16 * len(top_poles) + 1)[-1])
+    n_poles = max(len(top_poles), int(np.ceil(total / pole_spacing)) + degree)
+    n = 16 * n_poles + 1
     t = np.linspace(0.0, 1.0, n)
+    length = plan_length(curve, n)
+    plan = curve(t)[:, :2]  # same parameter: the rulings keep their bottom partners
     z = np.interp(length, law[:, 0], law[:, 1])
-    out = top_poles.copy()
-    out[:, 2] = fit_poles(t, z, len(top_poles), degree)
-    lo, hi = law[:, 1].min(), law[:, 1].max()
-    out[:, 2] = np.clip(out[:, 2], lo, hi)  # convex hull: no overshoot at the law's kinks
+    out = fit_poles(t, np.column_stack([plan, z]), n_poles, degree)
+    out[:, 2] = np.clip(out[:, 2], law[:, 1].min(), law[:, 1].max())  # no overshoot (hull)
     return out
 
 

@@ -258,8 +258,7 @@ class Surface:
         db, dc = self.bottom.derivative()(t), self.top.derivative()(t)
         n0 = np.cross(db, c - b)
         n1 = np.cross(dc, c - b)
-        cos = (n0 * n1).sum(1) / np.linalg.norm(n0, axis=1) / np.linalg.norm(n1, axis=1)
-        return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+        return np.degrees(np.arctan2(np.linalg.norm(np.cross(n0, n1), axis=1), (n0 * n1).sum(1)))
 
     def figures(self) -> dict[str, float]:
         """The summary numbers printed by ``cw-loft -v`` and written to the meta."""
@@ -290,5 +289,6 @@ def _simplify(pts: np.ndarray, tol: float = 1e-9) -> np.ndarray:
         return pts
     a, b = pts[0], pts[-1]
     d = b - a
-    off = np.abs(np.cross(d, pts - a)) / max(np.linalg.norm(d), 1e-300)
+    w = pts - a
+    off = np.abs(d[0] * w[:, 1] - d[1] * w[:, 0]) / max(np.linalg.norm(d), 1e-300)
     return pts[[0, -1]] if off.max() < tol else pts
