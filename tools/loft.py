@@ -91,7 +91,6 @@ def loft(
     target = cli.resolve_output(output)
     surface = _surface(curves or [], degree, top_law, roof_span, bottom_layer, top_layer)
 
-    from cellwall.formats.io import atomic_path, write_model
     from cellwall.tools.surface.file import to_model
 
     model = to_model(surface)
@@ -122,23 +121,40 @@ def loft(
         total = sum(p.area for p in pieces)
         cli.info(f"{len(pieces)} segments, total area {total:.1f} m2")
     model.provenance.append(cli.command_line())
-    for f in write_model(model, target, "native"):
-        cli.info(f"wrote {f}")
+    _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf)
+
+
+def _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf) -> None:
+    """Write every output to a temporary file first; rename them all only if all worked."""
+    from cellwall.formats.io import atomic_paths, write_model
+
+    jobs = []
+    if target != "-":
+        jobs.append((target, lambda p: write_model(model, p, "native")))
     if dxf:
         from cellwall.tools.surface.drawing import surface_dxf
 
-        with atomic_path(dxf) as tmp:
-            surface_dxf(surface, tmp)
-        cli.info(f"wrote {dxf}")
+        jobs.append((dxf, lambda p: surface_dxf(surface, p)))
     if pieces is not None:
         from cellwall.tools.surface.drawing import segments_dxf as seg_dxf
         from cellwall.tools.surface.segments import segments_xlsx as seg_xlsx
 
-        for path, writer in ((segments_xlsx, seg_xlsx), (segments_dxf, seg_dxf)):
-            if path:
-                with atomic_path(path) as tmp:
-                    writer(pieces, tmp)
-                cli.info(f"wrote {path}")
+        if segments_xlsx:
+            jobs.append((segments_xlsx, lambda p: seg_xlsx(pieces, p)))
+        if segments_dxf:
+            jobs.append((segments_dxf, lambda p: seg_dxf(pieces, p)))
+    paths = [p for p, _ in jobs]
+    if len(set(paths)) != len(paths):
+        from cellwall.formats.errors import InputError
+
+        raise InputError(f"the same output path is given twice: {' '.join(paths)}")
+    with atomic_paths(paths) as tmps:
+        for tmp, (_, job) in zip(tmps, jobs, strict=True):
+            job(tmp)
+    if target == "-":
+        write_model(model, "-", "native")
+    for p in paths:
+        cli.info(f"wrote {p}")
 
 
 def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):

@@ -253,3 +253,9 @@ def test_missing_file_and_wrong_argument_count(tmp_path, arcs):
     assert_clean_failure(run(tmp_path / "nope.txt", arcs[1], "-o", out), out, "nope.txt")
     assert_clean_failure(run(arcs[0], "-o", out), out, "two point files")
     assert_clean_failure(run(*arcs, "--segments", 2, 2, "-o", out), out, "--segments-xlsx")
+
+
+def test_outputs_appear_together_or_not_at_all(arcs, tmp_path):
+    out = tmp_path / "w.txt"
+    r = run(*arcs, "-o", out, "--dxf", tmp_path / "no_such_dir" / "w.dxf")
+    assert_clean_failure(r, out, "no_such_dir", "does not exist")
