@@ -94,6 +94,17 @@ def loft(
     from cellwall.tools.surface.file import to_model
 
     model = to_model(surface)
+    pieces = None
+    if segments is not None:
+        from cellwall.tools.surface.segments import segments as cut
+
+        pieces = cut(surface, *segments)
+    model.provenance.append(cli.command_line())
+    _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf)
+    _summary(model, surface, pieces)
+
+
+def _summary(model, surface, pieces) -> None:
     fig = surface.figures()
     cli.info(
         f"{model.meta.get('name', 'surface')}: wall length {fig['top_length']:.2f} m along the "
@@ -113,15 +124,8 @@ def loft(
         f"mapping increment: L_inner {fig['L_inner']:.4f} m, L_outer {fig['L_outer']:.4f} m "
         f"(cut at H_max {fig['H_max']:.3f} m)"
     )
-    pieces = None
-    if segments is not None:
-        from cellwall.tools.surface.segments import segments as cut
-
-        pieces = cut(surface, *segments)
-        total = sum(p.area for p in pieces)
-        cli.info(f"{len(pieces)} segments, total area {total:.1f} m2")
-    model.provenance.append(cli.command_line())
-    _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf)
+    if pieces is not None:
+        cli.info(f"{len(pieces)} segments, total area {sum(p.area for p in pieces):.1f} m2")
 
 
 def _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf) -> None:
