@@ -65,8 +65,8 @@ def loft(
         typer.Option(
             "--segments",
             metavar="NU NV",
-            help="Cut the surface into NU x NV fabrication pieces (thesis 6.1); write them "
-            "with --segments-xlsx and/or --segments-dxf.",
+            help="Cut the surface into NU x NV fabrication pieces (thesis 6.1): a [segments] "
+            "table in the surface file, and --segments-xlsx and/or --segments-dxf.",
         ),
     ] = None,
     segments_xlsx: Annotated[
@@ -82,8 +82,6 @@ def loft(
     cli.setup(quiet, verbose)
     from cellwall.formats.errors import InputError
 
-    if segments is not None and not (segments_xlsx or segments_dxf):
-        raise InputError("--segments needs --segments-xlsx PATH and/or --segments-dxf PATH")
     if segments is None and (segments_xlsx or segments_dxf):
         raise InputError("--segments-xlsx/--segments-dxf need --segments NU NV")
     if segments is not None and min(segments) < 1:
@@ -97,8 +95,10 @@ def loft(
     pieces = None
     if segments is not None:
         from cellwall.tools.surface.segments import segments as cut
+        from cellwall.tools.surface.segments import segments_table
 
         pieces = cut(surface, *segments)
+        model.tables["segments"] = segments_table(pieces)
     model.provenance.append(cli.command_line())
     _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf)
     _summary(model, surface, pieces)

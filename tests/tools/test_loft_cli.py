@@ -199,6 +199,11 @@ def test_drawing_and_segments(arcs, tmp_path):
         assert r_[col["left_m"]] == pytest.approx(slant / 2, rel=1e-9)
     seg_layers = {e.dxf.layer for e in ezdxf.readfile(sdxf).modelspace()}
     assert len(seg_layers) == 8
+    table = read_model(str(out)).tables["segments"]  # for cw-plot and scripts
+    assert len(table) == 8
+    assert np.sum(table["area"]) == pytest.approx(frustum_area, rel=1e-6)
+    first = np.array([table["p1x"][0], table["p1y"][0], table["p1z"][0]])
+    np.testing.assert_allclose(first, [R1, 0.0, 0.0], atol=1e-9)
 
 
 # -- bad input, as a new user would try ----------------------------------------------------
@@ -252,7 +257,10 @@ def test_missing_file_and_wrong_argument_count(tmp_path, arcs):
     out = tmp_path / "o.txt"
     assert_clean_failure(run(tmp_path / "nope.txt", arcs[1], "-o", out), out, "nope.txt")
     assert_clean_failure(run(arcs[0], "-o", out), out, "two point files")
-    assert_clean_failure(run(*arcs, "--segments", 2, 2, "-o", out), out, "--segments-xlsx")
+    xlsx = tmp_path / "s.xlsx"
+    assert_clean_failure(run(*arcs, "--segments-xlsx", xlsx, "-o", out), out, "--segments NU NV")
+    assert not xlsx.exists()
+    assert_clean_failure(run(*arcs, "--segments", 0, 2, "-o", out), out, "positive")
 
 
 def test_outputs_appear_together_or_not_at_all(arcs, tmp_path):

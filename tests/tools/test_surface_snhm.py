@@ -129,3 +129,29 @@ def test_cw_loft_verbose_prints_the_figures(tmp_path):
     assert f"area {s.area():.1f} m2" in err
     assert "lean from vertical" in err and "developability" in err
     assert out.read_text().startswith("cellwall-model 1")
+
+
+def test_top_edge_points_and_their_length_along_the_top():
+    s = snhm_surface()
+    u = np.linspace(1, s.L_inner - 1, 40)
+    uv = np.column_stack([u, s.top_height(u)])
+    xyz = s.to_3d(uv)
+    p, length = dense_top()
+    k = np.array([np.argmin(np.linalg.norm(p - x, axis=1)) for x in xyz])
+    assert np.linalg.norm(p[k] - xyz, axis=1).max() < 1e-3  # on the top curve
+    np.testing.assert_allclose(s.length_along_top(uv), length[k], atol=2e-3)
+    assert s.top_length() == pytest.approx(length[-1], abs=1e-6)
+
+
+def test_roof_span_table_and_domain_copy():
+    from cellwall.formats.model import Model
+    from cellwall.tools.surface import model_with_domain
+
+    s = snhm_surface()
+    t = s.roof_span_table()
+    np.testing.assert_array_equal(t["length"], s.roof_span[:, 0])
+    m = model_with_domain(Model.from_arrays([1], [[1.0, 1.0, 0.0]]), s)
+    uv, edges = s.domain()
+    np.testing.assert_array_equal(m.tables["domain"]["u"], uv[:, 0])
+    assert list(m.tables["domain"]["edge"]) == edges
+    assert "roof_span" in m.tables

@@ -151,3 +151,30 @@ def segments_xlsx(pieces: list[Piece], path: str) -> None:
     for r in rows(pieces):
         ws.append(r)
     wb.save(path)
+
+
+def segments_table(pieces: list[Piece]):
+    """The pieces as a model table ``segments`` (corners p1..p4, as cw-plot draws them)."""
+    from cellwall.formats.model import Table
+
+    cols: dict[str, np.ndarray] = {
+        "id": np.arange(1, len(pieces) + 1, dtype=np.int64),
+        "iu": np.array([p.iu for p in pieces], dtype=np.int64),
+        "iv": np.array([p.iv for p in pieces], dtype=np.int64),
+    }
+    corners = np.array([p.corners for p in pieces]).reshape(len(pieces), 4, 3)
+    for c in range(4):
+        for a, axis in enumerate("xyz"):
+            cols[f"p{c + 1}{axis}"] = corners[:, c, a].copy()
+    edges = np.array([p.edges for p in pieces]).reshape(len(pieces), 4)
+    for k, name in enumerate(("bottom", "right", "top", "left")):
+        cols[name] = edges[:, k].copy()
+    cols["area"] = np.array([p.area for p in pieces])
+    origin = np.array([p.origin for p in pieces]).reshape(len(pieces), 3)
+    frame = np.array([p.frame for p in pieces]).reshape(len(pieces), 3, 3)
+    for a, axis in enumerate("xyz"):
+        cols[f"o{axis}"] = origin[:, a].copy()
+    for e, name in enumerate(("ex", "ey", "ez")):
+        for a, axis in enumerate("xyz"):
+            cols[f"{name}{axis}"] = frame[:, e, a].copy()
+    return Table(cols)

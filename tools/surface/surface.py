@@ -218,6 +218,14 @@ class Surface:
         t = np.clip(self.locate(uv), 0.0, 1.0)
         return np.interp(t, np.linspace(0.0, 1.0, len(self._top_plan)), self._top_plan)
 
+    def roof_span_table(self):
+        """The roof span law as a Table (columns length, span; m), or None when absent."""
+        from cellwall.formats.model import Table
+
+        if self.roof_span is None:
+            return None
+        return Table({"length": self.roof_span[:, 0].copy(), "span": self.roof_span[:, 1].copy()})
+
     def roof_span_at(self, length: np.ndarray) -> np.ndarray:
         """The roof span law at plan lengths along the top edge, m; NaN when absent."""
         length = np.asarray(length, dtype=float)
