@@ -185,7 +185,12 @@ def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
         cli.detail("no curves given: the built-in SNHM reconstruction (see docs/surface.md)")
         return surface
     if len(curves) == 1 and curves[0].lower().endswith(".dxf"):
+        from cellwall.tools.surface.curves import reverse, reversed_against
+
         bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer)
+        if reversed_against(bottom, top):  # DXF curves have no reliable direction
+            top = reverse(top)
+            cli.detail("top curve reversed to run the same way as the bottom curve")
     elif len(curves) == 2:
         bottom, top = read_point_file(curves[0]), read_point_file(curves[1])
     else:

@@ -267,3 +267,67 @@ def test_outputs_appear_together_or_not_at_all(arcs, tmp_path):
     out = tmp_path / "w.txt"
     r = run(*arcs, "-o", out, "--dxf", tmp_path / "no_such_dir" / "w.dxf")
     assert_clean_failure(r, out, "no_such_dir", "does not exist")
+
+
+def test_dxf_line_chain_and_lwpolyline(tmp_path):
+    import ezdxf
+
+    b, t = arc_points(R1, 0.0, 8), arc_points(R2, H, 8)
+    doc = ezdxf.new()
+    msp = doc.modelspace()
+    order = [3, 0, 6, 2, 5, 1, 4]  # LINEs drawn in no particular order, some reversed
+    for k in order:
+        p, q = (b[k], b[k + 1]) if k % 2 else (b[k + 1], b[k])
+        msp.add_line(tuple(p), tuple(q), dxfattribs={"layer": "BOTTOM"})
+    lw = msp.add_lwpolyline([tuple(p[:2]) for p in t[::-1]], dxfattribs={"layer": "TOP"})
+    lw.dxf.elevation = H
+    doc.saveas(tmp_path / "chain.dxf")
+    out = tmp_path / "chain.txt"
+    r = run(tmp_path / "chain.dxf", "-o", out)
+    assert r.returncode == 0, r.stderr
+    cur = read_model(str(out)).tables["curves"]
+    xyz = np.column_stack([cur["x"], cur["y"], cur["z"]])
+    got_b = xyz[cur["curve"] == "bottom"]
+    if np.linalg.norm(got_b[0] - b[0]) > 1e-9:  # a chain has no preferred direction
+        got_b = got_b[::-1]
+    np.testing.assert_allclose(got_b, b, atol=1e-9)
+    got_t = xyz[cur["curve"] == "top"]  # drawn the other way: turned to follow the bottom
+    if np.linalg.norm(got_t[0] - got_b[0]) > np.linalg.norm(got_t[-1] - got_b[0]):
+        got_t = got_t[::-1]
+    np.testing.assert_allclose(got_t, t, atol=1e-9)
+    assert (
+        np.linalg.norm(xyz[cur["curve"] == "top"][0, :2] - xyz[cur["curve"] == "bottom"][0, :2]) < 5
+    )
+
+
+def test_point_files_in_opposite_directions(tmp_path, arcs):
+    rev = write_points(tmp_path / "rev.txt", arc_points(R2, H)[::-1])
+    out = tmp_path / "o.txt"
+    assert_clean_failure(run(arcs[0], rev, "-o", out), out, "rev.txt", "other way round")
+
+
+def test_decimal_commas_and_tabs(tmp_path, arcs):
+    pts = arc_points(R1, 0.0)
+    text = "".join("\t".join(f"{v:.6f}".replace(".", ",") for v in p) + "\n" for p in pts)
+    f = tmp_path / "comma.txt"
+    f.write_text(text.replace("\t", " "))
+    out = tmp_path / "c.txt"
+    assert run(f, arcs[1], "-o", out).returncode == 0
+    cur = read_model(str(out)).tables["curves"]
+    np.testing.assert_allclose(cur["x"][cur["curve"] == "bottom"], pts[:, 0], atol=1e-6)
+
+
+def test_broken_dxf_and_two_curves_on_a_layer(tmp_path):
+    import ezdxf
+
+    junk = tmp_path / "junk.dxf"
+    junk.write_text("this is not a drawing\n")
+    out = tmp_path / "o.txt"
+    assert_clean_failure(run(junk, "-o", out), out, "junk.dxf", "not a readable DXF")
+    doc = ezdxf.new()
+    msp = doc.modelspace()
+    for z in (0.0, 1.0):
+        msp.add_polyline3d([tuple(p) for p in arc_points(R1, z, 6)], dxfattribs={"layer": "BOTTOM"})
+    msp.add_polyline3d([tuple(p) for p in arc_points(R2, H, 6)], dxfattribs={"layer": "TOP"})
+    doc.saveas(tmp_path / "two.dxf")
+    assert_clean_failure(run(tmp_path / "two.dxf", "-o", out), out, "two.dxf", "several curves")

@@ -7,7 +7,7 @@ import numpy as np
 from cellwall.formats.errors import InputError
 
 from .bspline import curve_by_poles, fit_poles, plan_length
-from .curves import CurvePoints, check_poles
+from .curves import CurvePoints, check_poles, reversed_against
 from .surface import Surface
 
 
@@ -93,10 +93,7 @@ def loft(
             top.source,
             top.place_of(pole),
         )
-    b0, b1 = surface.bottom(np.array([0.0, 1.0])), surface.top(np.array([0.0, 1.0]))
-    if np.linalg.norm(b0[0, :2] - b1[0, :2]) > np.linalg.norm(b0[0, :2] - b1[1, :2]) and (
-        np.linalg.norm(b0[1, :2] - b1[1, :2]) > np.linalg.norm(b0[1, :2] - b1[0, :2])
-    ):
+    if reversed_against(bottom, top):
         raise InputError(
             "top curve runs the other way round from the bottom curve (the rulings would "
             "cross): list both curves' points in the same direction",

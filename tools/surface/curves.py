@@ -200,3 +200,15 @@ def _self_crossing(poles: np.ndarray, degree: int) -> int | None:
         return None
     where = mid[i[hit][0]]
     return int(np.argmin(np.linalg.norm(poles[:, :2] - where, axis=1)))
+
+
+def reversed_against(bottom: CurvePoints, top: CurvePoints) -> bool:
+    """True when the top curve's ends lie the other way round from the bottom's (plan)."""
+    b, t = bottom.points[[0, -1], :2], top.points[[0, -1], :2]
+    same = np.linalg.norm(b[0] - t[0]) + np.linalg.norm(b[1] - t[1])
+    swapped = np.linalg.norm(b[0] - t[1]) + np.linalg.norm(b[1] - t[0])
+    return bool(swapped < same)
+
+
+def reverse(curve: CurvePoints) -> CurvePoints:
+    return CurvePoints(curve.points[::-1].copy(), curve.source, curve.places[::-1])
