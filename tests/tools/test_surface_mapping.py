@@ -190,3 +190,56 @@ def test_distortion_report_is_3d_over_2d_length(cone):
     ratio = math.hypot(H, R2 - R1) / H
     line = [r for r in report if r.startswith("length distortion")][0]
     assert f"min {ratio:.5f}" in line and f"max {ratio:.5f}" in line
+
+
+def test_vertical_planar_wall_maps_by_arc_length():
+    d = np.array([3.0, 4.0, 0.0]) / 5
+    s_b = np.array([0.0, 1.0, 2.5, 4.0, 6.0, 10.0])  # uneven poles on a straight line
+    bottom = s_b[:, None] * d
+    top = bottom + [0, 0, 12.0]
+    wall = Surface(bottom, top)
+    assert wall.L_inner == pytest.approx(10.0, abs=1e-12)
+    assert wall.L_outer == pytest.approx(10.0, abs=1e-12)
+    rng = np.random.default_rng(7)
+    uv = np.column_stack([rng.uniform(0, 10, 1000), rng.uniform(0, 12, 1000)])
+    xyz = wall.to_3d(uv)
+    np.testing.assert_allclose(xyz, uv[:, :1] * d + np.outer(uv[:, 1], [0, 0, 1]), atol=1e-12)
+    n = wall.normals(uv)
+    assert np.abs(np.abs(n @ np.array([-0.8, 0.6, 0.0])) - 1).max() < 1e-12
+
+
+def test_vertical_cylinder_keeps_lengths_and_faces_outward():
+    r = 20.0
+    b = circle_poles_r(r, 0.0)
+    wall = Surface(b, b + [0, 0, 9.0])
+    rng = np.random.default_rng(8)
+    uv = np.column_stack([rng.uniform(0, r * PHI, 2000), rng.uniform(0, 9, 2000)])
+    xyz, n = wall.map_points(uv)
+    angle = np.arctan2(xyz[:, 1], xyz[:, 0])
+    assert np.abs(r * angle - uv[:, 0]).max() < 1e-9
+    radial = xyz[:, :2] / r
+    assert np.abs(n[:, :2] - radial).max() < 1e-9 and np.abs(n[:, 2]).max() < 1e-12
+
+
+def circle_poles_r(radius: float, z: float) -> np.ndarray:
+    return circle_poles(radius, z)
+
+
+def test_sloping_bottom_curve():
+    """Bottom rising along the wall: the cut at z starts where the ruling reaches z."""
+    n = 9
+    x = np.linspace(0, 40, n)
+    bottom = np.column_stack([x, np.zeros(n), 0.1 * x])  # ground rising 1:10
+    top = np.column_stack([x, np.full(n, 2.0), 0.1 * x + 10])  # leaning 2 m over 10 m
+    wall = Surface(bottom, top)
+    rng = np.random.default_rng(9)
+    t, f = rng.uniform(0, 1, 3000), rng.uniform(0, 1, 3000)
+    pts = wall.bottom(t) + f[:, None] * (wall.top(t) - wall.bottom(t))
+    uv = wall.to_2d(pts)
+    assert np.abs(wall.to_3d(uv) - pts).max() < 1e-9
+    # plane wall: the cut at height z is the line y = 0.2 (z - 0.1 x); its plan length
+    # from the left edge (x0 = 0 on the extended plane) to x, over the cut at z, is
+    # x * sqrt(1 + 0.02**2); the thesis scaling is 1 here (cut lengths equal)
+    ell = pts[:, 0] * np.hypot(1.0, 0.02)
+    l_in = wall.L_inner
+    np.testing.assert_allclose(uv[:, 0], ell * l_in / wall.l_scaled(pts[:, 2]), atol=1e-9)

@@ -69,7 +69,10 @@ class RuledSurface:
         pq = self._pq_exact(t).reshape(k, _DEG + 1, 4)
         vinv = np.linalg.inv(np.polynomial.polynomial.polyvander(xs, _DEG))
         self.coef = np.einsum("pj,kjc->kpc", vinv, pq)  # (k, deg+1, 4) ascending powers
-        self.dcoef = self.coef[:, 1:, :] * np.arange(1, _DEG + 1)[None, :, None]
+        # derivatives fitted to exact derivatives (d/dx = h/2 d/dt): no round-off growth
+        dpq = self._pq_exact(t, nu=1).reshape(k, _DEG + 1, 4) * (self.h[:, None, None] / 2)
+        vinv_d = np.linalg.pinv(np.polynomial.polynomial.polyvander(xs, _DEG - 1))
+        self.dcoef = np.einsum("pj,kjc->kpc", vinv_d, dpq)  # (k, deg, 4)
         self.ddcoef = self.dcoef[:, 1:, :] * np.arange(1, _DEG)[None, :, None]
         kb = np.arange(k + 1)
         ones = np.ones(k + 1)
@@ -88,12 +91,18 @@ class RuledSurface:
         self._build_guess_table()
 
     # -- exact quantities from the B-splines -------------------------------------------------
-    def _pq_exact(self, t: np.ndarray) -> np.ndarray:
+    def _pq_exact(self, t: np.ndarray, nu: int = 0) -> np.ndarray:
+        """P, Q (nu = 0) or dP/dt, dQ/dt (nu = 1) from the B-splines, (n, 4)."""
         b, c = self.bottom(t), self.top(t)
         d = c - b
         q = d[:, :2] / d[:, 2:3]
-        p = b[:, :2] - b[:, 2:3] * q
-        return np.hstack([p, q])
+        if nu == 0:
+            return np.hstack([b[:, :2] - b[:, 2:3] * q, q])
+        db, dc = self.bottom(t, 1), self.top(t, 1)
+        dd = dc - db
+        dq = (dd[:, :2] - q * dd[:, 2:3]) / d[:, 2:3]
+        dp = db[:, :2] - db[:, 2:3] * q - b[:, 2:3] * dq
+        return np.hstack([dp, dq])
 
     # -- local polynomials ----------------------------------------------------------------------
     def _locate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

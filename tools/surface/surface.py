@@ -84,7 +84,7 @@ class Surface:
         if abs(lean) > 1e-9:
             return 1.0 if lean > 0 else -1.0
         d = r.tangent(t, z)
-        turn = np.cross(d[:-1], d[1:]).sum()
+        turn = (d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]).sum()
         return 1.0 if turn > 0 else -1.0
 
     # -- the mapping ---------------------------------------------------------------------
