@@ -1,0 +1,239 @@
+"""cw-compare: one comparison row per solved model (CSV and markdown)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from . import cli
+
+app = cli.make_app("cw-compare")
+
+HELP = """Collect solved models into one comparison table: one row per model with its
+pattern and parameters (from the model's provenance), node and line counts, mean line
+length, glass thickness, load totals L1..L5, max |U| and |Uz| under ULS, max von Mises,
+buckling factor and steel weight. Writes CSV (-o, stdout when piped) and optionally a
+markdown table (--md). Units: m, kN, MPa, t."""
+
+SKIP = ("-o", "--output", "-q", "--quiet", "-v", "--verbose", "-")
+
+COLUMNS = [
+    ("model", ""),
+    ("pattern", ""),
+    ("parameters", ""),
+    ("nodes", ""),
+    ("lines", ""),
+    ("mean_line_m", "m"),
+    ("glass_mm", "mm"),
+    ("L1_kN", "kN"),
+    ("L2_kN", "kN"),
+    ("L3_kN", "kN"),
+    ("L4_kN", "kN"),
+    ("L5_kN", "kN"),
+    ("max_U_mm", "mm"),
+    ("max_Uz_mm", "mm"),
+    ("max_vm_MPa", "MPa"),
+    ("buckling", ""),
+    ("steel_t", "t"),
+    ("sections", ""),
+]
+
+
+def row(model, name: str, case: str = "ULS") -> dict[str, object]:
+    """The comparison row of one solved model."""
+    import shlex
+
+    import numpy as np
+
+    steps, params = [], []
+    for cmd in model.provenance:
+        words = shlex.split(cmd)
+        if not words or words[0] not in ("cw-grid", "cw-mesh"):
+            continue
+        rest = words[1:]
+        steps.append(next((w for w in rest if not w.startswith("-")), "?"))
+        for k, w in enumerate(rest):
+            if w.startswith("-") and w not in SKIP:
+                nxt = rest[k + 1] if k + 1 < len(rest) else ""
+                params.append(f"{w} {nxt}" if nxt and not nxt.startswith("-") else w)
+    pattern = "+".join(steps) or "-"
+    xyz = model.xyz
+    ends = model.line_nodes() if len(model.lines) else np.zeros((0, 2), int)
+    mean = (
+        float(np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1).mean()) if len(ends) else 0
+    )
+    s = model.tables.get("summary")
+    r: dict[str, object] = {c: "" for c, _ in COLUMNS}
+    r.update(
+        model=name,
+        pattern=pattern,
+        parameters=" ".join(params),
+        nodes=len(model.nodes),
+        lines=len(model.lines),
+        mean_line_m=round(mean, 3),
+    )
+    if "glass_thickness" in model.meta:
+        r["glass_mm"] = round(float(model.meta["glass_thickness"]) * 1000, 2)
+    if s is not None:
+        cases = s["case"].astype(str).tolist()
+        for c in ("L1", "L2", "L3", "L4", "L5"):
+            if c in cases:
+                k = cases.index(c)
+                f = np.array([s["applied_fx"][k], s["applied_fy"][k], s["applied_fz"][k]])
+                r[f"{c}_kN"] = round(float(np.linalg.norm(f)), 1)
+        if case in cases:
+            k = cases.index(case)
+            r["max_U_mm"] = round(float(s["max_u"][k]) * 1000, 2)
+            r["max_Uz_mm"] = round(float(s["max_uz"][k]) * 1000, 2)
+            r["max_vm_MPa"] = round(float(s["max_von_mises"][k]), 1)
+            b = float(s["buckling_factor"][k])
+            r["buckling"] = round(b, 3) if np.isfinite(b) else ""
+            r["steel_t"] = round(float(s["steel_t"][k]), 2)
+    secs = sorted(set(model.lines["section"].astype(str).tolist())) if len(model.lines) else []
+    r["sections"] = " ".join(secs)
+    return r
+
+
+def markdown(rows: list[dict[str, object]], head: list[str] | None = None) -> str:
+    head = head or [c for c, _ in COLUMNS]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        lines.append("| " + " | ".join(str(r[c]) for c in head) + " |")
+    return "\n".join(lines) + "\n"
+
+
+@app.command(help=HELP)
+@cli.guarded
+def compare(
+    models: Annotated[list[str], typer.Argument(help="Solved model files (native text).")],
+    output: cli.OutputOpt = None,
+    md: Annotated[str | None, typer.Option(help="Also write a markdown table here.")] = None,
+    name: Annotated[
+        list[str] | None, typer.Option(help="Row names, one per model (default: file stems).")
+    ] = None,
+    case: Annotated[str, typer.Option(help="Combination the results columns report.")] = "ULS",
+    params: Annotated[
+        str | None,
+        typer.Option(help="A sweep's parameter CSV: its columns join the rows by variant name."),
+    ] = None,
+    png: Annotated[
+        str | None,
+        typer.Option(help="Plot steel weight and max von Mises against --x (PNG)."),
+    ] = None,
+    x: Annotated[str, typer.Option(help="Column for the plot's horizontal axis.")] = "grid.size",
+    series: Annotated[str, typer.Option(help="Column that splits the plot into series.")] = (
+        "grid.rsc"
+    ),
+    quiet: cli.QuietOpt = False,
+    verbose: cli.VerboseOpt = False,
+    version: cli.VersionOpt = None,
+) -> None:
+    cli.setup(quiet, verbose)
+    import csv
+    import io
+    from pathlib import Path
+
+    from cellwall.formats.errors import InputError
+    from cellwall.formats.io import atomic_path, read_model
+
+    if name and len(name) != len(models):
+        raise InputError(f"--name given {len(name)} times for {len(models)} models")
+    rows = []
+    for k, path in enumerate(models):
+        m = read_model(path)
+        rows.append(row(m, name[k] if name else Path(path).stem, case))
+    fields = [c for c, _ in COLUMNS]
+    if params:
+        extra = join_params(rows, params)
+        fields = fields[:1] + extra + fields[1:]
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+    target = cli.resolve_output(output)
+    if target == "-":
+        print(buf.getvalue(), end="")
+    else:
+        with atomic_path(target) as tmp:
+            Path(tmp).write_text(buf.getvalue())
+        cli.info(f"wrote {target} ({len(rows)} models)")
+    if md:
+        with atomic_path(md) as tmp:
+            Path(tmp).write_text(markdown(rows, fields))
+        cli.info(f"wrote {md}")
+    if png:
+        plot_sweep(rows, png, x, series)
+        cli.info(f"wrote {png}")
+
+
+def join_params(rows: list[dict[str, object]], path: str) -> list[str]:
+    """Add the parameter columns of ``path`` (CSV with a ``variant`` column) to the rows."""
+    import csv
+
+    from cellwall.formats.errors import InputError
+
+    try:
+        with open(path, newline="") as f:
+            table = list(csv.DictReader(f))
+    except OSError as e:
+        raise InputError(f"cannot read: {e.strerror}", path) from None
+    if not table or "variant" not in table[0]:
+        raise InputError("a parameter table needs a 'variant' column", path, 1)
+    by_name = {r["variant"]: r for r in table}
+    extra = [c for c in table[0] if c != "variant"]
+    for r in rows:
+        p = by_name.get(str(r["model"]), {})
+        for c in extra:
+            r[c] = p.get(c, "")
+    return extra
+
+
+def plot_sweep(rows, path: str, x: str, series: str) -> None:
+    """Steel weight and max von Mises against ``x``, one line per value of ``series``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from cellwall.formats.errors import InputError
+    from cellwall.formats.io import atomic_path
+
+    def num(v):
+        try:
+            return float(v)
+        except (TypeError, ValueError):
+            return None
+
+    pts = [r for r in rows if num(r.get(x)) is not None and num(r.get("steel_t")) is not None]
+    if not pts:
+        raise InputError(f"no row has numbers in the columns {x!r} and steel_t to plot")
+    groups: dict[str, list] = {}
+    for r in pts:
+        groups.setdefault(str(r.get(series, "")), []).append(r)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
+    for label, rs in sorted(groups.items()):
+        rs = sorted(rs, key=lambda r: num(r[x]))
+        xs = [num(r[x]) for r in rs]
+        name = f"{series} = {label}" if label else "all"
+        axes[0].plot(xs, [num(r["steel_t"]) for r in rs], "o-", label=name)
+        axes[1].plot(xs, [num(r["max_vm_MPa"]) for r in rs], "o-", label=name)
+    axes[0].set_ylabel("steel weight [t]")
+    axes[1].set_ylabel("max von Mises, ULS [MPa]")
+    for ax in axes:
+        ax.set_xlabel(x)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"sweep: {len(pts)} variants")
+    fig.tight_layout()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+
+
+def main() -> None:
+    cli.run(app)
+
+
+if __name__ == "__main__":
+    main()
