@@ -297,6 +297,7 @@ def packing(
     cli.setup(quiet, verbose)
     _check_positive("--ratio", ratio)
     import numpy as np
+
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run

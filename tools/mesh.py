@@ -101,6 +101,7 @@ def _write(model, output, to, summary):
 def _sizes_from_nodes(model, dom):
     """A size field from the nodes' column h (if any)."""
     import numpy as np
+
     from cellwall.tools.patterns import sizefield as sf
 
     if "h" not in model.nodes:
@@ -151,6 +152,7 @@ def delaunay(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.tools.patterns.graph import delaunay as tri
     from cellwall.tools.patterns.graph import triangle_edges
 
@@ -166,6 +168,7 @@ def delaunay(
 
 def _voronoi_model(model, dom, sites, h=None):
     import numpy as np
+
     from cellwall.tools.patterns.voronoi import voronoi_mesh
 
     vm = voronoi_mesh(sites, dom)
@@ -222,6 +225,7 @@ def cvt(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns import sizefield as sf
     from cellwall.tools.patterns.voronoi import cvt as run
@@ -275,6 +279,7 @@ def hex(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.hexagons import hexagons
 
@@ -349,6 +354,7 @@ def _ids_arg(text, what):
     from pathlib import Path
 
     import numpy as np
+
     from cellwall.formats.errors import InputError
 
     src = None
@@ -386,6 +392,7 @@ def _select(model, input, what, region, ids, field, results):
     import operator
 
     import numpy as np
+
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.graph import polygon_centroids
 
@@ -467,6 +474,7 @@ def insert_triangles(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.modify import insert_triangles as run
 
@@ -504,6 +512,7 @@ def double_up(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.tools.patterns.modify import double_up as run
 
     model = _read(input)
@@ -535,6 +544,7 @@ def combine(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.modify import combine as run
 
@@ -578,6 +588,7 @@ def clean(
 ) -> None:
     cli.setup(quiet, verbose)
     import numpy as np
+
     from cellwall.formats.clean import merge_nodes
     from cellwall.formats.model import Ragged
     from cellwall.tools.patterns.modify import collapse_short
@@ -662,6 +673,7 @@ def check(
     import sys
 
     import numpy as np
+
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.quality import report
 

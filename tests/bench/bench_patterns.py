@@ -17,6 +17,7 @@ import sys
 import time
 
 import numpy as np
+
 from cellwall.tools.patterns import sizefield as sf
 from cellwall.tools.patterns.domain import default_domain
 from cellwall.tools.patterns.graph import delaunay, triangle_edges

@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from cellwall.formats.native import loads
 
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from cellwall.tools.patterns.domain import Domain
 from cellwall.tools.patterns.hexagons import hexagons
 from cellwall.tools.patterns.structured import brick_grid, rect_grid, tri_grid

@@ -3,6 +3,7 @@ geometry (shapely areas, k-d tree distances)."""
 
 import numpy as np
 import pytest
+
 from cellwall.formats.errors import InputError
 from cellwall.tools.patterns import sizefield as sf
 from cellwall.tools.patterns.domain import Domain

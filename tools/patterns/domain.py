@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 
 SIDES = ("bottom", "top", "left", "right")

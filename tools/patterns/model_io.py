@@ -7,6 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 
 from . import sizefield as sf

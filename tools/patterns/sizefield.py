@@ -13,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 
 from .domain import Domain
