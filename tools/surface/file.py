@@ -6,7 +6,6 @@ See docs/surface.md."""
 from __future__ import annotations
 
 import numpy as np
-
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
 
