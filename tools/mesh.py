@@ -320,9 +320,12 @@ def hex(
 
 
 def _plan(model, xyz):
-    """Plan coordinates to orient the triangles of a 3-D model: the principal plane."""
+    """Plan coordinates to orient the triangles of a 3-D model: the domain coordinates
+    u v that cw-uvmap keeps, else the principal plane of the nodes."""
     import numpy as np
 
+    if "u" in model.nodes and "v" in model.nodes:
+        return np.column_stack([model.nodes["u"], model.nodes["v"]]).astype(float)
     c = xyz - xyz.mean(axis=0)
     _, _, vt = np.linalg.svd(c, full_matrices=False)
     return c @ vt[:2].T
@@ -693,6 +696,13 @@ def check(
     elif "h" in model.nodes:
         node_size = np.asarray(model.nodes["h"], float)
     r = report(xy, lines, off, cells, boundary, node_size, cell_size)
+    if "kind" in model.cells and "planarity_max" in r:
+        from cellwall.tools.patterns.quality import planarity
+
+        pl = planarity(model.xyz, off, cells)
+        on_tri = np.asarray(model.cells["kind"]) == "tri"
+        if on_tri.any():
+            r["planarity_max_tri"] = float(pl[on_tri].max())
     width = max(len(k) for k in r)
     if not quiet:
         print(f"{'measure':<{width}}  value", file=sys.stderr)

@@ -38,6 +38,14 @@ def cvt_model(points):
     return out
 
 
+@pytest.fixture
+def wall(tmp_path):
+    """The SNHM stand-in polygon (165 m long, top rising from 15 m to 33 m at 118 m)."""
+    p = tmp_path / "snhm.txt"
+    p.write_text("0 0 bottom\n165 0 right\n165 33 top\n118 33 top\n0 15 left\n")
+    return p
+
+
 def simple_lines(m):
     """True when no two lines cross or overlap (shapely, independent of cellwall)."""
     import shapely
@@ -91,9 +99,9 @@ def test_clean_removes_short_lines(tmp_path, cvt_model):
     assert simple_lines(m)
 
 
-def test_insert_triangles_closed_form(tmp_path):
+def test_insert_triangles_closed_form(tmp_path, wall):
     tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "9", "-o", tri, prog="grid")
+    ok("tri", "--size", "9", wall, "-o", tri, prog="grid")
     hexo = tmp_path / "hex.txt"
     ok("hex", tri, "-o", hexo)
     m = loads(hexo.read_text())
@@ -117,9 +125,9 @@ def test_insert_triangles_closed_form(tmp_path):
     assert simple_lines(m2)
 
 
-def test_double_up_closed_form(tmp_path):
+def test_double_up_closed_form(tmp_path, wall):
     tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "11", "-o", tri, prog="grid")
+    ok("tri", "--size", "11", wall, "-o", tri, prog="grid")
     hexo = tmp_path / "hex.txt"
     ok("hex", tri, "-o", hexo)
     m = loads(hexo.read_text())
@@ -169,3 +177,98 @@ def test_bad_model_file(tmp_path):
     p = tmp_path / "broken.txt"
     p.write_text("cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n")
     assert "broken.txt" in bad(tmp_path, "voronoi", p)
+
+
+def test_hex_on_the_mapped_grid_is_planar(tmp_path):
+    """cw-grid tri -> cw-uvmap (the SNHM surface) -> cw-mesh hex -> cw-mesh check."""
+    tri, mapped, hexo = tmp_path / "t.txt", tmp_path / "t3.txt", tmp_path / "h3.txt"
+    ok("tri", "--size", "11", "-o", tri, prog="grid")
+    ok(tri, "-q", "-o", mapped, prog="uvmap")
+    ok("hex", mapped, "-o", hexo)
+    m = loads(hexo.read_text())
+    kind = np.asarray(m.cells["kind"])
+    rag = m.cells["nodes"]
+    dev = []
+    for k in np.flatnonzero(kind == "tri"):
+        p = m.xyz[m.node_index(rag[k])]
+        c = p - p.mean(axis=0)
+        n = np.linalg.svd(c)[2][-1]
+        dev.append(np.abs(c @ n).max())
+    assert len(dev) > 50 and max(dev) < 1e-9
+    assert np.ptp(m.xyz[:, 2]) > 1.0  # really on the curved surface
+    r = ok("check", hexo)
+    assert "planarity_max_tri" in r.stderr
+
+
+def results_model(tmp_path, hot_u):
+    """A domain-space results model: von Mises 400 MPa on the lines right of hot_u, 100
+    MPa elsewhere (a grid of 2 m squares over 0..160 x 0..14)."""
+    from cellwall.formats.model import Model, Table
+    from cellwall.formats.native import dumps
+
+    u, v = np.meshgrid(np.arange(0, 161, 2.0), np.arange(0, 15, 2.0))
+    xy = np.column_stack([u.ravel(), v.ravel()])
+    n = len(xy)
+    idx = np.arange(n).reshape(u.shape)
+    lines = np.vstack(
+        [
+            np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()]),
+            np.column_stack([idx[:-1, :].ravel(), idx[1:, :].ravel()]),
+        ]
+    )
+    m = Model.from_arrays(np.arange(1, n + 1), np.column_stack([xy, np.zeros(n)]), lines + 1)
+    mid = xy[lines].mean(axis=1)[:, 0]
+    vm = np.where(mid > hot_u, 400.0, 100.0)
+    m.tables["stresses"] = Table(
+        {"case": np.full(len(lines), "ULS"), "line": np.arange(1, len(lines) + 1), "von_mises": vm}
+    )
+    m.meta["space"] = "domain"
+    p = tmp_path / "res.txt"
+    p.write_text(dumps(m))
+    return p, xy
+
+
+def test_adaptive_size_field_from_results(tmp_path):
+    res, _ = results_model(tmp_path, 100.0)
+    out = tmp_path / "a.txt"
+    ok("springs", "--from-results", res, "--rule", "vm:100:6,400:3", "-o", out, prog="grid")
+    m = loads(out.read_text())
+    h = np.asarray(m.nodes["h"])
+    x = m.xyz[:, 0]
+    assert np.allclose(h[x < 60], 6.0) and np.allclose(h[(x > 140) & (m.xyz[:, 1] < 12)], 3.0)
+    # the density follows: about (6/3)^2 = 4 times more points per area on the hot side
+    y = m.xyz[:, 1]
+    left = ((x > 10) & (x < 50) & (y > 1) & (y < 12)).sum()  # two boxes of equal area
+    right = ((x > 115) & (x < 155) & (y > 1) & (y < 12)).sum()
+    assert 3.0 < right / left < 5.0
+
+
+def test_select_field(tmp_path, wall):
+    tri, hexo = tmp_path / "t.txt", tmp_path / "h.txt"
+    ok("tri", "--size", "11", wall, "-o", tri, prog="grid")
+    ok("hex", tri, "-o", hexo)
+    res, _ = results_model(tmp_path, 1e9)  # nothing hot: the selection is empty
+    m = loads(hexo.read_text())
+    assert "empty" in bad(tmp_path, "double-up", hexo, "--select-field", "vm>300", "--results", res)
+    # hot lines on the same node ids as the hexagon model
+    from cellwall.formats.model import Table
+    from cellwall.formats.native import dumps
+
+    xy = m.xyz[:, :2]
+    ij = m.line_nodes()
+    hot = xy[ij].mean(axis=1)[:, 0] > 140
+    m.tables["stresses"] = Table(
+        {
+            "case": np.full(len(ij), "ULS"),
+            "line": np.asarray(m.lines["id"]),
+            "von_mises": np.where(hot, 350.0, 50.0),
+        }
+    )
+    res2 = tmp_path / "res2.txt"
+    res2.write_text(dumps(m))
+    out = tmp_path / "d.txt"
+    ok("double-up", hexo, "--select-field", "vm>300", "--results", res2, "-o", out)
+    m2 = loads(out.read_text())
+    x2 = m2.xyz[:, 0]
+    assert (x2 > 130).sum() > 2 * (m.xyz[:, 0] > 130).sum()  # subdivided on the right
+    assert np.allclose(np.sort(x2[x2 < 100]), np.sort(m.xyz[m.xyz[:, 0] < 100, 0]))  # not left
