@@ -71,6 +71,27 @@ Grade = Annotated[
 ]
 
 
+def progress(what: str, total: int):
+    """A step counter on stderr when it is a terminal (and not -q); the -v detail else."""
+    import sys
+
+    live = sys.stderr.isatty() and not cli.verbose() and cli._level >= 1
+
+    def report(step: int, move: float) -> None:
+        if live:
+            end = "\n" if step >= total else ""
+            print(
+                f"\r{cli._prog}: {what} step {step}/{total}, largest move {move:.1e} h",
+                end=end,
+                file=sys.stderr,
+                flush=True,
+            )
+        else:
+            cli.detail(f"{what} step {step}: largest move {move:.2e} h")
+
+    return report
+
+
 def _finish(model, output, to, summary: str) -> None:
     cli.info(summary)
     cli.write_output(model, output, to)
@@ -256,7 +277,14 @@ def springs(
     field = _field(
         dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade
     )
-    xy, fixed, info = run(dom, field, seed=seed, iterations=iterations, count=count)
+    xy, fixed, info = run(
+        dom,
+        field,
+        seed=seed,
+        iterations=iterations,
+        count=count,
+        progress=progress("springs", iterations),
+    )
     m = pattern_model(
         dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "springs"}
     )

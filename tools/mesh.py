@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from . import cli
-from .grid import Grade, ImageRange, Regions, SizeU, SizeV
+from .grid import Grade, ImageRange, Regions, SizeU, SizeV, progress
 from .grid import Image as ImageOpt
 
 app = cli.make_app("cw-mesh")
@@ -249,7 +249,7 @@ def cvt(
         field,
         iterations=iterations,
         relax=relax,
-        progress=lambda k, mv: cli.detail(f"step {k}: largest move {mv:.2e} h"),
+        progress=progress("cvt", iterations),
     )
     h = field(x)
     if emit == "voronoi":
