@@ -173,3 +173,21 @@ def test_boundary_tags(snhm):
         & (top(g.xy[:, 0]) - g.xy[:, 1] > 1)
     )
     assert (tags[inner] == "interior").all()
+
+
+def test_lean_adds_divisions_with_height(snhm):
+    L, lean = 11.0, 0.01
+    g = tri_grid(snhm, L, lean=lean, edge_solution=False)
+    h = (165 / 15) * np.sqrt(3) / 2
+    for k in (0, 2):  # even rows start on the left edge and end on the right edge
+        row = np.sort(g.xy[np.isclose(g.xy[:, 1], k * h) & (g.xy[:, 0] > 118 - 1e-9), 0])
+        step = np.diff(row)
+        n = round(165 * (1 + lean * k * h) / L)
+        assert np.allclose(step, 165 / n)
+
+
+def test_fit_height_divides_the_height(snhm):
+    g = tri_grid(snhm, 11.0, fit_height=True, edge_solution=False)
+    right = np.unique(np.round(g.xy[np.isclose(g.xy[:, 0], 165.0), 1], 9))
+    rows = round(33 / (11 * np.sqrt(3) / 2))
+    assert np.allclose(right, np.linspace(0, 33, rows + 1))
