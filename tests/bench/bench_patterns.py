@@ -131,9 +131,11 @@ def main() -> None:
             target,
             quality_of(dom, x, fixed, field),
         )
+        # the pipeline: a short spring relaxation as the start of the CVT
+        (x, fixed, info), s_sp = timed(springs, dom, field, 1, iterations=10)
         (y, fy, it), s_cvt = timed(cvt, x, fixed, dom, field)
         row(
-            f"springs + cvt ({it} Lloyd steps)",
+            f"springs 10 steps + cvt {it} Lloyd steps",
             len(y),
             s_sp + s_cvt,
             target,
