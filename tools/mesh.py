@@ -71,18 +71,16 @@ def _domain_of(model, input):
 
     d = domain_of_model(model, input)
     if d is None:
-        import numpy as np
         from scipy.spatial import ConvexHull
+
+        from cellwall.formats.errors import InputError
 
         xy = model.xyz[:, :2]
         if len(xy) < 3:
-            from cellwall.formats.errors import InputError
-
             raise InputError("fewer than 3 nodes", input)
         hull = ConvexHull(xy)
         cli.warn("no 'domain' table: using the convex hull of the nodes")
         d = Domain.make(xy[hull.vertices], None, input)
-        del np
     return d
 
 

@@ -184,19 +184,15 @@ def collapse_short(
         short = np.flatnonzero(L < frac * loc)
         if len(short) == 0:
             break
-        best = np.full(len(xy), np.inf)
-        np.minimum.at(best, a[short], L[short])
-        np.minimum.at(best, b[short], L[short])
-        cand = short[(L[short] <= best[a[short]]) & (L[short] <= best[b[short]])]
-        # one collapse per node
-        seen = np.zeros(len(xy), bool)
-        ca, cb = a[cand], b[cand]
-        pick = []
-        for k, (i, j) in enumerate(zip(ca.tolist(), cb.tolist(), strict=True)):
-            if not seen[i] and not seen[j]:
-                seen[i] = seen[j] = True
-                pick.append(k)
-        cand = cand[pick]
+        # a matching: each short line that is the shortest short line at both its ends
+        # (ties to the lower index), so no node takes part in two collapses
+        ends = np.concatenate([a[short], b[short]])
+        lid = np.concatenate([short, short])
+        o = np.lexsort((lid, L[lid], ends))
+        first = np.r_[True, ends[o][1:] != ends[o][:-1]]
+        best = np.full(len(xy), -1)
+        best[ends[o][first]] = lid[o][first]
+        cand = short[(best[a[short]] == short) & (best[b[short]] == short)]
         i, j = a[cand], b[cand]
         swap = rank[j] > rank[i]
         i, j = np.where(swap, j, i), np.where(swap, i, j)

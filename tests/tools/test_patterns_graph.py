@@ -1,0 +1,57 @@
+"""Planar-graph helpers and the short-line collapse on small hand-made cases."""
+
+import numpy as np
+
+from cellwall.tools.patterns.graph import faces, merge_points, polygon_areas, unique_edges
+from cellwall.tools.patterns.modify import collapse_short
+
+
+def grid(n):
+    u, v = np.meshgrid(np.arange(n + 1.0), np.arange(n + 1.0))
+    xy = np.column_stack([u.ravel(), v.ravel()])
+    idx = np.arange(len(xy)).reshape(n + 1, n + 1)
+    e = np.vstack(
+        [
+            np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()]),
+            np.column_stack([idx[:-1, :].ravel(), idx[1:, :].ravel()]),
+        ]
+    )
+    return xy, e
+
+
+def test_faces_of_a_square_grid():
+    xy, e = grid(3)
+    off, cells = faces(xy, e)
+    assert len(off) - 1 == 9
+    assert (np.diff(off) == 4).all()
+    assert np.allclose(polygon_areas(xy, off, cells), 1.0)  # unit squares, counter-clockwise
+
+
+def test_faces_with_a_hole_and_a_dangling_line():
+    xy, e = grid(2)
+    # remove the lines around the centre node 4: one 2x2 face remains
+    e = e[~(e == 4).any(axis=1)]
+    off, cells = faces(xy, e)
+    assert len(off) - 1 == 1 and np.diff(off)[0] == 8
+    assert polygon_areas(xy, off, cells)[0] == 4.0
+
+
+def test_unique_edges_and_merge():
+    e = unique_edges(np.array([[1, 2], [2, 1], [3, 3], [0, 5], [5, 0]]))
+    assert e.tolist() == [[1, 2], [0, 5]]
+    keep, inv = merge_points(np.array([[0, 0], [1, 0], [1e-9, 0], [1, 1e-9]]), 1e-6)
+    assert keep.tolist() == [0, 1] and inv.tolist() == [0, 1, 0, 1]
+
+
+def test_collapse_short_keeps_corners():
+    # a unit square whose bottom edge has an extra node 0.01 from the corner (0, 0)
+    xy = np.array([[0, 0], [0.01, 0], [1, 0], [1, 1], [0, 1]], float)
+    lines = np.array([[0, 1], [1, 2], [2, 3], [3, 4], [4, 0]])
+    off = np.array([0, 5])
+    cells = np.array([0, 1, 2, 3, 4])
+    rank = np.array([2, 1, 2, 2, 2])  # corners above boundary nodes
+    out = collapse_short(xy, lines, off, cells, np.ones(5), 0.25, rank)
+    xy2, lines2, off2, cells2, mp, n = out
+    assert n == 1
+    assert np.allclose(xy2[mp[0]], [0, 0])  # the corner stays where it was
+    assert len(unique_edges(lines2)) == 4 and np.diff(off2).tolist() == [4]
