@@ -352,20 +352,7 @@ def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
     lattice[lift, 1] = vt[lift]
     pts = [lattice[ins], lattice[ins]]
     line_of = [on[0][ins], on[1][ins]]
-    # crossings of each grid segment with each boundary edge
-    a, b = domain.segments()
-    p, r = segs[:, None, :2], (segs[:, 2:] - segs[:, :2])[:, None, :]
-    q, s_ = a[None], (b - a)[None]
-    den = r[..., 0] * s_[..., 1] - r[..., 1] * s_[..., 0]
-    qp = q - p
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (qp[..., 0] * s_[..., 1] - qp[..., 1] * s_[..., 0]) / den
-        w = (qp[..., 0] * r[..., 1] - qp[..., 1] * r[..., 0]) / den
-    hit = (
-        (np.abs(den) > 1e-15) & (t >= -1e-12) & (t <= 1 + 1e-12) & (w >= -1e-12) & (w <= 1 + 1e-12)
-    )
-    li, _ = np.nonzero(hit)
-    xp = segs[li, :2] + t[hit][:, None] * (segs[li, 2:] - segs[li, :2])
+    li, xp = _crossings(domain, segs)
     # segment end points inside the domain are nodes too (brick verticals)
     ends = np.vstack([segs[:, :2], segs[:, 2:]])
     eid = np.concatenate([np.arange(len(segs))] * 2)
@@ -393,6 +380,42 @@ def _line_grid(domain, segs, lattice, on, size, info) -> Grid:
     off, cells = faces(xy, e)
     info = dict(info, size=size)
     return Grid(xy, e, off, cells, size, info)
+
+
+def _crossings(domain: Domain, segs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(segment index, point) of every crossing of the grid segments (k, 4) with the
+    boundary; only segments that can reach the boundary are tested."""
+    mid = 0.5 * (segs[:, :2] + segs[:, 2:])
+    half = 0.5 * np.hypot(*(segs[:, 2:] - segs[:, :2]).T)
+    maybe = ~domain.contains(segs[:, :2]) | ~domain.contains(segs[:, 2:])
+    short = ~maybe
+    if short.any():
+        reach = np.zeros(len(segs), bool)
+        idx = np.flatnonzero(short)
+        for r in np.unique(np.round(half[idx], 12)):  # one radius per segment family
+            sel = idx[np.isclose(half[idx], r)]
+            reach[sel] = domain.near_boundary(mid[sel], r * (1 + 1e-9))
+        maybe |= reach
+    cand = np.flatnonzero(maybe)
+    a, b = domain.segments()
+    out_l, out_p = [], []
+    for chunk in np.array_split(cand, max(1, len(cand) * len(a) // 2_000_000 + 1)):
+        sg = segs[chunk]
+        p, r = sg[:, None, :2], (sg[:, 2:] - sg[:, :2])[:, None, :]
+        q, s_ = a[None], (b - a)[None]
+        den = r[..., 0] * s_[..., 1] - r[..., 1] * s_[..., 0]
+        qp = q - p
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (qp[..., 0] * s_[..., 1] - qp[..., 1] * s_[..., 0]) / den
+            w = (qp[..., 0] * r[..., 1] - qp[..., 1] * r[..., 0]) / den
+        eps = 1e-12
+        hit = (np.abs(den) > 1e-15) & (t >= -eps) & (t <= 1 + eps) & (w >= -eps) & (w <= 1 + eps)
+        k, _ = np.nonzero(hit)
+        out_l.append(chunk[k])
+        out_p.append(sg[k, :2] + t[hit][:, None] * (sg[k, 2:] - sg[k, :2]))
+    if not out_l:
+        return np.zeros(0, np.int64), np.zeros((0, 2))
+    return np.concatenate(out_l), np.vstack(out_p)
 
 
 def _with_boundary_edges(domain: Domain, xy, e, tol, snap: float = 0.0):
