@@ -262,6 +262,14 @@ def springs(
     count: Annotated[
         int | None, typer.Option("--count", help="Interior points (default: estimated).")
     ] = None,
+    pressure: Annotated[
+        float,
+        typer.Option(
+            "--pressure",
+            help="0: the thesis's attract and repel springs. P > 0: repelling springs "
+            "whose rest lengths fill the area with P extra (DistMesh), better shapes.",
+        ),
+    ] = 0.0,
     seed: SeedOpt = 0,
     output: cli.OutputOpt = None,
     to: cli.ToOpt = None,
@@ -283,6 +291,7 @@ def springs(
         seed=seed,
         iterations=iterations,
         count=count,
+        pressure=pressure,
         progress=progress("springs", iterations),
     )
     m = pattern_model(

@@ -131,6 +131,14 @@ def main() -> None:
             target,
             quality_of(dom, x, fixed, field),
         )
+        (x, fixed, info), s_sp = timed(springs, dom, field, 1, iterations=60, pressure=0.15)
+        row(
+            f"springs --pressure 0.15 ({info['iterations']} steps)",
+            len(x),
+            s_sp,
+            target,
+            quality_of(dom, x, fixed, field),
+        )
         # the pipeline: a short spring relaxation as the start of the CVT
         (x, fixed, info), s_sp = timed(springs, dom, field, 1, iterations=10)
         (y, fy, it), s_cvt = timed(cvt, x, fixed, dom, field)

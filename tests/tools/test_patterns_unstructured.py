@@ -176,3 +176,17 @@ def test_report_measures_a_regular_lattice():
     assert r["tri_quality_min"] == pytest.approx(1.0)
     assert r["min_angle"] == pytest.approx(60.0)
     assert r["length_cv"] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_springs_with_pressure_meet_the_delaunay_targets(snhm):
+    field = sf.build(snhm, smooth)
+    x, fixed, _ = springs(snhm, field, seed=2, iterations=60, pressure=0.15)
+    t = delaunay(x, snhm)
+    q = triangle_quality(np.column_stack([x, np.zeros(len(x))]), t)
+    assert q.mean() >= 0.95
+    p = x[t[~fixed[t].any(axis=1)]]
+    cos = []
+    for k in range(3):
+        u, w = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
+        cos.append((u * w).sum(1) / np.hypot(*u.T) / np.hypot(*w.T))
+    assert np.degrees(np.arccos(np.max(cos))) >= 30.0

@@ -141,13 +141,18 @@ def springs(
     tol: float = 2e-3,
     progress=None,
     neighbours: int = 0,
+    pressure: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Attract-and-repel point set. Returns (points, fixed mask, info).
 
     The interior count is ``count`` or the estimate (integral of 2/(sqrt(3) h^2) over the
     area, minus half the boundary points, whose cells are halves). The start is a circle
     packing topped up or thinned to that count; every step moves each free point by
-    ``stiffness`` times the sum of its spring forces F = -(d - d0) (d0 = h, unit k).
+    ``stiffness`` times the sum of its spring forces F = -(d - d0) (d0 = h, unit k) from
+    its Delaunay neighbours (or its ``neighbours`` nearest points, as the thesis's 3).
+    With ``pressure`` P > 0 the springs only repel, with rest lengths scaled so that they
+    would fill the area with P to spare (Persson and Strang's DistMesh rule): better
+    shaped triangles than the thesis's attract-and-repel equilibrium.
     """
     rng = np.random.default_rng(seed)
     bpts = boundary_points(domain, size)
@@ -176,7 +181,12 @@ def springs(
         d = x[b] - x[a]
         length = np.hypot(d[:, 0], d[:, 1])
         d0 = size(0.5 * (x[a] + x[b]))
-        f = ((d0 - length) / np.maximum(length, 1e-12))[:, None] * d  # on b, away from a
+        if pressure > 0:  # repulsion only, rest lengths scaled to fill the area
+            d0 = d0 * (1 + pressure) * np.sqrt((length**2).sum() / (d0**2).sum())
+            stretch = np.maximum(d0 - length, 0.0)
+        else:
+            stretch = d0 - length
+        f = (stretch / np.maximum(length, 1e-12))[:, None] * d  # on b, away from a
         n = len(x)
         force = np.column_stack(
             [
