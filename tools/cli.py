@@ -63,6 +63,8 @@ SeedOpt = Annotated[
 
 def make_app(name: str) -> typer.Typer:
     """A one-command typer application for ``cw-NAME``."""
+    global _prog
+    _prog = name  # run() sets it again, for commands that import another's module
     return typer.Typer(
         name=name,
         add_completion=False,
