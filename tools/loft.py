@@ -187,7 +187,10 @@ def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
     if len(curves) == 1 and curves[0].lower().endswith(".dxf"):
         from cellwall.tools.surface.curves import reverse, reversed_against
 
-        bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer)
+        bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer, degree)
+        for c in (bottom, top):
+            if c.note:
+                cli.warn(c.note)
         if reversed_against(bottom, top):  # DXF curves have no reliable direction
             top = reverse(top)
             cli.detail("top curve reversed to run the same way as the bottom curve")

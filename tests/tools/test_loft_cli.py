@@ -331,3 +331,27 @@ def test_broken_dxf_and_two_curves_on_a_layer(tmp_path):
     msp.add_polyline3d([tuple(p) for p in arc_points(R2, H, 6)], dxfattribs={"layer": "TOP"})
     doc.saveas(tmp_path / "two.dxf")
     assert_clean_failure(run(tmp_path / "two.dxf", "-o", out), out, "two.dxf", "several curves")
+
+
+def test_cad_spline_with_fit_points_is_refitted_and_reported(tmp_path):
+    import ezdxf
+
+    doc = ezdxf.new()
+    msp = doc.modelspace()
+    a = np.array([0.0, 0.1, 0.3, 0.35, 0.8, 1.2, PHI])  # uneven: chord-length knots
+    b = np.column_stack([R1 * np.cos(a), R1 * np.sin(a), 0 * a])
+    t = np.column_stack([R2 * np.cos(a), R2 * np.sin(a), 0 * a + H])
+    msp.add_spline(fit_points=[tuple(p) for p in b], dxfattribs={"layer": "BOTTOM"})
+    msp.add_spline(fit_points=[tuple(p) for p in t], dxfattribs={"layer": "TOP"})
+    doc.saveas(tmp_path / "fit.dxf")
+    out = tmp_path / "fit.txt"
+    r = run(tmp_path / "fit.dxf", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "refitted" in r.stderr and "largest deviation" in r.stderr
+    from cellwall.tools.surface import load_surface
+
+    s = load_surface(str(out))
+    # a fit-point spline passes through its fit points: so must the refitted curve
+    p = s.bottom(np.linspace(0, 1, 20001))
+    for q in b:
+        assert np.linalg.norm(p - q, axis=1).min() < 1e-3

@@ -17,6 +17,7 @@ class CurvePoints:
     points: np.ndarray  # (n, 3), m
     source: str
     places: list  # line number (int) or entity description (str) of each pole
+    note: str | None = None  # e.g. how a CAD spline was refitted
 
     def place_of(self, k: int):
         return self.places[min(max(k, 0), len(self.places) - 1)]
@@ -61,7 +62,9 @@ def read_point_file(path: str) -> CurvePoints:
     return CurvePoints(np.array(pts, dtype=float), path, lines)
 
 
-def read_dxf_curves(path: str, bottom_layer: str, top_layer: str) -> tuple[CurvePoints, ...]:
+def read_dxf_curves(
+    path: str, bottom_layer: str, top_layer: str, degree: int = 3
+) -> tuple[CurvePoints, ...]:
     """The bottom and top curves of a DXF, each the single curve on its layer."""
     import ezdxf
 
@@ -82,11 +85,11 @@ def read_dxf_curves(path: str, bottom_layer: str, top_layer: str) -> tuple[Curve
                 f"choose with --{role}-layer)",
                 path,
             )
-        found[role] = _entities_to_points(ents, path)
+        found[role] = _entities_to_points(ents, path, degree)
     return found["bottom"], found["top"]
 
 
-def _entities_to_points(ents, path: str) -> CurvePoints:
+def _entities_to_points(ents, path: str, degree: int = 3) -> CurvePoints:
     kinds = {e.dxftype() for e in ents}
     if kinds != {"LINE"} and len(ents) > 1:
         names = ", ".join(f"{e.dxftype()} #{e.dxf.handle}" for e in ents[:4])
@@ -94,9 +97,7 @@ def _entities_to_points(ents, path: str) -> CurvePoints:
     e = ents[0]
     where = f"{e.dxftype()} entity #{e.dxf.handle}"
     if e.dxftype() == "SPLINE":
-        pts = np.array([tuple(p) for p in e.control_points], dtype=float)
-        if len(pts) == 0:
-            pts = np.array([tuple(p) for p in e.fit_points], dtype=float)
+        return _spline_poles(e, path, where, degree)
     elif e.dxftype() == "LWPOLYLINE":
         z = float(e.dxf.elevation)
         pts = np.array([(p[0], p[1], z) for p in e.get_points("xy")], dtype=float)
@@ -212,3 +213,47 @@ def reversed_against(bottom: CurvePoints, top: CurvePoints) -> bool:
 
 def reverse(curve: CurvePoints) -> CurvePoints:
     return CurvePoints(curve.points[::-1].copy(), curve.source, curve.places[::-1])
+
+
+def _spline_poles(e, path: str, where: str, degree: int) -> CurvePoints:
+    """Poles of a DXF SPLINE: its control points when it is already a clamped uniform
+    B-spline of ``degree``; else a least-squares refit of the exact curve (NURBS, other
+    knots or degree) on clamped uniform knots, with the deviation in ``note``."""
+    from .bspline import clamped_knots, curve_by_poles, fit_poles
+
+    try:
+        ct = e.construction_tool()
+    except Exception as err:  # ezdxf raises various errors for broken splines
+        raise InputError(f"unusable SPLINE ({err})", path, where) from None
+    ctrl = np.array([tuple(p) for p in ct.control_points], dtype=float)
+    knots = np.asarray(ct.knots(), dtype=float)
+    weights = np.asarray(ct.weights(), dtype=float) if len(ct.weights()) else None
+    n = len(ctrl)
+    if n < degree + 1:
+        raise InputError(
+            f"SPLINE has {n} control points; a degree-{degree} curve needs at least {degree + 1}",
+            path,
+            where,
+        )
+    span = knots[-1] - knots[0]
+    uniform = (
+        ct.degree == degree
+        and len(knots) == n + degree + 1
+        and span > 0
+        and np.allclose((knots - knots[0]) / span, clamped_knots(n, degree), atol=1e-9)
+        and (weights is None or np.allclose(weights, weights[0]))
+    )
+    if uniform:
+        return CurvePoints(ctrl, path, [where] * n)
+    u = np.linspace(knots[0], knots[-1], 64 * n)
+    exact = np.array([tuple(p) for p in ct.points(u)], dtype=float)
+    chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(exact, axis=0), axis=1))])
+    t = chord / chord[-1]
+    m = max(2 * n, degree + 1, 16)
+    poles = fit_poles(t, exact, m, degree)
+    dev = float(np.linalg.norm(curve_by_poles(poles, degree)(t) - exact, axis=1).max())
+    note = (
+        f"{where} on layer {e.dxf.layer!r} is not a clamped uniform degree-{degree} B-spline: "
+        f"refitted with {m} poles (largest deviation {dev:.2g} m)"
+    )
+    return CurvePoints(poles, path, [where] * m, note)
