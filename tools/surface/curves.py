@@ -250,8 +250,12 @@ def _spline_poles(e, path: str, where: str, degree: int) -> CurvePoints:
     chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(exact, axis=0), axis=1))])
     t = chord / chord[-1]
     m = max(2 * n, degree + 1, 16)
-    poles = fit_poles(t, exact, m, degree)
-    dev = float(np.linalg.norm(curve_by_poles(poles, degree)(t) - exact, axis=1).max())
+    while True:  # more poles until the refit is within 0.1 mm (or the samples run out)
+        poles = fit_poles(t, exact, m, degree)
+        dev = float(np.linalg.norm(curve_by_poles(poles, degree)(t) - exact, axis=1).max())
+        if dev < 1e-4 or 2 * m > len(t) // 8:
+            break
+        m *= 2
     note = (
         f"{where} on layer {e.dxf.layer!r} is not a clamped uniform degree-{degree} B-spline: "
         f"refitted with {m} poles (largest deviation {dev:.2g} m)"
