@@ -175,3 +175,13 @@ def test_broken_surface_files(model_file, tmp_path):
     garbage.write_text("cellwall-model 1\n[curves] 2\ncurve k x y z\nbottom 0 1 2\n")
     r = run(model_file, "--surface", garbage, "-o", out)
     assert_clean_failure(r, out, "garbage.txt")
+    m = to_model(snhm_surface())
+    cur = m.tables["curves"]
+    z = np.asarray(cur["z"]).copy()
+    z[np.asarray(cur["curve"]) == "top"] = -1.0
+    cur["z"] = z
+    upside = tmp_path / "upside.txt"
+    upside.write_text(dumps(m))
+    assert_clean_failure(
+        run(model_file, "--surface", upside, "-o", out), out, "upside.txt", "not above the bottom"
+    )

@@ -106,7 +106,12 @@ def from_model(model: Model, source: str = "<surface>") -> Surface:
             laws[name] = np.column_stack([t[cols[0]], t[cols[1]]]).astype(float)
     derived = {"kind", "degree", "mapping", "space", *FIGURES}
     keep = {k: v for k, v in model.meta.items() if k not in derived}
-    return Surface(
+    if not 1 <= degree <= 7:
+        raise InputError(f"meta degree {degree} is not in 1..7", source)
+    for name, p in poles.items():
+        if not np.isfinite(p).all():
+            raise InputError(f"[curves] {name} poles are not all finite numbers", source)
+    surface = Surface(
         poles["bottom"],
         poles["top"],
         degree,
@@ -114,6 +119,15 @@ def from_model(model: Model, source: str = "<surface>") -> Surface:
         laws.get("roof_span"),
         keep,
     )
+    t = np.linspace(0.0, 1.0, 4097)
+    height = surface.top(t)[:, 2] - surface.bottom(t)[:, 2]
+    if height.min() <= 1e-6:
+        raise InputError(
+            f"[curves] top curve is not above the bottom curve (height {height.min():.3f} m "
+            f"at t = {t[np.argmin(height)]:.3f})",
+            source,
+        )
+    return surface
 
 
 def write_surface(surface: Surface, path: str) -> None:
