@@ -180,8 +180,10 @@ def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
         from cellwall.tools.surface import snhm_surface
 
         surface = snhm_surface()
-        if span is not None:
-            surface.roof_span = span
+        if span is not None:  # a copy: the cached default stays as shipped
+            from dataclasses import replace
+
+            surface = replace(surface, span_law=span)
         cli.detail("no curves given: the built-in SNHM reconstruction (see docs/surface.md)")
         return surface
     if len(curves) == 1 and curves[0].lower().endswith(".dxf"):

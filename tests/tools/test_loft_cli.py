@@ -355,3 +355,16 @@ def test_cad_spline_with_fit_points_is_refitted_and_reported(tmp_path):
     p = s.bottom(np.linspace(0, 1, 20001))
     for q in b:
         assert np.linalg.norm(p - q, axis=1).min() < 1e-3
+
+
+def test_roof_span_law_option_leaves_the_default_alone(tmp_path):
+    from cellwall.tools.surface import snhm_surface
+
+    law = tmp_path / "span.txt"
+    law.write_text("# length span\n0 10\n165 10\n")
+    out = tmp_path / "s.txt"
+    before = snhm_surface().span_law.copy()
+    assert run("--roof-span", law, "-o", out).returncode == 0
+    span = read_model(str(out)).tables["roof_span"]
+    np.testing.assert_array_equal(span["span"], [10.0, 10.0])
+    np.testing.assert_array_equal(snhm_surface().span_law, before)

@@ -88,12 +88,14 @@ def test_area_against_a_fine_triangulation():
 
 def test_roof_span_law_mean_and_loaded_area():
     s = snhm_surface()
-    law = s.roof_span
+    law = s.span_law
     area = np.sum(np.diff(law[:, 0]) * (law[1:, 1] + law[:-1, 1]) / 2)
     assert law[0, 0] == 0 and law[-1, 0] == pytest.approx(165.0)
     assert area == pytest.approx(3140.0, rel=1e-6)
     assert area / 165.0 == pytest.approx(19.0, abs=0.1)
-    assert s.roof_span_at(np.array([0.0]))[0] == pytest.approx(law[0, 1])
+    assert s.roof_span(np.array([0.0]))[0] == pytest.approx(law[0, 1])
+    mid = 0.5 * (law[2, 0] + law[3, 0])
+    assert s.roof_span(np.array([mid]))[0] == pytest.approx(0.5 * (law[2, 1] + law[3, 1]))
 
 
 def test_default_is_cached_and_domain_is_tagged_counter_clockwise():
@@ -149,7 +151,7 @@ def test_roof_span_table_and_domain_copy():
 
     s = snhm_surface()
     t = s.roof_span_table()
-    np.testing.assert_array_equal(t["length"], s.roof_span[:, 0])
+    np.testing.assert_array_equal(t["length"], s.span_law[:, 0])
     m = model_with_domain(Model.from_arrays([1], [[1.0, 1.0, 0.0]]), s)
     uv, edges = s.domain()
     np.testing.assert_array_equal(m.tables["domain"]["u"], uv[:, 0])

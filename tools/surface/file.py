@@ -56,10 +56,8 @@ def domain_tables(surface: Surface, method: str = "thesis") -> dict[str, Table]:
             }
         )
     }
-    if surface.roof_span is not None:
-        out["roof_span"] = Table(
-            {"length": surface.roof_span[:, 0].copy(), "span": surface.roof_span[:, 1].copy()}
-        )
+    if surface.span_law is not None:
+        out["roof_span"] = surface.roof_span_table()
     return out
 
 

@@ -28,7 +28,7 @@ class Surface:
     top_poles: np.ndarray
     degree: int = 3
     top_law: np.ndarray | None = None  # (length, height) rows, m
-    roof_span: np.ndarray | None = None  # (length along top edge, span) rows, m
+    span_law: np.ndarray | None = None  # roof span law: (length along top edge, span), m
     meta: dict[str, str] = field(default_factory=dict)
 
     # -- geometry -----------------------------------------------------------------------
@@ -222,16 +222,25 @@ class Surface:
         """The roof span law as a Table (columns length, span; m), or None when absent."""
         from cellwall.formats.model import Table
 
-        if self.roof_span is None:
+        if self.span_law is None:
             return None
-        return Table({"length": self.roof_span[:, 0].copy(), "span": self.roof_span[:, 1].copy()})
+        return Table({"length": self.span_law[:, 0].copy(), "span": self.span_law[:, 1].copy()})
 
-    def roof_span_at(self, length: np.ndarray) -> np.ndarray:
-        """The roof span law at plan lengths along the top edge, m; NaN when absent."""
+    def roof_span(self, length: np.ndarray) -> np.ndarray:
+        """The roof span law at plan lengths along the top edge, m (constant beyond its
+        ends); NaN when the surface has no law."""
         length = np.asarray(length, dtype=float)
-        if self.roof_span is None:
+        if self.span_law is None:
             return np.full(length.shape, np.nan)
-        return np.interp(length, self.roof_span[:, 0], self.roof_span[:, 1])
+        return np.interp(length, self.span_law[:, 0], self.span_law[:, 1])
+
+    roof_span_at = roof_span
+
+    def model_with_domain(self, model, method: str = "thesis"):
+        """A copy of ``model`` carrying this surface's domain (and roof span) tables."""
+        from .file import model_with_domain
+
+        return model_with_domain(model, self, method)
 
     # -- figures ----------------------------------------------------------------------------
     def area(self, n: int = 4096) -> float:
