@@ -9,7 +9,8 @@ height ``z`` cuts the ruling at ``s = (z - Bz) / (Cz - Bz)``, so the cut curve i
 the left edge is ``l(t; z) = int_0^t |P' + z Q'| dt``. ``P`` and ``Q`` are held as degree-7
 polynomials on fine sub-intervals of the knot spans (exact when ``Dz`` is constant);
 ``l(t_k; z)`` at each break point is a Chebyshev series in ``z``; inside a sub-interval the
-length is integrated by Gauss-Legendre. Mapping is vectorised Newton on these.
+length is the quintic Hermite interpolant of the end values, speeds |q'| and their
+derivatives. Mapping is vectorised Newton on these.
 """
 
 from __future__ import annotations
@@ -79,6 +80,8 @@ class RuledSurface:
         dk = self._horner(self.dcoef, np.minimum(kb, k - 1), np.where(kb < k, -ones, ones))
         self.dk = dk * (2.0 / self.h[np.minimum(kb, k - 1), None])  # dP/dt, dQ/dt at tk
         self.dkT = np.ascontiguousarray(self.dk.T)
+        ddk = self._horner(self.ddcoef, np.minimum(kb, k - 1), np.where(kb < k, -ones, ones))
+        self.ddkT = np.ascontiguousarray((ddk * (2.0 / self.h[np.minimum(kb, k - 1), None]) ** 2).T)
         dz = self.top(self.tk)[:, 2] - self.bottom(self.tk)[:, 2]
         self.min_height = float(dz.min())
         self.z_bottom = float(self.bottom(self.tk)[:, 2].min())
@@ -217,25 +220,49 @@ class RuledSurface:
         vy = np.take(d[1], k) + z * np.take(d[3], k)
         return np.sqrt(vx * vx + vy * vy)
 
-    def _hermite(self, k, tau, z, lk=None, lk1=None):
-        """l(t; z) and dl/dt at t = tk[k] + tau h[k]: the cubic Hermite interpolant of the
-        series values and the exact speeds at the sub-interval's two break points."""
+    def _break_jets(self, k: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """dl/dt = |q'| and d2l/dt2 = q'.q''/|q'| at break point tk[k], height z."""
+        d, dd = self.dkT, self.ddkT
+        vx = np.take(d[0], k) + z * np.take(d[2], k)
+        vy = np.take(d[1], k) + z * np.take(d[3], k)
+        ax = np.take(dd[0], k) + z * np.take(dd[2], k)
+        ay = np.take(dd[1], k) + z * np.take(dd[3], k)
+        speed = np.sqrt(vx * vx + vy * vy)
+        return speed, (vx * ax + vy * ay) / speed
+
+    def _jets(self, k, z, lk=None, lk1=None):
+        """End data of sub-interval k at height z: values, h * slopes, h^2 * curvatures."""
         h = self.h[k]
         if lk is None:
             lk, lk1 = self._series(k, z), self._series(k + 1, z)
-        fk = self._break_speed(k, z) * h
-        fk1 = self._break_speed(k + 1, z) * h
+        s0, a0 = self._break_jets(k, z)
+        s1, a1 = self._break_jets(k + 1, z)
+        return lk, lk1, s0 * h, s1 * h, a0 * h * h, a1 * h * h
+
+    def _hermite(self, k, tau, z, jets=None):
+        """l(t; z) and dl/dt at t = tk[k] + tau h[k]: the quintic Hermite interpolant of
+        the series values and the exact first and second length derivatives at the
+        sub-interval's two break points."""
+        h = self.h[k]
+        lk, lk1, m0, m1, a0, a1 = self._jets(k, z) if jets is None else jets
         t2 = tau * tau
         t3 = t2 * tau
-        ell = (
-            (2 * t3 - 3 * t2 + 1) * lk
-            + (t3 - 2 * t2 + tau) * fk
-            + (3 * t2 - 2 * t3) * lk1
-            + (t3 - t2) * fk1
-        )
-        dl = (
-            (6 * t2 - 6 * tau) * (lk - lk1) + (3 * t2 - 4 * tau + 1) * fk + (3 * t2 - 2 * tau) * fk1
-        )
+        t4 = t3 * tau
+        t5 = t4 * tau
+        dp = lk1 - lk
+        # l = lk + dp H5 + m0 H1 + m1 H4 + a0 H2 + a1 H3 (H0 + H5 = 1)
+        h5 = 10 * t3 - 15 * t4 + 6 * t5
+        h1 = tau - 6 * t3 + 8 * t4 - 3 * t5
+        h4 = -4 * t3 + 7 * t4 - 3 * t5
+        h2 = 0.5 * (t2 - 3 * t3 + 3 * t4 - t5)
+        h3 = 0.5 * (t3 - 2 * t4 + t5)
+        ell = lk + dp * h5 + m0 * h1 + m1 * h4 + a0 * h2 + a1 * h3
+        d5 = 30 * t2 - 60 * t3 + 30 * t4
+        d1 = 1 - 18 * t2 + 32 * t3 - 15 * t4
+        d4 = -12 * t2 + 28 * t3 - 15 * t4
+        d2 = 0.5 * (2 * tau - 9 * t2 + 12 * t3 - 5 * t4)
+        d3 = 0.5 * (3 * t2 - 8 * t3 + 5 * t4)
+        dl = dp * d5 + m0 * d1 + m1 * d4 + a0 * d2 + a1 * d3
         return ell, dl / h
 
     def length(self, t: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -299,8 +326,9 @@ class RuledSurface:
         span = np.where(lk1 > lk, lk1 - lk, 1.0)
         tau = (ell - lk) / span
         scale = max(self.L_inner, self.L_outer)
+        jets = self._jets(k, z, lk, lk1)
         for _ in range(20):
-            f, dl = self._hermite(k, tau, z, lk, lk1)
+            f, dl = self._hermite(k, tau, z, jets)
             step = (f - ell) / (dl * self.h[k])
             tau = tau - step
             if np.abs(f - ell).max(initial=0.0) < tol * scale:
