@@ -243,3 +243,24 @@ def test_sloping_bottom_curve():
     ell = pts[:, 0] * np.hypot(1.0, 0.02)
     l_in = wall.L_inner
     np.testing.assert_allclose(uv[:, 0], ell * l_in / wall.l_scaled(pts[:, 2]), atol=1e-9)
+
+
+def test_snhm_cut_lengths_against_richardson_polylines():
+    """Plan length along the horizontal cut, built here from scipy B-splines of the poles
+    (rulings cut at s = (z - Bz) / (Cz - Bz)), by polylines of N and 2N chords
+    extrapolated as (4 L_2N - L_N) / 3."""
+    s = snhm_surface()
+    b = BSpline(knots_by_hand(len(s.bottom_poles)), s.bottom_poles, 3)
+    c = BSpline(knots_by_hand(len(s.top_poles)), s.top_poles, 3)
+
+    def polyline(t_end, z, n):
+        t = np.linspace(0, t_end, n + 1)
+        bt, ct = b(t), c(t)
+        q = bt + ((z - bt[:, 2]) / (ct[:, 2] - bt[:, 2]))[:, None] * (ct - bt)
+        return np.linalg.norm(np.diff(q[:, :2], axis=0), axis=1).sum()
+
+    for t_end, z in ((0.3, 2.0), (0.61, 14.5), (0.97, 30.0), (1.0, 33.0)):
+        n = 200_000
+        ref = (4 * polyline(t_end, z, 2 * n) - polyline(t_end, z, n)) / 3
+        got = s.ruled.length(np.array([t_end]), np.array([z]))[0]
+        assert abs(got - ref) < 1e-11
