@@ -185,3 +185,18 @@ def test_broken_surface_files(model_file, tmp_path):
     assert_clean_failure(
         run(model_file, "--surface", upside, "-o", out), out, "upside.txt", "not above the bottom"
     )
+
+
+def test_nodes_just_outside_the_domain_are_mapped_with_a_warning(tmp_path):
+    s = snhm_surface()
+    m = pattern()
+    xyz = m.xyz
+    xyz[0, :2] = (10.0, s.top_height(np.array([10.0]))[0] + 0.5)  # 0.5 m above the top edge
+    m.set_xyz(xyz)
+    src, out = tmp_path / "above.txt", tmp_path / "o.txt"
+    write_model(m, str(src))
+    r = run(src, "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "warning: 1 nodes lie outside the domain" in r.stderr
+    m3 = read_model(str(out))
+    assert m3.xyz[0, 2] == pytest.approx(xyz[0, 1])  # still at its height v

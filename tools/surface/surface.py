@@ -279,6 +279,10 @@ class Surface:
 
     def figures(self) -> dict[str, float]:
         """The summary numbers printed by ``cw-loft -v`` and written to the meta."""
+        return dict(self._figures)
+
+    @cached_property
+    def _figures(self) -> dict[str, float]:
         lean = self.lean_deg()
         return {
             "L_inner": self.L_inner,
