@@ -197,6 +197,6 @@ def test_nodes_just_outside_the_domain_are_mapped_with_a_warning(tmp_path):
     write_model(m, str(src))
     r = run(src, "-o", out)
     assert r.returncode == 0, r.stderr
-    assert "warning: 1 nodes lie outside the domain" in r.stderr
+    assert "warning: 1 node lies outside the domain" in r.stderr
     m3 = read_model(str(out))
     assert m3.xyz[0, 2] == pytest.approx(xyz[0, 1])  # still at its height v

@@ -62,8 +62,8 @@ def map_model(
         n_out = int((above | side | below).sum())
         if n_out:
             report.append(
-                f"warning: {n_out} nodes lie outside the domain; mapped onto the surface "
-                "extended beyond its curves"
+                f"warning: {n_out} {'node lies' if n_out == 1 else 'nodes lie'} outside the "
+                "domain; mapped onto the surface extended beyond its curves"
             )
     out = model.copy()
     nodes = out.nodes
