@@ -41,19 +41,8 @@ def _break_points(bottom: BSpline, top: BSpline, min_pieces: int = 2048) -> np.n
 
 
 def _columns(coef: np.ndarray) -> list[list[np.ndarray]]:
-    """Contiguous 1-D columns [power][component] of a (k, p, 4) coefficient array (cached)."""
-    key = id(coef)
-    hit = _COLUMN_CACHE.get(key)
-    if hit is None or hit[0] is not coef:
-        cols = [
-            [np.ascontiguousarray(coef[:, p, c]) for c in range(4)] for p in range(coef.shape[1])
-        ]
-        hit = (coef, cols)
-        _COLUMN_CACHE[key] = hit
-    return hit[1]
-
-
-_COLUMN_CACHE: dict[int, tuple] = {}
+    """Contiguous 1-D columns [power][component] of a (k, p, 4) coefficient array."""
+    return [[np.ascontiguousarray(coef[:, p, c]) for c in range(4)] for p in range(coef.shape[1])]
 
 
 class RuledSurface:
@@ -113,13 +102,15 @@ class RuledSurface:
         x = 2.0 * (t - self.tk[k]) / self.h[k] - 1.0
         return k, x
 
-    @staticmethod
-    def _horner(coef: np.ndarray, k: np.ndarray, x: np.ndarray) -> np.ndarray:
+    def _horner(self, coef: np.ndarray, k: np.ndarray, x: np.ndarray) -> np.ndarray:
         """Evaluate the (k, p, 4) polynomials at local x (n,): (n, 4).
 
         Works on contiguous 1-D coefficient columns (np.take), which is several times
-        faster than gathering (n, p, 4) blocks."""
-        cols = _columns(coef)
+        faster than gathering (n, p, 4) blocks; the columns are kept per surface."""
+        cache = self.__dict__.setdefault("_cols", {})
+        cols = cache.get(id(coef))
+        if cols is None:
+            cols = cache[id(coef)] = _columns(coef)
         out = np.empty((len(k), 4))
         for c in range(4):
             acc = np.take(cols[-1][c], k)
