@@ -180,14 +180,19 @@ def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
         from cellwall.tools.surface import snhm_surface
 
         surface = snhm_surface()
-        if span is not None:
-            surface.roof_span = span
+        if span is not None:  # a copy: the cached default stays as shipped
+            from dataclasses import replace
+
+            surface = replace(surface, span_law=span)
         cli.detail("no curves given: the built-in SNHM reconstruction (see docs/surface.md)")
         return surface
     if len(curves) == 1 and curves[0].lower().endswith(".dxf"):
         from cellwall.tools.surface.curves import reverse, reversed_against
 
-        bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer)
+        bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer, degree)
+        for c in (bottom, top):
+            if c.note:
+                cli.warn(c.note)
         if reversed_against(bottom, top):  # DXF curves have no reliable direction
             top = reverse(top)
             cli.detail("top curve reversed to run the same way as the bottom curve")
