@@ -1,0 +1,65 @@
+"""The main job, pipelines/snhm.sh, from the shell: outputs open, failures are loud."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SNHM = ROOT / "pipelines" / "snhm.sh"
+
+
+@pytest.fixture(scope="module")
+def snhm_out(tmp_path_factory):
+    out = tmp_path_factory.mktemp("snhm") / "out"
+    r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    return out, r.stderr
+
+
+def test_main_job_outputs_open(snhm_out):
+    import ezdxf
+    import meshio
+    from openpyxl import load_workbook
+
+    out, stderr = snhm_out
+    for name in ("0_surface.txt", "1_grid.txt", "2_pattern.txt", "3_wall.txt", "4_loaded.txt",
+                 "5_solved.txt", "6_designed.txt"):
+        assert (out / name).read_text().startswith("cellwall-model 1"), name
+    wb = load_workbook(out / "results.xlsx", read_only=True)
+    assert {"nodes", "lines", "summary", "displacements", "stresses"} <= set(wb.sheetnames)
+    for dxf in ("wall.dxf", "surface.dxf", "members.dxf", "segments.dxf"):
+        assert not ezdxf.readfile(out / dxf).audit().has_errors, dxf
+    mesh = meshio.read(out / "wall.vtu")
+    assert len(mesh.points) > 100 and "node_id" in mesh.point_data
+    for png in ("pattern", "stress", "deformed", "buckling", "groups", "segments"):
+        data = (out / f"{png}.png").read_bytes()
+        assert data[:4] == b"\x89PNG" and len(data) > 20_000, png
+    summary = (out / "summary.md").read_text()
+    assert "| uniform |" in summary and "| designed |" in summary
+    assert "done" in stderr
+    assert not list(out.parent.glob(".out.partial*"))
+
+
+def test_a_failing_step_is_named_and_leaves_no_results(tmp_path):
+    out = tmp_path / "bad"
+    env = dict(os.environ, L="-5")
+    r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True,
+                       env=env, timeout=300)
+    assert r.returncode != 0
+    assert "step 'grid' failed" in r.stderr
+    assert not out.exists()
+    assert not list(tmp_path.glob(".bad.partial*"))
+
+
+def test_a_failure_keeps_an_earlier_complete_result(tmp_path):
+    out = tmp_path / "res"
+    out.mkdir()
+    (out / "summary.md").write_text("earlier run")
+    env = dict(os.environ, L="-5")
+    r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env)
+    assert r.returncode != 0
+    assert (out / "summary.md").read_text() == "earlier run"
