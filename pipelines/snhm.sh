@@ -6,53 +6,34 @@
 #   pipelines/snhm.sh OUTDIR
 #
 # Settings by environment: L (grid size, m, default 11), RSC (randomness, default 0.2),
-# SEED (default 1), CORES is not used (the chain is sequential).
-# Writes into OUTDIR: the model after every step (native text), results.xlsx, wall.dxf,
-# wall.vtu, members.xlsx, the pictures (*.png) and summary.md. The folder is built beside
-# OUTDIR and renamed into place only when every step has succeeded, so a failed run never
-# leaves a results folder that looks complete. Exit status: that of the failing step.
-set -euo pipefail
-out=${1:?usage: pipelines/snhm.sh OUTDIR}
+# SEED (default 1). Writes into OUTDIR: the model after every step (native text),
+# results.xlsx, wall.dxf, wall.vtu, members.xlsx, quality.xlsx, the pictures (*.png) and
+# summary.csv/.md. The folder is built beside OUTDIR and renamed into place only when every
+# step succeeded, so a failed run never leaves a results folder that looks complete.
+. "$(dirname "$0")/lib.sh"
 L=${L:-11}
 RSC=${RSC:-0.2}
 SEED=${SEED:-1}
-out=${out%/}
-parent=$(dirname "$out")
-mkdir -p "$parent"
-work=$(mktemp -d "$parent/.$(basename "$out").partial.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-
-step() {
-    local name=$1
-    shift
-    printf 'snhm.sh: %-8s %s\n' "$name" "$*" >&2
-    if ! "$@" 2>"$work/$name.log"; then
-        echo "snhm.sh: step '$name' failed:" >&2
-        sed 's/^/  /' "$work/$name.log" >&2
-        exit 1
-    fi
-}
-
-cd "$work"
-step loft     cw-loft -o 0_surface.txt --dxf surface.dxf --segments 8 2 --segments-xlsx segments.xlsx --segments-dxf segments.dxf
+begin "${1:?usage: pipelines/snhm.sh OUTDIR}"
+step loft     cw-loft -o 0_surface.txt --dxf surface.dxf --segments 8 2 \
+              --segments-xlsx segments.xlsx --segments-dxf segments.dxf
 step grid     cw-grid tri 0_surface.txt -L "$L" --rsc "$RSC" --seed "$SEED" -o 1_grid.txt
 step mesh     cw-mesh hex 1_grid.txt -o 2_pattern.txt
 step uvmap    cw-uvmap 2_pattern.txt --surface 0_surface.txt -o 3_wall.txt
 step loads    cw-loads 3_wall.txt -o 4_loaded.txt --report loads.xlsx
-step solve    cw-solve 4_loaded.txt -o 5_solved.txt --xlsx results.xlsx --vtu wall.vtu --dxf wall.dxf
+step solve    cw-solve 4_loaded.txt -o 5_solved.txt --xlsx results.xlsx --vtu wall.vtu \
+              --dxf wall.dxf
 step members  cw-members 5_solved.txt -o 6_designed.txt --report members.xlsx --dxf members.dxf
 step check    cw-mesh check 3_wall.txt -o quality.xlsx
-step plot-pattern  cw-plot 2_pattern.txt --kind pattern --name "SNHM hex L=$L RSc=$RSC" -o pattern.png
-step plot-stress   cw-plot 5_solved.txt --kind stress --case ULS --name "SNHM hex L=$L" -o stress.png
-step plot-deformed cw-plot 5_solved.txt --kind deformed --case SLS --scale 100 --name "SNHM hex L=$L" -o deformed.png
-step plot-buckling cw-plot 5_solved.txt --kind buckling --case ULS --mode 1 --name "SNHM hex L=$L" -o buckling.png
-step plot-groups   cw-plot 6_designed.txt --kind groups --name "SNHM hex L=$L, member design" -o groups.png
+name="SNHM hex L=$L m RSc=$RSC"
+step plot-pattern  cw-plot 2_pattern.txt --kind pattern --name "$name" -o pattern.png
+step plot-stress   cw-plot 5_solved.txt --kind stress --case ULS --name "$name" -o stress.png
+step plot-deformed cw-plot 5_solved.txt --kind deformed --case SLS --scale 100 --name "$name" \
+                   -o deformed.png
+step plot-buckling cw-plot 5_solved.txt --kind buckling --case ULS --mode 1 --name "$name" \
+                   -o buckling.png
+step plot-groups   cw-plot 6_designed.txt --kind groups --name "$name, member design" -o groups.png
 step plot-segments cw-plot 0_surface.txt --kind segments --name "SNHM surface" -o segments.png
-step compare  cw-compare 5_solved.txt 6_designed.txt --name uniform --name designed -o summary.csv --md summary.md
-rm -f ./*.log
-cd - >/dev/null
-trap - EXIT
-rm -rf "$out"
-mv "$work" "$out"
-echo "snhm.sh: done in $SECONDS s; results in $out" >&2
-column -s, -t < "$out/summary.csv" | cut -c1-200 >&2 || cat "$out/summary.csv" >&2
+step compare  cw-compare 5_solved.txt 6_designed.txt --name uniform --name designed \
+              -o summary.csv --md summary.md
+finish

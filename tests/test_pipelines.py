@@ -26,8 +26,15 @@ def test_main_job_outputs_open(snhm_out):
     from openpyxl import load_workbook
 
     out, stderr = snhm_out
-    for name in ("0_surface.txt", "1_grid.txt", "2_pattern.txt", "3_wall.txt", "4_loaded.txt",
-                 "5_solved.txt", "6_designed.txt"):
+    for name in (
+        "0_surface.txt",
+        "1_grid.txt",
+        "2_pattern.txt",
+        "3_wall.txt",
+        "4_loaded.txt",
+        "5_solved.txt",
+        "6_designed.txt",
+    ):
         assert (out / name).read_text().startswith("cellwall-model 1"), name
     wb = load_workbook(out / "results.xlsx", read_only=True)
     assert {"nodes", "lines", "summary", "displacements", "stresses"} <= set(wb.sheetnames)
@@ -47,8 +54,9 @@ def test_main_job_outputs_open(snhm_out):
 def test_a_failing_step_is_named_and_leaves_no_results(tmp_path):
     out = tmp_path / "bad"
     env = dict(os.environ, L="-5")
-    r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True,
-                       env=env, timeout=300)
+    r = subprocess.run(
+        ["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env, timeout=300
+    )
     assert r.returncode != 0
     assert "step 'grid' failed" in r.stderr
     assert not out.exists()

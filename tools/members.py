@@ -55,6 +55,14 @@ def members(
     stress: Annotated[str, typer.Option(help="Stress convention: thin-walled or gsa.")] = (
         "thin-walled"
     ),
+    match_weight: Annotated[
+        str | None,
+        typer.Option(
+            metavar="MODEL",
+            help="Uniform section of the same D whose steel weight equals that of a solved "
+            "MODEL (thesis 7.5: comparisons at equal self-weight); then re-analyse.",
+        ),
+    ] = None,
     report: Annotated[str | None, typer.Option(help="Write the design report (.xlsx).")] = None,
     dxf: Annotated[
         str | None, typer.Option(help="Write a DXF with a layer per thickness group.")
@@ -104,7 +112,26 @@ def members(
     for w in check_model(model):
         cli.warn(w)
     default = SectionSpec(name=rhs_name(D, t), D=D, B=D, t=t)
-    if uniform:
+    if match_weight:
+        from cellwall.formats.io import read_model
+
+        ref = read_model(match_weight)
+        if "summary" not in ref.tables or len(ref.tables["summary"]) == 0:
+            raise InputError("not a solved model (no summary table)", match_weight)
+        target = float(ref.tables["summary"]["steel_t"][0])
+        start = _uniform_start(model, default)
+        tt = M.thickness_for_weight(model, target, start.D, start.B)
+        sp = SectionSpec(name=rhs_name(start.D, tt, start.B), D=start.D, B=start.B, t=tt)
+        m2 = model.copy()
+        m2.lines["section"] = np.full(len(m2.lines), "-")
+        m2.tables.pop("sections", None)
+        an = M._analyse(m2, [sp], np.zeros(len(m2.lines), np.int64), settings)
+        cli.info(
+            f"equal weight: {sp.name} (t {tt * 1000:.2f} mm) gives {A.steel_weight(an):.1f} t, "
+            f"the weight of {match_weight}"
+        )
+        iterations, thickness = [], np.full(len(model.lines), tt)
+    elif uniform:
         red = M.uniform_reduction(
             model,
             _uniform_start(model, default),

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+
 from cellwall.formats.io import read_model
 
 R1, R2, H, PHI = 10.0, 14.0, 8.0, math.pi / 2
@@ -23,8 +24,9 @@ class Result:
 
 def run(*args) -> Result:
     """cw-loft in-process (typer's runner: stdout and stderr apart, exit code)."""
-    from cellwall.tools import loft
     from typer.testing import CliRunner
+
+    from cellwall.tools import loft
 
     r = CliRunner().invoke(loft.app, [str(a) for a in args])
     return Result(r.exit_code, r.stdout, r.stderr)

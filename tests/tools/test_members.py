@@ -118,3 +118,25 @@ def test_cli_bad_input(args, words):
     )
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1 and words in r.stderr, r.stderr
+
+
+def test_thickness_for_weight_reproduces_the_weight():
+    m = wall()
+    t = M.thickness_for_weight(m, 5.0, 0.6)
+    A = 0.6**2 - (0.6 - 2 * t) ** 2
+    assert A * 54.0 * 7850 / 1000 == pytest.approx(5.0, rel=1e-12)  # 54 m of lines
+
+
+def test_cli_match_weight(tmp_path):
+    m = wall()
+    ref = tmp_path / "ref.txt"
+    r = subprocess.run(["cw-solve", "-", "--t", "0.012", "-o", str(ref), "-q"],
+                       input=dumps(m), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run(["cw-members", "-", "--match-weight", str(ref)], input=dumps(m),
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = loads(r.stdout)
+    ref_w = loads(ref.read_text()).tables["summary"]["steel_t"][0]
+    assert out.tables["summary"]["steel_t"][0] == pytest.approx(ref_w, rel=1e-9)
+    assert out.tables["sections"]["t"][0] == pytest.approx(0.012, rel=1e-9)

@@ -6,9 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from scipy.interpolate import BSpline, make_lsq_spline, splev
+
 from cellwall.tools.surface.bspline import clamped_knots, curve_by_poles
 from cellwall.tools.surface.surface import Surface
-from scipy.interpolate import BSpline, make_lsq_spline, splev
 
 
 def knots_by_hand(n: int, k: int) -> np.ndarray:

@@ -7,12 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from scipy.interpolate import BSpline, make_lsq_spline
+from scipy.optimize import least_squares
+
 from cellwall.formats.model import Model, Ragged
 from cellwall.tools.surface import snhm_surface
 from cellwall.tools.surface.mapping import map_model, unmap_model
 from cellwall.tools.surface.surface import Surface
-from scipy.interpolate import BSpline, make_lsq_spline
-from scipy.optimize import least_squares
 
 R1, R2, H, PHI = 10.0, 14.0, 8.0, math.pi
 

@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from cellwall.tools.surface import load_surface, snhm_surface
 
 # thesis 7.4, Fig. 7.5: upper-boundary nodes (decimal commas written as points)

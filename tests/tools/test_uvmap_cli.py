@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model
 from cellwall.formats.native import dumps
@@ -22,8 +23,9 @@ class Result:
 
 
 def run(*args) -> Result:
-    from cellwall.tools import uvmap
     from typer.testing import CliRunner
+
+    from cellwall.tools import uvmap
 
     r = CliRunner().invoke(uvmap.app, [str(a) for a in args])
     return Result(r.exit_code, r.stdout, r.stderr)

@@ -308,3 +308,25 @@ def uniform_reduction(
         fails.append(f"buckling factor {bf:.2f} < {s.buckling_min:g}")
     sp = cache[good].specs[0]
     return ReductionResult(good, sp, " and ".join(fails) or "-", cache[good], trials)
+
+
+def thickness_for_weight(
+    model: Model, weight_t: float, D: float, B: float | None = None, density: float = 7850.0
+) -> float:
+    """Uniform RHS wall thickness (m) that gives the lines a steel mass of ``weight_t``.
+
+    With A = 2 t (B + D) - 4 t^2 (sharp-cornered RHS) and mass = A x total length x
+    density: t = ((B + D) - sqrt((B + D)^2 - 4 A)) / 4.
+    """
+    B = D if B is None else B
+    ends = model.line_nodes()
+    xyz = model.xyz
+    total = float(np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1).sum())
+    area = weight_t * 1000.0 / (density * total)
+    disc = (B + D) ** 2 - 4 * area
+    if not (weight_t > 0 and disc >= 0):
+        raise InputError(
+            f"no RHS {D * 1000:g} x {B * 1000:g} wall thickness gives {weight_t:.1f} t over "
+            f"{total:.1f} m of lines"
+        )
+    return ((B + D) - np.sqrt(disc)) / 4

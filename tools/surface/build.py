@@ -4,6 +4,7 @@ by a law of plan length along the top curve (thesis 6.1)."""
 from __future__ import annotations
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 
 from .bspline import curve_by_poles, fit_poles, plan_length

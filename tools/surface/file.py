@@ -6,6 +6,7 @@ See docs/surface.md."""
 from __future__ import annotations
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
 

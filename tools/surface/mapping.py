@@ -6,6 +6,7 @@ thesis's connectivity list can be reused (6.4.3, step 3)."""
 from __future__ import annotations
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
 

@@ -1,0 +1,57 @@
+# Shared by the pipelines: build the results in a side folder, name the failing step,
+# and rename the folder into place only when every step succeeded.
+#   . "$(dirname "$0")/lib.sh"; begin OUTDIR; step NAME command...; finish
+set -euo pipefail
+
+begin() {
+    out=${1%/}
+    local parent
+    parent=$(dirname "$out")
+    mkdir -p "$parent"
+    work=$(mktemp -d "$parent/.$(basename "$out").partial.XXXXXX")
+    trap 'rm -rf "$work"' EXIT
+    prog=$(basename "$0")
+    cd "$work"
+}
+
+step() {
+    local name=$1
+    shift
+    printf '%s: %-14s %s\n' "$prog" "$name" "$*" >&2
+    if ! "$@" 2>"$work/$name.log"; then
+        echo "$prog: step '$name' failed:" >&2
+        sed 's/^/  /' "$work/$name.log" >&2
+        exit 1
+    fi
+}
+
+finish() {
+    rm -f "$work"/*.log
+    cd - >/dev/null
+    trap - EXIT
+    rm -rf "$out"
+    mv "$work" "$out"
+    echo "$prog: done in $SECONDS s; results in $out" >&2
+    if [ -f "$out/summary.csv" ]; then
+        column -s, -t < "$out/summary.csv" >&2 || cat "$out/summary.csv" >&2
+    fi
+}
+
+# chain NAME GRID_ARGS... -- MESH_ARGS... : surface 0_surface.txt must exist in the folder;
+# writes NAME_pattern.txt, NAME_wall.txt, NAME_loaded.txt (mesh step skipped when empty)
+chain() {
+    local name=$1
+    shift
+    local grid=() mesh=()
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do grid+=("$1"); shift; done
+    [ $# -gt 0 ] && shift
+    mesh=("$@")
+    step "$name-grid" cw-grid "${grid[@]}" 0_surface.txt -o "${name}_grid.txt"
+    if [ ${#mesh[@]} -gt 0 ]; then
+        step "$name-mesh" cw-mesh "${mesh[0]}" "${name}_grid.txt" "${mesh[@]:1}" -o "${name}_pattern.txt"
+    else
+        cp "${name}_grid.txt" "${name}_pattern.txt"
+    fi
+    step "$name-map" cw-uvmap "${name}_pattern.txt" --surface 0_surface.txt -o "${name}_wall.txt"
+    step "$name-loads" cw-loads "${name}_wall.txt" -o "${name}_loaded.txt"
+}
