@@ -3,9 +3,9 @@
 Backends: ``"superlu"`` (scipy ``splu`` in symmetric mode: MMD on A+A^T,
 diagonal pivoting, SymmetricMode), ``"cholmod"`` (scikit-sparse, if
 importable), ``"pardiso"`` (pypardiso, if importable). ``"auto"`` takes
-CHOLMOD, then PARDISO, then SuperLU. Every backend checks for mechanisms:
-a pivot ratio test (diag(K)_i / pivot_i > ``max_ratio``, as Nastran
-MAXRATIO) for SuperLU and CHOLMOD, a residual test for PARDISO.
+CHOLMOD, then PARDISO, then SuperLU. With ``pivots=True`` SuperLU and
+CHOLMOD also return the pivots as ``pivot_ratio`` = diag(K)_i / pivot_i
+(Nastran MAXRATIO style); this copies the factor and costs time.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ class Factorization:
         return self._solve(b)
 
 
-def _superlu(K, fac: Factorization, check: bool) -> None:
+def _superlu(K, fac: Factorization, pivots: bool) -> None:
     from scipy.sparse.linalg import splu
 
     try:
@@ -64,7 +64,7 @@ def _superlu(K, fac: Factorization, check: bool) -> None:
         fac.singular = True
         return
     fac._solve = lu.solve
-    if check:
+    if pivots:
         # With diagonal pivoting and SymmetricMode, pivot k is taken on DOF perm_c[k].
         u = lu.U
         piv = np.abs(u.diagonal())
@@ -75,7 +75,7 @@ def _superlu(K, fac: Factorization, check: bool) -> None:
         fac.pivot_ratio = ratio
 
 
-def _cholmod(K, fac: Factorization, check: bool) -> None:
+def _cholmod(K, fac: Factorization, pivots: bool) -> None:
     from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
 
     try:
@@ -84,8 +84,12 @@ def _cholmod(K, fac: Factorization, check: bool) -> None:
         fac.singular = True
         return
     fac._solve = f.solve_A
-    if check:
-        L = f.L()
+    if pivots:
+        try:
+            L = f.L()
+        except CholmodNotPositiveDefiniteError:
+            fac.singular = True
+            return
         piv = L.diagonal() ** 2
         del L
         p = f.P()
@@ -95,7 +99,7 @@ def _cholmod(K, fac: Factorization, check: bool) -> None:
         fac.pivot_ratio = ratio
 
 
-def _pardiso(K, fac: Factorization, check: bool) -> None:
+def _pardiso(K, fac: Factorization, pivots: bool) -> None:
     import pypardiso
 
     solver = pypardiso.PyPardisoSolver(mtype=11)
@@ -108,7 +112,7 @@ def _pardiso(K, fac: Factorization, check: bool) -> None:
     fac._solve = solve
 
 
-def factorize(K, backend: str = "auto", check: bool = True) -> Factorization:
+def factorize(K, backend: str = "auto", pivots: bool = False) -> Factorization:
     """Factorise the free-DOF stiffness K (scipy sparse, symmetric).
 
     Raises SolverMemoryError (a MemoryError) with a clear message if memory
@@ -121,7 +125,7 @@ def factorize(K, backend: str = "auto", check: bool = True) -> Factorization:
         raise ValueError(f"unknown backend {backend!r}; use auto, superlu, cholmod or pardiso")
     fac = Factorization(K, backend)
     try:
-        impl(K, fac, check)
+        impl(K, fac, pivots)
     except MemoryError as exc:
         raise SolverMemoryError(
             f"out of memory factorising a {K.shape[0]}-DOF stiffness matrix "

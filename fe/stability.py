@@ -6,10 +6,13 @@ Checks, in order:
    elements) with no restraint at all (no fixed DOF and no spring);
 3. free DOFs with a zero diagonal stiffness (e.g. the rotation of a node
    whose members are all released there);
-4. the pivot-ratio test diag(K)_i / pivot_i > max_ratio (as Nastran
-   MAXRATIO) that catches the remaining mechanisms; a factorisation that
-   reports exact singularity is repeated on a slightly regularised matrix to
-   find the offending DOFs.
+4. after factorisation, two steps of inverse iteration on the diagonally
+   scaled matrix estimate its condition number (a mechanism gives ~1e15 and
+   more; the test threshold is 1e12) and give the mechanism shape; with
+   ``pivots=True`` the pivot-ratio test diag(K)_i / pivot_i > max_ratio (as
+   Nastran MAXRATIO) is added. A factorisation that reports exact
+   singularity is repeated on a slightly regularised matrix to find the
+   moving DOFs.
 Every failure raises UnstableModelError naming 0-based nodes and DOFs.
 """
 
@@ -22,9 +25,16 @@ from .errors import UnstableModelError, describe_dofs
 from .model import Frame
 from .solvers import Factorization, factorize
 
-__all__ = ["check_before_factorization", "check_factorization", "DEFAULT_MAX_RATIO"]
+__all__ = [
+    "check_before_factorization",
+    "check_factorization",
+    "inverse_iteration",
+    "DEFAULT_MAX_RATIO",
+    "DEFAULT_MAX_CONDITION",
+]
 
 DEFAULT_MAX_RATIO = 1e9
+DEFAULT_MAX_CONDITION = 1e12
 
 
 def _free_to_node_dof(dm: DofMap, free_idx: np.ndarray) -> list[tuple[int, int]]:
@@ -84,51 +94,67 @@ def check_before_factorization(frame: Frame, dm: DofMap, K) -> None:
         )
 
 
-def _mechanism_dofs(fac: Factorization, candidates: np.ndarray) -> np.ndarray:
-    """Free DOFs moving in the mechanism: two inverse iterations from a random
-    start with the (regularised) factor, entries above 10 % of the largest."""
-    rng = np.random.default_rng(0)
-    x = rng.standard_normal(fac.K.shape[0])
-    for _ in range(2):
-        x = np.asarray(fac.solve(x)).ravel()
-        x /= np.abs(x).max()
+def inverse_iteration(fac: Factorization, steps: int = 2) -> tuple[np.ndarray, float]:
+    """Approximate lowest mode of the diagonally scaled matrix S K S (S = diag(K)^-1/2).
+
+    Returns the iterate in scaled DOF space (normalised to max 1, so that
+    translations and rotations compare by stiffness-weighted size) and the
+    growth factor of the last step, which approximates 1 / lambda_min of the
+    scaled matrix (its condition number, as its largest eigenvalue is O(1)).
+    """
+    s = np.sqrt(np.abs(fac.K.diagonal()))
+    x = np.random.default_rng(0).standard_normal(fac.K.shape[0])
+    growth = 1.0
+    for _ in range(steps):
+        y = np.asarray(fac.solve(x * s)).ravel() * s
+        growth = float(np.abs(y).max() / np.abs(x).max())
+        x = y / np.abs(y).max()
+    return x, growth
+
+
+def _mechanism_dofs(fac: Factorization) -> np.ndarray:
+    """Free DOFs moving in the mechanism (entries above 10 % of the largest)."""
+    x, _ = inverse_iteration(fac)
     moving = np.flatnonzero(np.abs(x) > 0.1)
-    if moving.size == 0:
-        moving = candidates
     return moving[np.argsort(-np.abs(x[moving]))]
 
 
 def check_factorization(
-    fac: Factorization, dm: DofMap, max_ratio: float = DEFAULT_MAX_RATIO
+    fac: Factorization,
+    dm: DofMap,
+    max_ratio: float = DEFAULT_MAX_RATIO,
+    max_condition: float = DEFAULT_MAX_CONDITION,
 ) -> None:
-    """Pivot-ratio test; raise UnstableModelError naming the mechanism DOFs.
+    """Mechanism test after factorisation; raise UnstableModelError naming DOFs.
 
-    The DOFs named are those that move in the mechanism (an approximate null
-    vector from inverse iteration), largest first.
+    Always: two steps of inverse iteration on the diagonally scaled matrix; a
+    growth above ``max_condition`` (scaled condition number) means a
+    mechanism. If the factorisation provided pivots (``pivot_ratio``), also
+    the pivot-ratio test diag(K)_i / pivot_i > ``max_ratio``. The DOFs named
+    are those that move in the mechanism (the inverse-iteration vector).
     """
-    ratio = fac.pivot_ratio
     if fac.singular:
         import scipy.sparse as sp
 
         K = fac.K
         reg = K + sp.diags(1e-10 * np.abs(K.diagonal())).tocsc()
-        f2 = factorize(reg.tocsc(), backend="superlu", check=True)
-        bad = np.flatnonzero(f2.pivot_ratio > 1e6)
-        dofs = _free_to_node_dof(dm, _mechanism_dofs(f2, bad))
+        f2 = factorize(reg.tocsc(), backend="superlu", pivots=False)
+        dofs = _free_to_node_dof(dm, _mechanism_dofs(f2))
         raise UnstableModelError(
             "unstable model: singular stiffness matrix, mechanism moving "
             + (describe_dofs(dofs) if dofs else "unidentified DOFs"),
             nodes=sorted({a for a, _ in dofs}),
             dofs=dofs,
         )
-    if np.all(np.isnan(ratio)):
-        return
-    bad = np.flatnonzero(ratio > max_ratio)
-    if bad.size:
-        dofs = _free_to_node_dof(dm, _mechanism_dofs(fac, bad))
+    _, growth = inverse_iteration(fac)
+    ratio = fac.pivot_ratio
+    worst = float(np.nanmax(ratio)) if not np.all(np.isnan(ratio)) else 0.0
+    if growth > max_condition or worst > max_ratio:
+        dofs = _free_to_node_dof(dm, _mechanism_dofs(fac))
         raise UnstableModelError(
-            f"unstable model: mechanism (pivot ratio up to {ratio[bad].max():.3g} > "
-            f"{max_ratio:.0e}) moving " + describe_dofs(dofs),
+            f"unstable model: mechanism (scaled condition ~{growth:.2g}"
+            + (f", pivot ratio {worst:.2g}" if worst else "")
+            + ") moving " + describe_dofs(dofs),
             nodes=sorted({a for a, _ in dofs}),
             dofs=dofs,
         )

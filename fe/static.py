@@ -113,7 +113,8 @@ class LinearStatic:
     """Assembled and factorised linear static model.
 
     ``LinearStatic(frame, backend="auto")`` assembles K and factorises it
-    (raising UnstableModelError for mechanisms); ``solve_case(case)``
+    (raising UnstableModelError for mechanisms; ``pivots=True`` adds the
+    pivot-ratio test, ``check=False`` skips the post-factorisation test); ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
     """
 
@@ -122,6 +123,7 @@ class LinearStatic:
         frame: Frame,
         backend: str = "auto",
         max_ratio: float = DEFAULT_MAX_RATIO,
+        pivots: bool = False,
         check: bool = True,
     ):
         t0 = time.perf_counter()
@@ -138,7 +140,7 @@ class LinearStatic:
             ) from exc
         t1 = time.perf_counter()
         check_before_factorization(frame, self.dm, self.K)
-        self.fac: Factorization = factorize(self.K, backend=backend, check=check)
+        self.fac: Factorization = factorize(self.K, backend=backend, pivots=pivots)
         if check or self.fac.singular:
             check_factorization(self.fac, self.dm, max_ratio)
         t2 = time.perf_counter()
@@ -256,11 +258,14 @@ class LinearStatic:
         return StaticResults(cases, combos, self.backend, self.dm.n_free, timings)
 
 
-def solve_static(
-    frame: Frame, backend: str = "auto", max_ratio: float = DEFAULT_MAX_RATIO
-) -> StaticResults:
-    """Assemble, factorise once, solve every load case and combination of ``frame``."""
-    return LinearStatic(frame, backend=backend, max_ratio=max_ratio).run()
+def solve_static(frame: Frame, backend: str = "auto", pivots: bool = False) -> StaticResults:
+    """Assemble, factorise once, solve every load case and combination of ``frame``.
+
+    backend: "auto" | "superlu" | "cholmod" | "pardiso"; pivots: add the
+    pivot-ratio mechanism test (slower). Raises UnstableModelError,
+    GeometryError, SolverMemoryError.
+    """
+    return LinearStatic(frame, backend=backend, pivots=pivots).run()
 
 
 def internal_forces(result: CaseResult, stations: int | np.ndarray = 5) -> np.ndarray:

@@ -103,3 +103,20 @@ def test_stable_model_passes_checks():
     r = solve_static(Frame(nodes, el, SEC, fixed=fixed, load_cases=load(3)))
     assert np.isfinite(r["p"].displacements).all()
 
+
+
+@pytest.mark.parametrize("pivots", [False, True])
+def test_hinged_post_mechanism_with_roundoff_pivots(pivots):
+    """An inclined two-member post hinged (ry, rz released) at a fixed base:
+    the factorisation does not report singularity (round-off pivots), the
+    scaled-condition estimate (and optionally the pivot ratio) catches it."""
+    nodes = np.array([[0, 0, 0], [1, 2, 3.0], [2, 1, 6.0]])
+    fixed = np.zeros((3, 6), bool)
+    fixed[0] = True
+    rel = np.zeros((2, 12), bool)
+    rel[0, [4, 5]] = True
+    fr = Frame(nodes, [[0, 1], [1, 2]], rhs(0.3, 0.01, 0.2), fixed=fixed, releases=rel,
+               load_cases=load(3))
+    with pytest.raises(UnstableError, match="mechanism") as ei:
+        solve_static(fr, backend="superlu", pivots=pivots)
+    assert {a for a, _ in ei.value.dofs} == {1, 2}

@@ -9,7 +9,6 @@ allows unequal sections, local member loads and orientation options.
 
 import numpy as np
 import pytest
-
 from cellwall.fe import Frame, LoadCase, local_axes, rhs, solve_static
 
 Pynite = pytest.importorskip("Pynite")
