@@ -66,14 +66,15 @@ def element_set(frame: Frame) -> ElementSet:
 def to_global(R: np.ndarray, a: np.ndarray) -> np.ndarray:
     """Rotate local element matrices (m,12,12) or vectors (m,12) to global axes.
 
-    With T = blockdiag(R, R, R, R): returns T^T a T or T^T a.
+    With T = blockdiag(R, R, R, R): returns T^T a T or T^T a. Matrices must
+    be symmetric (T^T a T is formed as (a T)^T T with two batched matmuls).
     """
     m = len(R)
     if a.ndim == 2:
         return np.einsum("eki,ebk->ebi", R, a.reshape(m, 4, 3)).reshape(m, 12)
-    a5 = a.reshape(m, 4, 3, 4, 3)
-    tmp = np.einsum("eakbl,elj->eakbj", a5, R)
-    return np.einsum("eki,eakbj->eaibj", R, tmp).reshape(m, 12, 12)
+    at = np.matmul(a.reshape(m, 48, 3), R).reshape(m, 12, 12)  # a T
+    at = np.ascontiguousarray(at.transpose(0, 2, 1))  # T^T a (a symmetric)
+    return np.matmul(at.reshape(m, 48, 3), R).reshape(m, 12, 12)
 
 
 def to_local(R: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -1,0 +1,317 @@
+"""Benchmark of cellwall.fe on lattice walls; prints a table.
+
+    python tests/bench/bench_fe.py            # 5k and 20k nodes, OpenSees, PyNite, 1M DOF
+    python tests/bench/bench_fe.py --quick    # small smoke run (seconds)
+
+Each measurement runs in a fresh subprocess so that its peak memory
+(resource.getrusage ru_maxrss) is its own. BLAS threads are limited with
+threadpoolctl (``--threads``, default 1). Times are the best of
+``--repeat`` runs. Optional tools (OpenSeesPy, PyNite, scikit-sparse) are
+skipped when not importable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+
+def peak_rss_mib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def limit_threads(n: int) -> str:
+    try:
+        from threadpoolctl import threadpool_info, threadpool_limits
+    except ImportError:
+        return "threadpoolctl not installed"
+    threadpool_limits(limits=n)
+    libs = {(i["internal_api"], i["num_threads"]) for i in threadpool_info()}
+    return ", ".join(f"{a}={t}" for a, t in sorted(libs)) or "no BLAS pools"
+
+
+# ---------------------------------------------------------------- children
+
+def child_cellwall(args) -> dict:
+    import numpy as np
+    from cellwall.fe import LinearStatic, linear_buckling
+    from fe_lattice import lattice_wall
+
+    fr = lattice_wall(args.nodes)
+    times = []
+    for r in range(args.repeat):
+        if r:
+            del st, res  # noqa: F821  (free the previous run first)
+        t0 = time.perf_counter()
+        st = LinearStatic(fr, backend=args.backend)
+        res = st.run()
+        times.append((time.perf_counter() - t0, dict(res.timings)))
+        if r == 0:
+            rss_static = peak_rss_mib()  # one model in memory
+    total, timings = min(times, key=lambda x: x[0])
+    out = dict(
+        nodes=fr.n_nodes, elements=fr.n_elements, dof=res.n_free, backend=st.backend,
+        total=total, timings=timings, rss_static=rss_static,
+    )
+    out["equilibrium"] = max(res[n].equilibrium()["relative_error"] for n in res.names())
+    out["max_disp"] = float(np.abs(res["ULS"].displacements[:, :3]).max())
+    if args.buckling:
+        t0 = time.perf_counter()
+        b = linear_buckling(fr, res["ULS"], n_modes=args.buckling, static=st)
+        out["buckling_time"] = time.perf_counter() - t0
+        out["buckling_factors"] = b.factors.tolist()
+        out["rss_buckling"] = peak_rss_mib()
+    return out
+
+
+def child_compare(args) -> dict:
+    """cellwall and another program on the same model in the same process."""
+    import fe_others
+    import numpy as np
+    from cellwall.fe import LinearStatic
+    from fe_lattice import lattice_wall
+
+    fr = lattice_wall(args.nodes)
+    LinearStatic(fr, backend=args.backend).run()  # warm-up (imports, first touch)
+    best_cw = float("inf")
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        res = LinearStatic(fr, backend=args.backend).run()
+        best_cw = min(best_cw, time.perf_counter() - t0)
+    run = fe_others.run_opensees if args.child == "opensees" else fe_others.run_pynite
+    if args.child == "opensees":
+        run(fr)  # warm-up
+    best = None
+    for _ in range(args.repeat if args.child == "opensees" else 1):
+        o = run(fr)
+        if best is None or o["total"] < best["total"]:
+            best = o
+    diff = max(
+        float(np.abs(best["disp"][n] - res[n].displacements).max()
+              / np.abs(res[n].displacements).max())
+        for n in res.names()
+    )
+    return dict(nodes=fr.n_nodes, elements=fr.n_elements, dof=res.n_free, cellwall=best_cw,
+                other={k: v for k, v in best.items() if k != "disp"}, max_rel_diff=diff)
+
+
+def child_euler(args) -> dict:
+    """Euler column convergence with subdivision (Timoshenko & Gere)."""
+    import numpy as np
+    from cellwall.fe import Frame, LoadCase, linear_buckling, rhs, subdivide
+
+    sec = rhs(0.3, 0.008, 0.2)
+    L = 5.0
+    kfac = {"pinned-pinned": 1.0, "fixed-free": 2.0, "fixed-fixed": 0.5,
+            "fixed-pinned": np.pi / 4.493409457909064}
+    table = {}
+    for cond, K in kfac.items():
+        fixed = np.zeros((2, 6), bool)
+        fixed[0] = True
+        if cond == "pinned-pinned":
+            fixed[0, [3, 4]] = False
+            fixed[1, [0, 1]] = True
+        elif cond == "fixed-fixed":
+            fixed[1, [0, 1, 3, 4, 5]] = True
+        elif cond == "fixed-pinned":
+            fixed[1, [0, 1]] = True
+        P = np.zeros((2, 6))
+        P[1, 2] = -1.0
+        base = Frame([[0, 0, 0], [0, 0, L]], [[0, 1]], sec, fixed=fixed,
+                     load_cases={"P": LoadCase(nodal=P)})
+        exact = np.pi**2 * 210e6 * sec.Iz / (K * L) ** 2
+        row = {}
+        for k in (2, 4, 8, 16):
+            lam = linear_buckling(subdivide(base, k).frame, "P", n_modes=2).factors[0]
+            row[k] = (lam - exact) / exact
+        table[cond] = row
+    return table
+
+
+def run_child(kind: str, args, **extra) -> dict | None:
+    cmd = [sys.executable, __file__, "--child", kind, "--threads", str(args.threads),
+           "--repeat", str(extra.pop("repeat", args.repeat))]
+    for k, v in extra.items():
+        cmd += [f"--{k.replace('_', '-')}", str(v)]
+    env = dict(os.environ)
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout, env=env)
+    except subprocess.TimeoutExpired:
+        return {"error": f"timeout after {args.timeout} s"}
+    lines = [ln for ln in p.stdout.splitlines() if ln.startswith("{")]
+    if p.returncode != 0 or not lines:
+        tail = (p.stderr or p.stdout).strip().splitlines()[-3:]
+        return {"error": f"exit {p.returncode}: " + " | ".join(tail)}
+    return json.loads(lines[-1])
+
+
+# ---------------------------------------------------------------- report
+
+def machine() -> dict:
+    import numpy
+    import scipy
+    from cellwall.fe import available_backends
+
+    cpu = platform.processor()
+    try:
+        for ln in Path("/proc/cpuinfo").read_text().splitlines():
+            if ln.startswith("model name"):
+                cpu = ln.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = ""
+    try:
+        import psutil
+
+        mem = f"{psutil.virtual_memory().total / 2**30:.1f} GiB"
+    except ImportError:
+        pass
+    return dict(cpu=cpu, cores=os.cpu_count(), memory=mem, python=platform.python_version(),
+                numpy=numpy.__version__, scipy=scipy.__version__,
+                backends=",".join(available_backends()))
+
+
+def fmt(x, spec=".2f"):
+    return "-" if x is None else format(x, spec)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small smoke run")
+    ap.add_argument("--threads", type=int, default=1, help="BLAS threads (threadpoolctl)")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--timeout", type=float, default=1800.0)
+    ap.add_argument("--no-opensees", action="store_true")
+    ap.add_argument("--no-pynite", action="store_true")
+    ap.add_argument("--no-scale", action="store_true", help="skip the ~1M DOF run")
+    ap.add_argument("--scale-nodes", type=int, default=170_000)
+    ap.add_argument("--mem-limit-gib", type=float, default=16.0,
+                    help="address-space limit of the scale run (MemoryError instead of OOM)")
+    # child-only options
+    ap.add_argument("--child", default=None)
+    ap.add_argument("--nodes", type=int, default=5000)
+    ap.add_argument("--backend", default="auto")
+    ap.add_argument("--buckling", type=int, default=0)
+    ap.add_argument("--as-limit", type=float, default=0.0)
+    args = ap.parse_args()
+
+    if args.child:
+        if args.as_limit:
+            lim = int(args.as_limit * 2**30)
+            resource.setrlimit(resource.RLIMIT_AS, (lim, lim))
+        limit_threads(args.threads)
+        fn = {"cellwall": child_cellwall, "opensees": child_compare,
+              "pynite": child_compare, "euler": child_euler}[args.child]
+        try:
+            out = fn(args)
+        except MemoryError as exc:
+            out = {"error": f"{type(exc).__name__}: {exc}"}
+        print(json.dumps(out))
+        return
+
+    info = machine()
+    threads = limit_threads(args.threads)
+    print("cellwall.fe benchmark")
+    print(f"machine : {info['cpu']}, {info['cores']} cores, {info['memory']}")
+    print(f"python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}")
+    print(f"BLAS threads (threadpoolctl): {args.threads} -> {threads}")
+    print(f"factorisation backends available: {info['backends']}")
+    print()
+
+    sizes = [800] if args.quick else [5000, 20000]
+    rep = 1 if args.quick else args.repeat
+
+    print("Euler column, relative error of the first factor vs k elements per member")
+    eu = run_child("euler", args, repeat=1)
+    if "error" in eu:
+        print("  ", eu["error"])
+    else:
+        print(f"  {'end conditions':16s}" + "".join(f"{'k=' + str(k):>11s}" for k in (2, 4, 8, 16)))
+        for cond, row in eu.items():
+            print(f"  {cond:16s}" + "".join(f"{v:11.2e}" for v in row.values()))
+    print()
+
+    print("Linear static, lattice wall, 2 load cases + 1 combination "
+          "(assembly + factorisation + solve + element forces + reactions), best of "
+          f"{rep}")
+    hdr = (f"  {'nodes':>7s} {'elements':>8s} {'DOF':>8s} {'backend':>8s} {'assemble':>8s} "
+           f"{'factor':>7s} {'solve':>6s} {'total s':>7s} {'peak MiB':>8s} {'equil.':>8s}")
+    print(hdr)
+    backends = ["superlu"] + [b for b in info["backends"].split(",") if b != "superlu"]
+    results = {}
+    for n in sizes:
+        for b in backends:
+            buck = 6 if n == sizes[-1] else 0
+            r = run_child("cellwall", args, nodes=n, backend=b, buckling=buck, repeat=rep)
+            results[(n, b)] = r
+            if "error" in r:
+                print(f"  {n:7d} {b:>8s} ERROR {r['error']}")
+                continue
+            t = r["timings"]
+            print(f"  {r['nodes']:7d} {r['elements']:8d} {r['dof']:8d} {r['backend']:>8s} "
+                  f"{t['assemble']:8.2f} {t['factorize']:7.2f} {t['solve']:6.2f} "
+                  f"{r['total']:7.2f} {r['rss_static']:8.0f} {r['equilibrium']:8.1e}")
+    print()
+    for (_n, b), r in results.items():
+        if "buckling_time" in r:
+            f = ", ".join(f"{x:.2f}" for x in r["buckling_factors"])
+            print(f"Buckling, {r['dof']} DOF, {b}: 6 factors in {r['buckling_time']:.2f} s "
+                  f"(incl. static solve reuse), peak {r['rss_buckling']:.0f} MiB")
+            print(f"  factors: {f}")
+    print()
+
+    if not args.no_opensees:
+        print("OpenSeesPy (SparseSYM, RCM, Linear) vs cellwall (default backend), "
+              "same model, same process")
+        for n in sizes:
+            r = run_child("opensees", args, nodes=n, backend="superlu", repeat=rep)
+            if "error" in r:
+                print(f"  {n}: {r['error']}")
+                continue
+            o = r["other"]
+            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s | "
+                  f"OpenSees {o['total']:.2f} s (build {o['build']:.2f}, analyse "
+                  f"{o['analyze']:.2f}, results {o['extract']:.2f}) | speed-up "
+                  f"{o['total'] / r['cellwall']:.1f}x | max rel. diff {r['max_rel_diff']:.1e}")
+        print()
+    if not args.no_pynite:
+        n = sizes[0]
+        print("PyNite (analyze_linear, sparse) vs cellwall, same model")
+        r = run_child("pynite", args, nodes=n, backend="superlu", repeat=1)
+        if "error" in r:
+            print(f"  {n}: {r['error']}")
+        else:
+            o = r["other"]
+            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s | "
+                  f"PyNite {o['total']:.1f} s (build {o['build']:.1f}, analyse "
+                  f"{o['analyze']:.1f}) | speed-up {o['total'] / r['cellwall']:.0f}x | "
+                  f"max rel. diff {r['max_rel_diff']:.1e}")
+        print()
+    if not args.no_scale and not args.quick:
+        print(f"Scale: ~{6 * args.scale_nodes:,} DOF linear static (address space limited to "
+              f"{args.mem_limit_gib:g} GiB)")
+        for b in backends:
+            r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, repeat=1,
+                          as_limit=args.mem_limit_gib)
+            if "error" in r:
+                print(f"  {b:8s}: {r['error']}")
+                continue
+            t = r["timings"]
+            print(f"  {b:8s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
+                  f"{r['total']:.1f} s (assemble {t['assemble']:.1f}, factor "
+                  f"{t['factorize']:.1f}, solve {t['solve']:.1f}), peak {r['rss_static']:.0f} MiB")
+
+
+if __name__ == "__main__":
+    main()
