@@ -7,7 +7,7 @@ member loads kN/m. Node and element indices are 0-based. Nodal DOF order is
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -107,11 +107,3 @@ class Frame:
     def case_names(self) -> list[str]:
         return list(self.load_cases)
 
-
-def combine(results: Mapping[str, object], factors: Mapping[str, float]):
-    """Factored sum of per-case results supporting ``+`` and scalar ``*``."""
-    out = None
-    for name, f in factors.items():
-        term = results[name] * float(f)
-        out = term if out is None else out + term
-    return out

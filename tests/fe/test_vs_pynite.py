@@ -1,5 +1,6 @@
-"""Random curved-surface lattices solved by cellwall and by PyNite (an
-independent open-source program, PyNiteFEA). Displacements and support
+"""Random curved-surface lattices (nodal loads, global and local member
+loads, self-weight, springs, end releases) solved by cellwall and by PyNite
+(an independent open-source program, PyNiteFEA). Displacements and support
 reactions must agree to 1e-8 relative (to the largest value).
 
 PyNite's default local axes differ from GSA's, so each PyNite member gets
@@ -80,7 +81,8 @@ def random_model(seed: int, square: bool) -> Frame:
         w = np.zeros((m, 3))
         wp = rng.choice(m, m // 3, replace=False)
         w[wp] = rng.normal(scale=3.0, size=(wp.size, 3))
-        cases[name] = LoadCase(nodal=P, member_uniform=w, member_local=(name == "L2"))
+        cases[name] = LoadCase(nodal=P, member_uniform=w, member_local=(name == "L2"),
+                               gravity=(0.0, 0.0, -1.0) if name == "L1" else None)
     return Frame(nodes, el, secs, element_section=es, orientation=ori, angle_deg=angle,
                  releases=rel, fixed=fixed, springs=springs, load_cases=cases,
                  combinations={"ULS": {"L1": 1.35, "L2": 1.5}})
@@ -91,7 +93,8 @@ def pynite_model(fr: Frame):
 
     R = local_axes(fr.nodes, fr.elements, fr.orientation, fr.angle_deg, fr.vertical_tol_deg)
     mdl = FEModel3D()
-    mdl.add_material("S", E, G, 0.3, 1.0)
+    # PyNite's self-weight is rho * A per length: give it the unit weight [kN/m3]
+    mdl.add_material("S", E, G, 0.3, fr.material.unit_weight)
     for k, s in enumerate(fr.sections):
         mdl.add_section(f"S{k}", s.A, s.Iy, s.Iz, s.J)
     for a, x in enumerate(fr.nodes):
@@ -126,6 +129,8 @@ def pynite_model(fr: Frame):
                 w = float(c.member_uniform[e, d])
                 if w:
                     mdl.add_member_dist_load(f"M{e}", dirs[d], w, w, case=cname)
+        if c.gravity is not None:
+            mdl.add_member_self_weight("FZ", float(c.gravity[2]), case=cname)
         mdl.add_load_combo(cname, {cname: 1.0})
     for cname, f in fr.combinations.items():
         mdl.add_load_combo(cname, dict(f))
