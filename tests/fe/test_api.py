@@ -1,0 +1,74 @@
+"""API behaviour: backends agree, light import, combinations, result algebra."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from cellwall.fe import (
+    Frame,
+    LinearStatic,
+    LoadCase,
+    available_backends,
+    rhs,
+    solve_static,
+)
+
+
+def small_frame() -> Frame:
+    """Two-bay space frame: 3 columns and 2 inclined beams, mixed loads."""
+    nodes = np.array([[0, 0, 0], [0, 0, 4], [5, 1, 5], [10, 0, 4], [10, 0, 0], [5, 1, 0]], float)
+    el = [[0, 1], [1, 2], [2, 3], [4, 3], [5, 2]]
+    fixed = np.zeros((6, 6), bool)
+    fixed[[0, 4, 5]] = True
+    P = np.zeros((6, 6))
+    P[2] = [3.0, -2.0, -10.0, 0.5, 0.0, 1.0]
+    w = np.zeros((5, 3))
+    w[1:3, 2] = -4.0
+    return Frame(nodes, el, rhs(0.3, 0.01, 0.2), fixed=fixed,
+                 load_cases={"G": LoadCase(gravity=(0, 0, -1)), "Q": LoadCase(nodal=P,
+                                                                            member_uniform=w)},
+                 combinations={"C": {"G": 1.2, "Q": 1.35}})
+
+
+@pytest.mark.parametrize("backend", available_backends())
+def test_backends_agree(backend):
+    fr = small_frame()
+    ref = solve_static(fr, backend="superlu")
+    got = solve_static(fr, backend=backend)
+    assert got.backend == backend
+    for name in ref.names():
+        a, b = got[name].displacements, ref[name].displacements
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
+
+
+def test_combination_is_factored_sum_and_equilibrium():
+    r = solve_static(small_frame())
+    c = r["C"]
+    for field in ("displacements", "reactions", "end_forces"):
+        expect = 1.2 * getattr(r["G"], field) + 1.35 * getattr(r["Q"], field)
+        assert np.allclose(getattr(c, field), expect, rtol=0, atol=1e-12)
+    for name in r.names():
+        assert r[name].equilibrium()["relative_error"] < 1e-10
+
+
+def test_unknown_case_in_combination():
+    fr = small_frame()
+    fr.combinations = {"bad": {"G": 1.0, "X": 2.0}}
+    with pytest.raises(KeyError, match="X"):
+        solve_static(fr)
+
+
+def test_linear_static_reuses_factorisation():
+    fr = small_frame()
+    st = LinearStatic(fr)
+    a = st.solve_case(fr.load_cases["Q"])
+    b = st.solve_case(LoadCase(nodal=2 * fr.load_cases["Q"].nodal,
+                               member_uniform=2 * fr.load_cases["Q"].member_uniform))
+    assert np.allclose(b.displacements, 2 * a.displacements, rtol=1e-12, atol=0)
+
+
+def test_import_is_light():
+    code = "import sys, cellwall.fe; print('scipy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
