@@ -63,6 +63,9 @@ def _superlu(K, fac: Factorization, pivots: bool) -> None:
             raise
         fac.singular = True
         return
+    except SystemError as exc:
+        # SuperLU reports a failed allocation of its work arrays this way
+        raise MemoryError(f"SuperLU could not allocate its factor ({exc})") from exc
     fac._solve = lu.solve
     if pivots:
         # With diagonal pivoting and SymmetricMode, pivot k is taken on DOF perm_c[k].

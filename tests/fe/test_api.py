@@ -72,3 +72,18 @@ def test_import_is_light():
     code = "import sys, cellwall.fe; print('scipy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_out_of_memory_is_a_clear_error(monkeypatch):
+    """A failed SuperLU allocation (SystemError from gstrf) or a MemoryError
+    becomes SolverMemoryError (a MemoryError) naming the model size."""
+    import scipy.sparse.linalg as spla
+    from cellwall.fe import SolverMemoryError
+
+    def fail(*a, **k):
+        raise SystemError("gstrf was called with invalid arguments")
+
+    monkeypatch.setattr(spla, "splu", fail)
+    with pytest.raises(SolverMemoryError, match="out of memory factorising a 18-DOF"):
+        solve_static(small_frame(), backend="superlu")
+    assert issubclass(SolverMemoryError, MemoryError)
