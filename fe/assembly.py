@@ -85,18 +85,27 @@ def to_local(R: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 @dataclass
 class DofMap:
-    """free (6n,) bool; index (6n,) free-DOF number or -1; n_free."""
+    """Numbering of the free DOFs.
+
+    free (6n,) bool; index (6n,) free-DOF number or -1; dofs (n_free,) the
+    global DOF of each free-DOF number; n_free.
+    """
 
     free: np.ndarray
     index: np.ndarray
+    dofs: np.ndarray
     n_free: int
 
 
-def dof_map(frame: Frame) -> DofMap:
+def dof_map(frame: Frame, node_order: np.ndarray | None = None) -> DofMap:
+    """Number the free DOFs node by node in ``node_order`` (default 0..n-1)."""
     free = ~frame.fixed.ravel()
+    order = np.arange(frame.n_nodes) if node_order is None else np.asarray(node_order)
+    d = (6 * order[:, None] + np.arange(6)).ravel()
+    dofs = d[free[d]]
     index = np.full(free.size, -1, dtype=np.int64)
-    index[free] = np.arange(int(free.sum()))
-    return DofMap(free=free, index=index, n_free=int(free.sum()))
+    index[dofs] = np.arange(dofs.size)
+    return DofMap(free=free, index=index, dofs=dofs, n_free=int(dofs.size))
 
 
 def assemble(

@@ -88,7 +88,7 @@ def linear_buckling(
     vec = vec[:, pos]
     n = frame.n_nodes
     modes = np.zeros((len(lam), 6 * n))
-    modes[:, st.dm.free] = vec.T
+    modes[:, st.dm.dofs] = vec.T
     modes = modes.reshape(len(lam), n, 6)
     for i in range(len(lam)):
         a = np.abs(modes[i, :, :3])

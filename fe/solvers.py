@@ -48,13 +48,13 @@ class Factorization:
         return self._solve(b)
 
 
-def _superlu(K, fac: Factorization, pivots: bool) -> None:
+def _superlu(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     from scipy.sparse.linalg import splu
 
     try:
         lu = splu(
             K,
-            permc_spec="MMD_AT_PLUS_A",
+            permc_spec="NATURAL" if preordered else "MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
             options=dict(SymmetricMode=True),
         )
@@ -78,11 +78,12 @@ def _superlu(K, fac: Factorization, pivots: bool) -> None:
         fac.pivot_ratio = ratio
 
 
-def _cholmod(K, fac: Factorization, pivots: bool) -> None:
+def _cholmod(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
 
     try:
-        f = cholesky(K.tocsc(), mode="auto")
+        f = cholesky(K.tocsc(), mode="auto",
+                     ordering_method="natural" if preordered else "default")
     except CholmodNotPositiveDefiniteError:
         fac.singular = True
         return
@@ -102,7 +103,7 @@ def _cholmod(K, fac: Factorization, pivots: bool) -> None:
         fac.pivot_ratio = ratio
 
 
-def _pardiso(K, fac: Factorization, pivots: bool) -> None:
+def _pardiso(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     import pypardiso
 
     solver = pypardiso.PyPardisoSolver(mtype=11)
@@ -115,8 +116,17 @@ def _pardiso(K, fac: Factorization, pivots: bool) -> None:
     fac._solve = solve
 
 
-def factorize(K, backend: str = "auto", pivots: bool = False) -> Factorization:
+def factorize(
+    K, backend: str = "auto", pivots: bool = False, preordered: bool = False
+) -> Factorization:
     """Factorise the free-DOF stiffness K (scipy sparse, symmetric).
+
+    preordered: K is already numbered in a fill-reducing order (see
+    :mod:`cellwall.fe.ordering`), so SuperLU and CHOLMOD keep it
+    (``permc_spec="NATURAL"`` / ``ordering_method="natural"``); otherwise
+    SuperLU orders with MMD on A^T + A and CHOLMOD with its default.
+    SuperLU always runs in symmetric mode (diag_pivot_thresh=0,
+    SymmetricMode=True).
 
     Raises SolverMemoryError (a MemoryError) with a clear message if memory
     runs out during factorisation.
@@ -128,7 +138,7 @@ def factorize(K, backend: str = "auto", pivots: bool = False) -> Factorization:
         raise ValueError(f"unknown backend {backend!r}; use auto, superlu, cholmod or pardiso")
     fac = Factorization(K, backend)
     try:
-        impl(K, fac, pivots)
+        impl(K, fac, pivots, preordered)
     except MemoryError as exc:
         raise SolverMemoryError(
             f"out of memory factorising a {K.shape[0]}-DOF stiffness matrix "

@@ -38,7 +38,7 @@ DEFAULT_MAX_CONDITION = 1e12
 
 
 def _free_to_node_dof(dm: DofMap, free_idx: np.ndarray) -> list[tuple[int, int]]:
-    g = np.flatnonzero(dm.free)[free_idx]
+    g = dm.dofs[free_idx]
     return [(int(a // 6), int(a % 6)) for a in g]
 
 

@@ -114,7 +114,11 @@ class LinearStatic:
 
     ``LinearStatic(frame, backend="auto")`` assembles K and factorises it
     (raising UnstableModelError for mechanisms; ``pivots=True`` adds the
-    pivot-ratio test, ``check=False`` skips the post-factorisation test); ``solve_case(case)``
+    pivot-ratio test, ``check=False`` skips the post-factorisation test).
+    ``ordering="nd"`` (default) numbers the DOFs by geometric nested
+    dissection of the nodes (:mod:`cellwall.fe.ordering`) and the backend
+    keeps that order; ``ordering="backend"`` leaves ordering to the backend
+    (SuperLU: MMD on A^T + A; CHOLMOD: its default); ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
     """
 
@@ -125,11 +129,19 @@ class LinearStatic:
         max_ratio: float = DEFAULT_MAX_RATIO,
         pivots: bool = False,
         check: bool = True,
+        ordering: str = "nd",
     ):
         t0 = time.perf_counter()
         self.frame = frame
         self.es: ElementSet = element_set(frame)
-        self.dm: DofMap = dof_map(frame)
+        if ordering == "nd":
+            from .ordering import nested_dissection
+
+            self.dm: DofMap = dof_map(frame, nested_dissection(frame.nodes, frame.elements))
+        elif ordering == "backend":
+            self.dm = dof_map(frame)
+        else:
+            raise ValueError(f"unknown ordering {ordering!r}; use 'nd' or 'backend'")
         try:
             self.K = assemble(self.es, self.dm, springs=frame.springs)
         except MemoryError as exc:
@@ -140,7 +152,9 @@ class LinearStatic:
             ) from exc
         t1 = time.perf_counter()
         check_before_factorization(frame, self.dm, self.K)
-        self.fac: Factorization = factorize(self.K, backend=backend, pivots=pivots)
+        self.fac: Factorization = factorize(
+            self.K, backend=backend, pivots=pivots, preordered=(ordering == "nd")
+        )
         if check or self.fac.singular:
             check_factorization(self.fac, self.dm, max_ratio)
         t2 = time.perf_counter()
@@ -191,7 +205,7 @@ class LinearStatic:
         frame, es, dm = self.frame, self.es, self.dm
         n = frame.n_nodes
         loads = {name: self._case_loads(c) for name, c in cases.items()}
-        B = np.stack([ld[3][dm.free] for ld in loads.values()], axis=1)
+        B = np.stack([ld[3][dm.dofs] for ld in loads.values()], axis=1)
         U = self.fac.solve(B)
         U = np.asarray(U).reshape(dm.n_free, len(loads))
         if not np.all(np.isfinite(U)):
@@ -208,7 +222,7 @@ class LinearStatic:
         x = frame.nodes
         for j, (name, (P, w, p, _F, applied)) in enumerate(loads.items()):
             u = np.zeros(6 * n)
-            u[dm.free] = U[:, j]
+            u[dm.dofs] = U[:, j]
             ul = to_local(es.R, u[es.edof])
             f = np.einsum("eij,ej->ei", es.k, ul) - p
             fg = to_global(es.R, f)
@@ -258,14 +272,17 @@ class LinearStatic:
         return StaticResults(cases, combos, self.backend, self.dm.n_free, timings)
 
 
-def solve_static(frame: Frame, backend: str = "auto", pivots: bool = False) -> StaticResults:
+def solve_static(
+    frame: Frame, backend: str = "auto", pivots: bool = False, ordering: str = "nd"
+) -> StaticResults:
     """Assemble, factorise once, solve every load case and combination of ``frame``.
 
     backend: "auto" | "superlu" | "cholmod" | "pardiso"; pivots: add the
-    pivot-ratio mechanism test (slower). Raises UnstableModelError,
+    pivot-ratio mechanism test (slower); ordering: "nd" | "backend" (see
+    LinearStatic). Raises UnstableModelError,
     GeometryError, SolverMemoryError.
     """
-    return LinearStatic(frame, backend=backend, pivots=pivots).run()
+    return LinearStatic(frame, backend=backend, pivots=pivots, ordering=ordering).run()
 
 
 def internal_forces(result: CaseResult, stations: int | np.ndarray = 5) -> np.ndarray:

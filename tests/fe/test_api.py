@@ -31,11 +31,12 @@ def small_frame() -> Frame:
                  combinations={"C": {"G": 1.2, "Q": 1.35}})
 
 
+@pytest.mark.parametrize("ordering", ["nd", "backend"])
 @pytest.mark.parametrize("backend", available_backends())
-def test_backends_agree(backend):
+def test_backends_and_orderings_agree(backend, ordering):
     fr = small_frame()
-    ref = solve_static(fr, backend="superlu")
-    got = solve_static(fr, backend=backend)
+    ref = solve_static(fr, backend="superlu", ordering="backend")
+    got = solve_static(fr, backend=backend, ordering=ordering)
     assert got.backend == backend
     for name in ref.names():
         a, b = got[name].displacements, ref[name].displacements
@@ -87,3 +88,13 @@ def test_out_of_memory_is_a_clear_error(monkeypatch):
     with pytest.raises(SolverMemoryError, match="out of memory factorising a 18-DOF"):
         solve_static(small_frame(), backend="superlu")
     assert issubclass(SolverMemoryError, MemoryError)
+
+
+def test_nested_dissection_is_a_permutation():
+    from cellwall.fe.ordering import nested_dissection
+
+    rng = np.random.default_rng(5)
+    x = rng.random((500, 3))
+    e = rng.integers(0, 500, (1500, 2))
+    order = nested_dissection(x, e, leaf=8)
+    assert sorted(order.tolist()) == list(range(500))

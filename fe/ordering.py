@@ -1,0 +1,63 @@
+"""Fill-reducing node ordering by geometric nested dissection.
+
+For lattices on a surface (essentially two-dimensional graphs) nested
+dissection keeps the factor of K small: nodes are split recursively at the
+median of the longest coordinate extent, the nodes of one half adjacent to
+the other half form the separator, and separators are ordered last.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["nested_dissection", "dof_permutation"]
+
+
+def nested_dissection(xyz: np.ndarray, edges: np.ndarray, leaf: int = 48) -> np.ndarray:
+    """Node order (n,) for nodes xyz (n,3) connected by edges (m,2)."""
+    xyz = np.asarray(xyz, dtype=float)
+    n = len(xyz)
+    edges = np.asarray(edges, dtype=np.int64)
+    edges = edges[edges[:, 0] != edges[:, 1]]
+    out = np.empty(n, dtype=np.int64)
+    # stack items: (nodes, edges within nodes, slot start); each part fills
+    # out[start : start + len(nodes)] with its own order
+    stack = [(np.arange(n), edges, 0)]
+    in_a = np.zeros(n, dtype=bool)
+    while stack:
+        nodes, e, start = stack.pop()
+        k = len(nodes)
+        if k <= leaf or len(e) == 0:
+            out[start:start + k] = nodes
+            continue
+        c = xyz[nodes]
+        axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
+        med = np.median(c[:, axis])
+        a_mask = c[:, axis] <= med
+        if a_mask.all() or not a_mask.any():
+            out[start:start + k] = nodes
+            continue
+        in_a[nodes] = a_mask
+        ea, eb = in_a[e[:, 0]], in_a[e[:, 1]]
+        cross = ea != eb
+        sep_nodes = np.unique(np.where(ea[cross], e[cross, 0], e[cross, 1]))
+        in_sep = np.zeros(n, dtype=bool)
+        in_sep[sep_nodes] = True
+        a_nodes = nodes[a_mask & ~in_sep[nodes]]
+        b_nodes = nodes[~a_mask]
+        keep_a = ea & eb & ~in_sep[e[:, 0]] & ~in_sep[e[:, 1]]
+        keep_b = ~ea & ~eb
+        in_a[nodes] = False
+        s0 = start + len(a_nodes) + len(b_nodes)
+        out[s0:start + k] = sep_nodes
+        stack.append((b_nodes, e[keep_b], start + len(a_nodes)))
+        stack.append((a_nodes, e[keep_a], start))
+    return out
+
+
+def dof_permutation(node_order: np.ndarray, free_index: np.ndarray) -> np.ndarray:
+    """Free-DOF permutation (n_free,) from a node order and the free-DOF map
+    (6n,) (free DOF number or -1)."""
+    d = (6 * node_order[:, None] + np.arange(6)).ravel()
+    f = free_index[d]
+    return f[f >= 0]
