@@ -88,12 +88,14 @@ class DofMap:
     """Numbering of the free DOFs.
 
     free (6n,) bool; index (6n,) free-DOF number or -1; dofs (n_free,) the
-    global DOF of each free-DOF number; n_free.
+    global DOF of each free-DOF number; node_rank (n,) position of each node
+    in the numbering order (free-DOF numbers increase with it); n_free.
     """
 
     free: np.ndarray
     index: np.ndarray
     dofs: np.ndarray
+    node_rank: np.ndarray
     n_free: int
 
 
@@ -105,7 +107,9 @@ def dof_map(frame: Frame, node_order: np.ndarray | None = None) -> DofMap:
     dofs = d[free[d]]
     index = np.full(free.size, -1, dtype=np.int64)
     index[dofs] = np.arange(dofs.size)
-    return DofMap(free=free, index=index, dofs=dofs, n_free=int(dofs.size))
+    rank = np.empty(frame.n_nodes, dtype=np.int64)
+    rank[order] = np.arange(frame.n_nodes)
+    return DofMap(free=free, index=index, dofs=dofs, node_rank=rank, n_free=int(dofs.size))
 
 
 def assemble(
@@ -114,39 +118,104 @@ def assemble(
     k_local: np.ndarray | None = None,
     springs: np.ndarray | None = None,
 ):
-    """Assemble sum_e T^T k T over the free DOFs as a CSC matrix (n_free, n_free).
+    """Assemble sum_e T^T k T over the free DOFs as a canonical CSC matrix.
 
-    k_local defaults to the elastic stiffness ``es.k``; springs (n,6) are added
-    on the diagonal of free DOFs.
+    k_local (m,12,12) defaults to the elastic stiffness ``es.k``; springs
+    (n,6) are added on the diagonal of free DOFs. Works on 6x6 node blocks:
+    diagonal blocks are summed per node with bincount, the off-diagonal
+    blocks (two per element) are sorted by (column node, row node) in the
+    numbering order, and the CSC arrays are written directly, dropping fixed
+    DOFs and exact zeros. Returns shape (n_free, n_free).
     """
     import scipy.sparse as sp
 
     k = es.k if k_local is None else k_local
     m = len(es.L)
+    n = len(dm.node_rank)
     nf = dm.n_free
-    rows_parts, cols_parts, data_parts = [], [], []
+    ni = es.edof[:, 0] // 6
+    nj = es.edof[:, 6] // 6
+    diag = np.zeros((n, 36))
+    off = np.empty((m, 6, 6))  # block (row i, col j); block (j, i) is its transpose
     chunk = 50_000  # bounds the temporary memory of the rotation
     for s in range(0, m, chunk):
         sl = slice(s, min(m, s + chunk))
         kg = to_global(es.R[sl], k[sl])
-        idx = dm.index[es.edof[sl]]  # (c, 12)
-        r = np.broadcast_to(idx[:, :, None], kg.shape)
-        c = np.broadcast_to(idx[:, None, :], kg.shape)
-        keep = (r >= 0) & (c >= 0) & (kg != 0.0)
-        rows_parts.append(r[keep].astype(np.int32))
-        cols_parts.append(c[keep].astype(np.int32))
-        data_parts.append(kg[keep])
-        del kg, r, c, keep
+        kii = kg[:, :6, :6].reshape(-1, 36)
+        kjj = kg[:, 6:, 6:].reshape(-1, 36)
+        for q in range(36):
+            diag[:, q] += np.bincount(ni[sl], weights=kii[:, q], minlength=n)
+            diag[:, q] += np.bincount(nj[sl], weights=kjj[:, q], minlength=n)
+        off[sl] = kg[:, :6, 6:]
+        del kg, kii, kjj
+    if springs is not None:
+        diag[:, ::7] += np.where(dm.free.reshape(n, 6), springs, 0.0)
+    # all blocks: n diagonal + m (i, j) + m (j, i)
+    brow = np.concatenate([np.arange(n), ni, nj])
+    bcol = np.concatenate([np.arange(n), nj, ni])
+    rank = dm.node_rank
+    key = rank[bcol] * n + rank[brow]
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    first = np.ones(ks.size, dtype=bool)
+    first[1:] = ks[1:] != ks[:-1]
+    blocks = np.concatenate([diag.reshape(n, 6, 6), off, off.transpose(0, 2, 1)])[order]
+    del off, diag
+    if not first.all():  # repeated node pairs (parallel elements): sum them
+        starts = np.flatnonzero(first)
+        blocks = np.add.reduceat(blocks, starts, axis=0)
+        order = order[starts]
+    brow, bcol = brow[order], bcol[order]
+    nb = len(brow)
+    # scalar layout: block column b holds c_b blocks; scalar column (b, q)
+    # lists rows (a, p) for its blocks in order, p fastest
+    cstart = np.flatnonzero(np.r_[True, bcol[1:] != bcol[:-1]])
+    counts = np.diff(np.r_[cstart, nb])
+    cidx = np.repeat(np.arange(cstart.size), counts)  # block-column number of each block
+    within = np.arange(nb) - cstart[cidx]
+    p = np.arange(6)
+    base = (36 * cstart[cidx] + 6 * within)[:, None, None]
+    stride = (6 * counts[cidx])[:, None, None]
+    pos = base + p[None, None, :] * stride + p[None, :, None]  # (nb, p, q)
+    data = np.empty(36 * nb)
+    data[pos.ravel()] = blocks.ravel()
+    rows = np.empty(36 * nb, dtype=np.int64)
+    rows[pos.ravel()] = np.broadcast_to(dm.index[6 * brow[:, None] + p][:, :, None],
+                                        (nb, 6, 6)).ravel()
+    cols = np.empty(36 * nb, dtype=np.int64)
+    cols[pos.ravel()] = np.broadcast_to(dm.index[6 * bcol[:, None] + p][:, None, :],
+                                        (nb, 6, 6)).ravel()
+    del pos, blocks
+    keep = (rows >= 0) & (cols >= 0) & (data != 0.0)
+    indptr = np.zeros(nf + 1, dtype=np.int64)
+    np.cumsum(np.bincount(cols[keep], minlength=nf), out=indptr[1:])
+    K = sp.csc_matrix((data[keep], rows[keep].astype(np.int32), indptr), shape=(nf, nf))
+    K.has_sorted_indices = True
+    return K
+
+
+def assemble_coo(
+    es: ElementSet,
+    dm: DofMap,
+    k_local: np.ndarray | None = None,
+    springs: np.ndarray | None = None,
+):
+    """Reference assembly through scipy COO -> CSC (slower; used in tests)."""
+    import scipy.sparse as sp
+
+    k = es.k if k_local is None else k_local
+    kg = to_global(es.R, k)
+    idx = dm.index[es.edof]
+    r = np.broadcast_to(idx[:, :, None], kg.shape)
+    c = np.broadcast_to(idx[:, None, :], kg.shape)
+    keep = (r >= 0) & (c >= 0)
+    rows, cols, data = r[keep], c[keep], kg[keep]
     if springs is not None:
         sv = springs.ravel()
         sel = (sv != 0.0) & dm.free
-        rows_parts.append(dm.index[sel].astype(np.int32))
-        cols_parts.append(dm.index[sel].astype(np.int32))
-        data_parts.append(sv[sel])
-    rows = np.concatenate(rows_parts) if rows_parts else np.zeros(0, np.int32)
-    cols = np.concatenate(cols_parts) if cols_parts else np.zeros(0, np.int32)
-    data = np.concatenate(data_parts) if data_parts else np.zeros(0)
-    del rows_parts, cols_parts, data_parts
-    K = sp.csc_matrix((data, (rows, cols)), shape=(nf, nf))
+        rows = np.r_[rows, dm.index[sel]]
+        cols = np.r_[cols, dm.index[sel]]
+        data = np.r_[data, sv[sel]]
+    K = sp.coo_matrix((data, (rows, cols)), shape=(dm.n_free, dm.n_free)).tocsc()
     K.sum_duplicates()
     return K
