@@ -98,3 +98,26 @@ def test_nested_dissection_is_a_permutation():
     e = rng.integers(0, 500, (1500, 2))
     order = nested_dissection(x, e, leaf=8)
     assert sorted(order.tolist()) == list(range(500))
+
+
+def test_block_assembly_equals_coo_reference():
+    """Block-wise CSC assembly equals the plain COO sum, incl. springs, releases
+    and two parallel elements between the same nodes, in both numberings."""
+    from cellwall.fe.assembly import assemble, assemble_coo, dof_map, element_set
+    from cellwall.fe.ordering import nested_dissection
+
+    fr = small_frame()
+    fr.elements = np.vstack([fr.elements, [[2, 1]]])  # parallel to element 1
+    fr.element_section = np.zeros(6, dtype=int)
+    fr.releases = np.zeros((6, 12), bool)
+    fr.releases[5, [10, 11]] = True
+    fr.springs = np.zeros((6, 6))
+    fr.springs[2, 1] = 700.0
+    fr.fixed[5, 3:] = False  # a partly free support
+    es = element_set(fr)
+    for order in (None, nested_dissection(fr.nodes, fr.elements, leaf=2)):
+        dm = dof_map(fr, order)
+        K = assemble(es, dm, springs=fr.springs)
+        ref = assemble_coo(es, dm, springs=fr.springs).toarray()
+        assert K.has_canonical_format
+        assert np.abs(K.toarray() - ref).max() <= 1e-12 * np.abs(ref).max()
