@@ -18,6 +18,7 @@ import numpy as np
 from .assembly import assemble
 from .elements import apply_condensation, geometric_stiffness
 from .model import Frame
+from .refine import RefinedFrame, subdivide
 from .static import CaseResult, LinearStatic
 
 __all__ = ["BucklingResult", "linear_buckling", "RepeatedFactorWarning"]
@@ -31,12 +32,16 @@ class RepeatedFactorWarning(UserWarning):
 class BucklingResult:
     """factors (k,): load factors ascending; modes (k, n, 6): global mode
     shapes scaled to a largest translation of 1; axial_forces (m,) [kN,
-    tension +] used for Kg; backend of the factorisation."""
+    tension +] used for Kg; backend of the factorisation. With
+    ``subdivisions > 1`` the modes and axial forces refer to ``refined.frame``
+    (its first nodes are the original nodes; ``refined.element_line`` maps
+    elements back to the original lines)."""
 
     factors: np.ndarray
     modes: np.ndarray
     axial_forces: np.ndarray
     backend: str
+    refined: RefinedFrame | None = None
 
 
 def linear_buckling(
@@ -46,14 +51,26 @@ def linear_buckling(
     static: LinearStatic | None = None,
     tol: float = 1e-10,
     backend: str = "auto",
+    subdivisions: int = 1,
 ) -> BucklingResult:
     """The ``n_modes`` smallest positive buckling factors of ``frame``.
 
     load: a load case / combination name of ``frame`` or a CaseResult;
     static: a LinearStatic of the same frame to reuse its factorisation.
+    subdivisions: split every element into this many for member buckling
+    (``load`` must then be a name). Elements with end releases use the
+    geometric stiffness condensed with the elastic condensation map.
     Warns RepeatedFactorWarning on near-repeated factors (relative gap < 1e-6).
     """
     from scipy.sparse.linalg import LinearOperator, eigsh
+
+    if subdivisions > 1:
+        if not isinstance(load, str):
+            raise TypeError("with subdivisions > 1, give the load case or combination by name")
+        rf = subdivide(frame, subdivisions)
+        out = linear_buckling(rf.frame, load, n_modes, tol=tol, backend=backend)
+        out.refined = rf
+        return out
 
     st = static if static is not None else LinearStatic(frame, backend=backend)
     if isinstance(load, str):

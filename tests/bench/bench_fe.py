@@ -5,7 +5,7 @@
 
 Each measurement runs in a fresh subprocess so that its peak memory
 (resource.getrusage ru_maxrss) is its own. BLAS threads are limited with
-threadpoolctl (``--threads``, default 1). Times are the best of
+threadpoolctl (``--threads``, default: the number of cores). Times are the best of
 ``--repeat`` runs. Optional tools (OpenSeesPy, PyNite, scikit-sparse) are
 skipped when not importable.
 """
@@ -53,7 +53,7 @@ def child_cellwall(args) -> dict:
         if r:
             del st, res  # noqa: F821  (free the previous run first)
         t0 = time.perf_counter()
-        st = LinearStatic(fr, backend=args.backend)
+        st = LinearStatic(fr, backend=args.backend, ordering=args.ordering)
         res = st.run()
         times.append((time.perf_counter() - t0, dict(res.timings)))
         if r == 0:
@@ -189,7 +189,8 @@ def fmt(x, spec=".2f"):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small smoke run")
-    ap.add_argument("--threads", type=int, default=1, help="BLAS threads (threadpoolctl)")
+    ap.add_argument("--threads", type=int, default=os.cpu_count() or 1,
+                    help="BLAS threads (threadpoolctl), default: all cores")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--timeout", type=float, default=1800.0)
     ap.add_argument("--no-opensees", action="store_true")
@@ -202,6 +203,7 @@ def main() -> None:
     ap.add_argument("--child", default=None)
     ap.add_argument("--nodes", type=int, default=5000)
     ap.add_argument("--backend", default="auto")
+    ap.add_argument("--ordering", default="nd")
     ap.add_argument("--buckling", type=int, default=0)
     ap.add_argument("--as-limit", type=float, default=0.0)
     args = ap.parse_args()
@@ -226,6 +228,7 @@ def main() -> None:
     print(f"machine : {info['cpu']}, {info['cores']} cores, {info['memory']}")
     print(f"python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}")
     print(f"BLAS threads (threadpoolctl): {args.threads} -> {threads}")
+    print(f"load average at start: {os.getloadavg()[0]:.2f} (other processes share the cores)")
     print(f"factorisation backends available: {info['backends']}")
     print()
 
@@ -245,25 +248,30 @@ def main() -> None:
     print("Linear static, lattice wall, 2 load cases + 1 combination "
           "(assembly + factorisation + solve + element forces + reactions), best of "
           f"{rep}")
-    hdr = (f"  {'nodes':>7s} {'elements':>8s} {'DOF':>8s} {'backend':>8s} {'assemble':>8s} "
-           f"{'factor':>7s} {'solve':>6s} {'total s':>7s} {'peak MiB':>8s} {'equil.':>8s}")
+    hdr = (f"  {'nodes':>7s} {'elements':>8s} {'DOF':>8s} {'backend':>8s} {'order':>7s} "
+           f"{'assemble':>8s} {'factor':>7s} {'solve':>6s} {'total s':>7s} {'peak MiB':>8s} "
+           f"{'equil.':>8s}")
     print(hdr)
     backends = ["superlu"] + [b for b in info["backends"].split(",") if b != "superlu"]
     results = {}
     for n in sizes:
         for b in backends:
-            buck = 6 if n == sizes[-1] else 0
-            r = run_child("cellwall", args, nodes=n, backend=b, buckling=buck, repeat=rep)
-            results[(n, b)] = r
-            if "error" in r:
-                print(f"  {n:7d} {b:>8s} ERROR {r['error']}")
-                continue
-            t = r["timings"]
-            print(f"  {r['nodes']:7d} {r['elements']:8d} {r['dof']:8d} {r['backend']:>8s} "
-                  f"{t['assemble']:8.2f} {t['factorize']:7.2f} {t['solve']:6.2f} "
-                  f"{r['total']:7.2f} {r['rss_static']:8.0f} {r['equilibrium']:8.1e}")
+            for order in ("nd", "backend"):
+                buck = 6 if (n == sizes[-1] and order == "nd") else 0
+                r = run_child("cellwall", args, nodes=n, backend=b, ordering=order,
+                              buckling=buck, repeat=rep)
+                results[(n, b, order)] = r
+                oname = "nd" if order == "nd" else ("mmd" if b == "superlu" else "default")
+                if "error" in r:
+                    print(f"  {n:7d} {b:>8s} {oname:>7s} ERROR {r['error']}")
+                    continue
+                t = r["timings"]
+                print(f"  {r['nodes']:7d} {r['elements']:8d} {r['dof']:8d} {r['backend']:>8s} "
+                      f"{oname:>7s} {t['assemble']:8.2f} {t['factorize']:7.2f} "
+                      f"{t['solve']:6.2f} {r['total']:7.2f} {r['rss_static']:8.0f} "
+                      f"{r['equilibrium']:8.1e}")
     print()
-    for (_n, b), r in results.items():
+    for (_n, b, _o), r in results.items():
         if "buckling_time" in r:
             f = ", ".join(f"{x:.2f}" for x in r["buckling_factors"])
             print(f"Buckling, {r['dof']} DOF, {b}: 6 factors in {r['buckling_time']:.2f} s "
@@ -302,10 +310,12 @@ def main() -> None:
         print(f"Scale: ~{6 * args.scale_nodes:,} DOF linear static (address space limited to "
               f"{args.mem_limit_gib:g} GiB)")
         for b in backends:
+            t0 = time.perf_counter()
             r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, repeat=1,
                           as_limit=args.mem_limit_gib)
+            wall = time.perf_counter() - t0
             if "error" in r:
-                print(f"  {b:8s}: {r['error']}")
+                print(f"  {b:8s}: after {wall:.0f} s (incl. model generation): {r['error']}")
                 continue
             t = r["timings"]
             print(f"  {b:8s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "

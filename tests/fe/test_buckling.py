@@ -101,3 +101,13 @@ def test_subdivide_keeps_map_and_loads():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         subdivide(base, 1)
+
+
+def test_subdivisions_option_matches_refined_frame():
+    """linear_buckling(subdivisions=k) equals solving subdivide(frame, k)."""
+    base = column("fixed-pinned")
+    a = linear_buckling(base, "P", n_modes=2, subdivisions=8)
+    b = linear_buckling(subdivide(base, 8).frame, "P", n_modes=2)
+    assert np.allclose(a.factors, b.factors, rtol=1e-9)
+    assert a.refined is not None and a.modes.shape[1] == a.refined.frame.n_nodes
+    assert abs(a.factors[0] - euler("fixed-pinned")) / euler("fixed-pinned") < 1e-3
