@@ -52,10 +52,10 @@ def child_cellwall(args) -> dict:
     for r in range(args.repeat):
         if r:
             del st, res  # noqa: F821  (free the previous run first)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         st = LinearStatic(fr, backend=args.backend, ordering=args.ordering)
         res = st.run()
-        times.append((time.perf_counter() - t0, dict(res.timings)))
+        times.append((time.perf_counter() - t0, dict(res.timings, cpu=time.process_time() - c0)))
         if r == 0:
             rss_static = peak_rss_mib()  # one model in memory
     total, timings = min(times, key=lambda x: x[0])
@@ -66,9 +66,10 @@ def child_cellwall(args) -> dict:
     out["equilibrium"] = max(res[n].equilibrium()["relative_error"] for n in res.names())
     out["max_disp"] = float(np.abs(res["ULS"].displacements[:, :3]).max())
     if args.buckling:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         b = linear_buckling(fr, res["ULS"], n_modes=args.buckling, static=st)
         out["buckling_time"] = time.perf_counter() - t0
+        out["buckling_cpu"] = time.process_time() - c0
         out["buckling_factors"] = b.factors.tolist()
         out["rss_buckling"] = peak_rss_mib()
     return out
@@ -250,7 +251,7 @@ def main() -> None:
           f"{rep}")
     hdr = (f"  {'nodes':>7s} {'elements':>8s} {'DOF':>8s} {'backend':>8s} {'order':>7s} "
            f"{'assemble':>8s} {'factor':>7s} {'solve':>6s} {'total s':>7s} {'peak MiB':>8s} "
-           f"{'equil.':>8s}")
+           f"{'cpu s':>6s} {'equil.':>8s}")
     print(hdr)
     backends = ["superlu"] + [b for b in info["backends"].split(",") if b != "superlu"]
     results = {}
@@ -269,13 +270,14 @@ def main() -> None:
                 print(f"  {r['nodes']:7d} {r['elements']:8d} {r['dof']:8d} {r['backend']:>8s} "
                       f"{oname:>7s} {t['assemble']:8.2f} {t['factorize']:7.2f} "
                       f"{t['solve']:6.2f} {r['total']:7.2f} {r['rss_static']:8.0f} "
-                      f"{r['equilibrium']:8.1e}")
+                      f"{t['cpu']:6.2f} {r['equilibrium']:8.1e}")
     print()
     for (_n, b, _o), r in results.items():
         if "buckling_time" in r:
             f = ", ".join(f"{x:.2f}" for x in r["buckling_factors"])
             print(f"Buckling, {r['dof']} DOF, {b}: 6 factors in {r['buckling_time']:.2f} s "
-                  f"(incl. static solve reuse), peak {r['rss_buckling']:.0f} MiB")
+                  f"(cpu {r['buckling_cpu']:.2f} s; reuses the static factorisation), "
+                  f"peak {r['rss_buckling']:.0f} MiB")
             print(f"  factors: {f}")
     print()
 
@@ -320,7 +322,8 @@ def main() -> None:
             t = r["timings"]
             print(f"  {b:8s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
                   f"{r['total']:.1f} s (assemble {t['assemble']:.1f}, factor "
-                  f"{t['factorize']:.1f}, solve {t['solve']:.1f}), peak {r['rss_static']:.0f} MiB")
+                  f"{t['factorize']:.1f}, solve {t['solve']:.1f}; cpu {t['cpu']:.1f} s), "
+                  f"peak {r['rss_static']:.0f} MiB")
 
 
 if __name__ == "__main__":
