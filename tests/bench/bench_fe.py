@@ -84,17 +84,20 @@ def child_compare(args) -> dict:
 
     fr = lattice_wall(args.nodes)
     LinearStatic(fr, backend=args.backend).run()  # warm-up (imports, first touch)
-    best_cw = float("inf")
+    best_cw, cpu_cw = float("inf"), 0.0
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = LinearStatic(fr, backend=args.backend).run()
-        best_cw = min(best_cw, time.perf_counter() - t0)
+        if time.perf_counter() - t0 < best_cw:
+            best_cw, cpu_cw = time.perf_counter() - t0, time.process_time() - c0
     run = fe_others.run_opensees if args.child == "opensees" else fe_others.run_pynite
     if args.child == "opensees":
         run(fr)  # warm-up
     best = None
     for _ in range(args.repeat if args.child == "opensees" else 1):
+        c0 = time.process_time()
         o = run(fr)
+        o["cpu"] = time.process_time() - c0
         if best is None or o["total"] < best["total"]:
             best = o
     diff = max(
@@ -103,6 +106,7 @@ def child_compare(args) -> dict:
         for n in res.names()
     )
     return dict(nodes=fr.n_nodes, elements=fr.n_elements, dof=res.n_free, cellwall=best_cw,
+                cellwall_cpu=cpu_cw,
                 other={k: v for k, v in best.items() if k != "disp"}, max_rel_diff=diff)
 
 
@@ -290,10 +294,11 @@ def main() -> None:
                 print(f"  {n}: {r['error']}")
                 continue
             o = r["other"]
-            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s | "
-                  f"OpenSees {o['total']:.2f} s (build {o['build']:.2f}, analyse "
-                  f"{o['analyze']:.2f}, results {o['extract']:.2f}) | speed-up "
-                  f"{o['total'] / r['cellwall']:.1f}x | max rel. diff {r['max_rel_diff']:.1e}")
+            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
+                  f"(cpu {r['cellwall_cpu']:.2f}) | OpenSees {o['total']:.2f} s (cpu "
+                  f"{o['cpu']:.2f}; build {o['build']:.2f}, analyse {o['analyze']:.2f}, "
+                  f"results {o['extract']:.2f}) | speed-up {o['total'] / r['cellwall']:.1f}x | "
+                  f"max rel. diff {r['max_rel_diff']:.1e}")
         print()
     if not args.no_pynite:
         n = sizes[0]
@@ -303,9 +308,10 @@ def main() -> None:
             print(f"  {n}: {r['error']}")
         else:
             o = r["other"]
-            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s | "
-                  f"PyNite {o['total']:.1f} s (build {o['build']:.1f}, analyse "
-                  f"{o['analyze']:.1f}) | speed-up {o['total'] / r['cellwall']:.0f}x | "
+            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
+                  f"(cpu {r['cellwall_cpu']:.2f}) | PyNite {o['total']:.1f} s (cpu "
+                  f"{o['cpu']:.1f}; build {o['build']:.1f}, analyse {o['analyze']:.1f}) | "
+                  f"speed-up {o['total'] / r['cellwall']:.0f}x | "
                   f"max rel. diff {r['max_rel_diff']:.1e}")
         print()
     if not args.no_scale and not args.quick:
