@@ -121,11 +121,12 @@ def assemble(
     """Assemble sum_e T^T k T over the free DOFs as a canonical CSC matrix.
 
     k_local (m,12,12) defaults to the elastic stiffness ``es.k``; springs
-    (n,6) are added on the diagonal of free DOFs. Works on 6x6 node blocks:
-    diagonal blocks are summed per node with bincount, the off-diagonal
-    blocks (two per element) are sorted by (column node, row node) in the
-    numbering order, and the CSC arrays are written directly, dropping fixed
-    DOFs and exact zeros. Returns shape (n_free, n_free).
+    (n,6) are added on the diagonal of free DOFs. Works on 6x6 node blocks
+    in the numbering order of ``dm``: diagonal blocks are summed per node with
+    one bincount, the two off-diagonal blocks of each element are grouped by
+    block row, scipy's BSR -> CSR conversion expands them, and fixed DOFs and
+    exact zeros are dropped. K is symmetric, so the CSR arrays are also its
+    CSC arrays. Returns shape (n_free, n_free).
     """
     import scipy.sparse as sp
 
@@ -133,63 +134,61 @@ def assemble(
     m = len(es.L)
     n = len(dm.node_rank)
     nf = dm.n_free
-    ni = es.edof[:, 0] // 6
-    nj = es.edof[:, 6] // 6
-    diag = np.zeros((n, 36))
+    rank = dm.node_rank
+    ri = rank[es.edof[:, 0] // 6]  # element end nodes in numbering order
+    rj = rank[es.edof[:, 6] // 6]
+    diag = np.zeros(36 * n)
     off = np.empty((m, 6, 6))  # block (row i, col j); block (j, i) is its transpose
+    q36 = np.arange(36)
     chunk = 50_000  # bounds the temporary memory of the rotation
     for s in range(0, m, chunk):
         sl = slice(s, min(m, s + chunk))
         kg = to_global(es.R[sl], k[sl])
-        kii = kg[:, :6, :6].reshape(-1, 36)
-        kjj = kg[:, 6:, 6:].reshape(-1, 36)
-        for q in range(36):
-            diag[:, q] += np.bincount(ni[sl], weights=kii[:, q], minlength=n)
-            diag[:, q] += np.bincount(nj[sl], weights=kjj[:, q], minlength=n)
+        idx = np.concatenate([(36 * ri[sl])[:, None] + q36, (36 * rj[sl])[:, None] + q36])
+        w = np.concatenate([kg[:, :6, :6].reshape(-1, 36), kg[:, 6:, 6:].reshape(-1, 36)])
+        diag += np.bincount(idx.ravel(), weights=w.ravel(), minlength=36 * n)
         off[sl] = kg[:, :6, 6:]
-        del kg, kii, kjj
+        del kg, idx, w
+    diag = diag.reshape(n, 6, 6)
+    free = dm.free.reshape(n, 6)[np.argsort(rank)]  # free mask in numbering order
     if springs is not None:
-        diag[:, ::7] += np.where(dm.free.reshape(n, 6), springs, 0.0)
-    # all blocks: n diagonal + m (i, j) + m (j, i)
-    brow = np.concatenate([np.arange(n), ni, nj])
-    bcol = np.concatenate([np.arange(n), nj, ni])
-    rank = dm.node_rank
-    key = rank[bcol] * n + rank[brow]
+        sv = np.asarray(springs, dtype=float)[np.argsort(rank)]
+        diag[:, np.arange(6), np.arange(6)] += np.where(free, sv, 0.0)
+    # block rows/cols of all blocks: n diagonal, m (i, j), m (j, i)
+    brow = np.concatenate([np.arange(n), ri, rj])
+    bcol = np.concatenate([np.arange(n), rj, ri])
+    key = brow * n + bcol
     order = np.argsort(key, kind="stable")
     ks = key[order]
-    first = np.ones(ks.size, dtype=bool)
-    first[1:] = ks[1:] != ks[:-1]
-    blocks = np.concatenate([diag.reshape(n, 6, 6), off, off.transpose(0, 2, 1)])[order]
+    dup = ks[1:] == ks[:-1]
+    src = np.concatenate([diag, off, off.transpose(0, 2, 1)])
     del off, diag
-    if not first.all():  # repeated node pairs (parallel elements): sum them
-        starts = np.flatnonzero(first)
-        blocks = np.add.reduceat(blocks, starts, axis=0)
+    if dup.any():  # repeated node pairs (parallel elements): sum them
+        starts = np.flatnonzero(np.r_[True, ~dup])
+        blocks = np.add.reduceat(src[order], starts, axis=0)
         order = order[starts]
+    else:
+        blocks = src[order]
+    del src
     brow, bcol = brow[order], bcol[order]
-    nb = len(brow)
-    # scalar layout: block column b holds c_b blocks; scalar column (b, q)
-    # lists rows (a, p) for its blocks in order, p fastest
-    cstart = np.flatnonzero(np.r_[True, bcol[1:] != bcol[:-1]])
-    counts = np.diff(np.r_[cstart, nb])
-    cidx = np.repeat(np.arange(cstart.size), counts)  # block-column number of each block
-    within = np.arange(nb) - cstart[cidx]
-    p = np.arange(6)
-    base = (36 * cstart[cidx] + 6 * within)[:, None, None]
-    stride = (6 * counts[cidx])[:, None, None]
-    pos = base + p[None, None, :] * stride + p[None, :, None]  # (nb, p, q)
-    data = np.empty(36 * nb)
-    data[pos.ravel()] = blocks.ravel()
-    rows = np.empty(36 * nb, dtype=np.int64)
-    rows[pos.ravel()] = np.broadcast_to(dm.index[6 * brow[:, None] + p][:, :, None],
-                                        (nb, 6, 6)).ravel()
-    cols = np.empty(36 * nb, dtype=np.int64)
-    cols[pos.ravel()] = np.broadcast_to(dm.index[6 * bcol[:, None] + p][:, None, :],
-                                        (nb, 6, 6)).ravel()
-    del pos, blocks
-    keep = (rows >= 0) & (cols >= 0) & (data != 0.0)
-    indptr = np.zeros(nf + 1, dtype=np.int64)
-    np.cumsum(np.bincount(cols[keep], minlength=nf), out=indptr[1:])
-    K = sp.csc_matrix((data[keep], rows[keep].astype(np.int32), indptr), shape=(nf, nf))
+    part = ~free.all(axis=1)  # nodes with a fixed DOF
+    sel = np.flatnonzero(part[brow] | part[bcol])
+    fm = free.astype(float)
+    blocks[sel] *= fm[brow[sel]][:, :, None] * fm[bcol[sel]][:, None, :]
+    itype = np.int32 if 36 * len(brow) < 2**31 else np.int64
+    indptr = np.zeros(n + 1, dtype=itype)
+    np.cumsum(np.bincount(brow, minlength=n), out=indptr[1:])
+    full = sp.bsr_matrix((blocks, bcol.astype(itype), indptr), shape=(6 * n, 6 * n)).tocsr()
+    del blocks
+    full.eliminate_zeros()
+    # drop the (now empty) fixed rows and renumber the columns
+    fflat = free.ravel()
+    rows_free = np.flatnonzero(fflat)
+    new_index = (np.cumsum(fflat) - 1).astype(full.indices.dtype)
+    ip = np.empty(nf + 1, dtype=full.indptr.dtype)
+    ip[0] = 0
+    ip[1:] = full.indptr[rows_free + 1]
+    K = sp.csc_matrix((full.data, new_index[full.indices], ip), shape=(nf, nf))
     K.has_sorted_indices = True
     return K
 
