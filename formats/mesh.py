@@ -114,6 +114,11 @@ def to_meshio(model: Model):
             line_id.append(np.full(len(rows), -1, np.int64))
             cell_id.append(cells["id"][rows].astype(np.int64))
             section.append(np.full(len(rows), -1, np.int32))
+    if not blocks and n:  # a point set: vertex cells, so that it shows and reads back
+        blocks.append(("vertex", np.arange(n, dtype=np.int64)[:, None]))
+        for arrs in (line_id, cell_id):
+            arrs.append(np.full(n, -1, np.int64))
+        section.append(np.full(n, -1, np.int32))
     cell_data: dict[str, list[np.ndarray]] = {}
     if blocks:
         cell_data = {"line_id": line_id, "cell_id": cell_id, "section": section}
@@ -222,13 +227,24 @@ def read_mesh(path: str) -> Model:
         raise InputError("not a VTU file (no <VTKFile> XML header)", path, 1)
     if fmt == "vtk" and not head.startswith(b"# vtk DataFile"):
         raise InputError("not a legacy VTK file (first line must be '# vtk DataFile ...')", path, 1)
-    try:
-        mesh = meshio.read(path, file_format=fmt)
+    try:  # the format's own reader: meshio.read would exit the process on failure
+        mesh = (meshio.vtk if fmt == "vtk" else meshio.vtu).read(path)
     except Exception as e:  # meshio raises many kinds for a broken file
+        if _no_points(path, fmt):
+            return Model()
         line = getattr(e, "position", (None,))[0]
         msg = " ".join(str(e).split()) or type(e).__name__
         raise InputError(f"cannot read this {fmt.upper()} file: {msg}", path, line) from None
     return from_meshio(mesh, path)
+
+
+def _no_points(path: str, fmt: str) -> bool:
+    """Whether the file is a mesh without points (meshio cannot read one back)."""
+    with open(path, "rb") as f:
+        data = f.read(4096)
+    if fmt == "vtu":
+        return b'NumberOfPoints="0"' in data
+    return re.search(rb"\nPOINTS 0 ", data) is not None
 
 
 def from_meshio(mesh, source: str = "<mesh>") -> Model:

@@ -10,8 +10,10 @@ Empty text cells are empty strings. Reading strips the units and ignores empty r
 
 from __future__ import annotations
 
+import math
 import re
 import warnings
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -36,16 +38,35 @@ def write_xlsx(model: Model, path: str) -> None:
     import openpyxl
 
     wb = openpyxl.Workbook(write_only=True)
-    for name, table in model.tables.items():
-        header, columns = _sheet_columns(name, table)
-        _write_sheet(wb, name, header, columns, len(table))
-    if model.meta:
-        keys = list(model.meta)
-        _write_sheet(wb, "meta", ["key", "value"], [keys, [model.meta[k] for k in keys]], len(keys))
-    if model.provenance:
-        p = model.provenance
-        _write_sheet(wb, "provenance", ["command"], [list(p)], len(p))
-    wb.save(path)
+    with _exact_floats():  # write-only sheets serialise rows as they are appended
+        for name, table in model.tables.items():
+            header, columns = _sheet_columns(name, table)
+            _write_sheet(wb, name, header, columns, len(table))
+        if model.meta:
+            keys = list(model.meta)
+            values = [model.meta[k] for k in keys]
+            _write_sheet(wb, "meta", ["key", "value"], [keys, values], len(keys))
+        if model.provenance:
+            p = model.provenance
+            _write_sheet(wb, "provenance", ["command"], [list(p)], len(p))
+        wb.save(path)
+
+
+@contextmanager
+def _exact_floats():
+    """Write floats with all 17 digits (openpyxl's ``%.16g`` loses the last bit)."""
+    import openpyxl.cell._writer as writer
+
+    plain = writer.safe_string
+
+    def exact(value):
+        return repr(value) if type(value) is float and math.isfinite(value) else plain(value)
+
+    writer.safe_string = exact
+    try:
+        yield
+    finally:
+        writer.safe_string = plain
 
 
 def _sheet_columns(name: str, table: Table) -> tuple[list[str], list[list]]:
@@ -74,7 +95,11 @@ def _sheet_columns(name: str, table: Table) -> tuple[list[str], list[list]]:
         elif kind == "int":
             columns.append(np.asarray(v, dtype=np.int64).tolist())
         else:
-            columns.append(np.asarray(v, dtype=float).tolist())
+            a = np.asarray(v, dtype=float)
+            col = a.tolist()
+            for k in np.flatnonzero(~np.isfinite(a)).tolist():
+                col[k] = str(col[k])  # nan, inf, -inf as text; read back as such
+            columns.append(col)
     return header, columns
 
 
@@ -86,7 +111,8 @@ def _write_sheet(wb, name: str, header: list[str], columns: list[list], n: int) 
     ws = wb.create_sheet(name[:31])
     ws.freeze_panes = "A2"
     ws.append(header)
-    text_cols = [k for k, col in enumerate(columns) if col and isinstance(col[0], str)]
+    text_cols = [k for k, col in enumerate(columns) if any(isinstance(v, str) for v in col[:1])]
+    text_cols = [k for k in text_cols if all(isinstance(v, str) for v in columns[k])]
     for k in text_cols:  # text stays text: no formulas from '=...', no illegal characters
         col = columns[k]
         cells = {}
@@ -255,7 +281,8 @@ def _convert(
     try:
         a = np.array(col, dtype=dt) if col else np.zeros(0, dt)
         ok = all(isinstance(v, int | float) and not isinstance(v, bool) for v in col)
-        if ok and (kind == "float" and np.isfinite(a).all() or kind == "int" and _integral(col)):
+        finite = kind == "float" and (sheet != "nodes" or np.isfinite(a).all())
+        if ok and (finite or kind == "int" and _integral(col)):
             return a
     except (TypeError, ValueError, OverflowError):
         pass
@@ -264,11 +291,13 @@ def _convert(
         if v is None:
             raise InputError(f"column '{name}': empty cell where a number is needed", path, place)
         try:
+            if kind == "int" and isinstance(v, float) and not v.is_integer():
+                raise ValueError
             x = float(v) if kind == "float" else int(float(v)) if _int_like(v) else int(v)
         except (TypeError, ValueError, OverflowError):
             what = "an integer" if kind == "int" else "a number"
             raise InputError(f"column '{name}' must be {what}, got {v!r}", path, place) from None
-        if kind == "float" and not np.isfinite(x):
+        if kind == "float" and not np.isfinite(x) and sheet == "nodes":
             raise InputError(f"column '{name}' must be finite, got {v!r}", path, place)
     return np.array([float(v) if kind == "float" else int(float(v)) for v in col], dtype=dt)
 

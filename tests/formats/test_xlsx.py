@@ -1,0 +1,184 @@
+"""xlsx: one sheet per table, units in the header, frozen header, Excel tables; read back."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import openpyxl
+import pytest
+from cellwall.formats._samples import grid_model, model_differences, results_model, tagged_model
+from cellwall.formats.errors import InputError
+from cellwall.formats.io import read_model, write_model
+from cellwall.formats.model import Model
+
+
+@pytest.mark.parametrize(
+    "make", [Model, tagged_model, results_model], ids=["empty", "tagged", "results"]
+)
+def test_round_trip_everything(tmp_path, make):
+    m = make()
+    p = str(tmp_path / "m.xlsx")
+    write_model(m, p)
+    back = read_model(p)
+    assert list(back.tables) == list(m.tables)
+    assert model_differences(m, back) == []
+    assert back.meta == m.meta
+    assert back.provenance == m.provenance
+
+
+@pytest.mark.slow
+def test_round_trip_100k_nodes(tmp_path):
+    m = grid_model(250, 400)
+    # openpyxl parses ~50k cells/s: keep the workbook to 0.6M cells (the full model is timed
+    # in tests/bench/bench_carriers.py)
+    m.tables["lines"] = m.lines.take(np.arange(10_000))
+    m.tables["cells"] = m.cells.take(np.arange(10_000))
+    p = str(tmp_path / "big.xlsx")
+    write_model(m, p)
+    back = read_model(p)
+    assert model_differences(m, back) == []
+
+
+def test_workbook_layout(tmp_path):
+    m = results_model()
+    p = tmp_path / "m.xlsx"
+    write_model(m, str(p))
+    wb = openpyxl.load_workbook(p)  # full mode: tables and panes are visible
+    assert wb.sheetnames == [*m.tables, "meta", "provenance"]
+    ws = wb["nodes"]
+    header = [c.value for c in ws[1]]
+    assert header == ["id", "x [m]", "y [m]", "z [m]", "tags"]
+    assert ws.freeze_panes == "A2"
+    assert [c.value for c in ws[2]] == [10, 0.0, 0.0, 0.0, "bottom,left"]
+    ((name, ref),) = ws.tables.items()
+    assert ref == "A1:E10"
+    cells = wb["cells"]
+    assert [c.value for c in cells[1]] == ["id", "n", *[f"v{k}" for k in range(1, 8)]]
+    assert [c.value for c in cells[5]][:6] == [50, 3, 21, 22, 31, None]
+    assert [c.value for c in wb["displacements"][1]][2:5] == ["ux [m]", "uy [m]", "uz [m]"]
+    assert wb["stresses"]["C1"].value == "von_mises [MPa]"
+    for sheet in wb.sheetnames:
+        assert wb[sheet].freeze_panes == "A2"
+        assert len(wb[sheet].tables) == 1
+
+
+def test_odd_strings_stay_text(tmp_path):
+    m = Model.from_arrays(
+        [1, 2, 3],
+        [(0, 0, 0), (1, 0, 0), (0, 1, 0)],
+        lines=[(1, 2), (2, 3), (3, 1)],
+        tags=["=SUM(A1:A3)", " lead,trail ", "ü,ß,日本"],
+        section=["+1", "-", "@ref"],
+    )
+    p = str(tmp_path / "odd.xlsx")
+    write_model(m, p)
+    back = read_model(p)
+    assert back.nodes["tags"].tolist() == ["=SUM(A1:A3)", " lead,trail ", "ü,ß,日本"]
+    assert back.lines["section"].tolist() == ["+1", "-", "@ref"]
+
+
+def test_workbook_laid_out_by_hand(tmp_path):
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    ws.title = "nodes"
+    ws.append(["id", "x", "y", "z", "tags"])  # no units
+    ws.append([1, 0, 0, 0, "bottom"])
+    ws.append([])  # an empty row is ignored
+    ws.append([2, 1.5, 0, 0, None])
+    ws.append([3, "2.5", 0, 0, None])  # a number typed as text
+    ws2 = wb.create_sheet("lines")
+    ws2.append(["id", "i", "j", "section"])
+    ws2.append([1, 1, 2, 200])  # a numeric section name
+    ws2.append([2, 2.0, 3, "RHS"])
+    p = tmp_path / "hand.xlsx"
+    wb.save(p)
+    m = read_model(str(p))
+    assert m.nodes["id"].tolist() == [1, 2, 3]
+    assert m.nodes["x"].tolist() == [0.0, 1.5, 2.5]
+    assert m.nodes["tags"].tolist() == ["bottom", "", ""]
+    assert m.lines["section"].tolist() == ["200", "RHS"]
+    assert m.lines["i"].tolist() == [1, 2]
+
+
+@pytest.mark.parametrize(
+    "rows,where",
+    [
+        ([["id", "x", "y", "z", "tags"], [1, 0, 0, None, ""]], "sheet 'nodes' cell D2"),
+        ([["id", "x", "y", "z", "tags"], [1.5, 0, 0, 0, ""]], "sheet 'nodes' cell A2"),
+        ([["id", "x", "y", "z", "tags"], [1, 0, float("nan"), 0, ""]], "sheet 'nodes' cell C2"),
+        ([["id", "x", "y", "z", "tags"], [1, 0, 0, 0, ""], [1, 1, 0, 0, ""]], "cell A3"),
+        ([["id", "x", "y", "z"]], "sheet 'nodes' cell E1"),
+        ([[None, None]], "sheet 'nodes' cell A1"),
+    ],
+)
+def test_broken_sheets_name_the_cell(tmp_path, rows, where):
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    ws.title = "nodes"
+    for r in rows:
+        ws.append(r)
+    p = tmp_path / "bad.xlsx"
+    wb.save(p)
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    assert str(e.value).startswith(f"{p}: {where}" if "sheet" in where else str(p))
+    assert where in str(e.value)
+
+
+def _soffice() -> str | None:
+    return shutil.which("soffice") or shutil.which("libreoffice")
+
+
+@pytest.mark.skipif(_soffice() is None, reason="LibreOffice is not installed")
+def test_libreoffice_opens_the_workbook(tmp_path):
+    m = tagged_model()
+    p = tmp_path / "m.xlsx"
+    write_model(m, str(p))
+    out = tmp_path / "csv"
+    # every sheet to its own csv (filter option 12 = -1), UTF-8 (76), comma separated (44)
+    r = subprocess.run(
+        [
+            _soffice(),
+            f"-env:UserInstallation=file://{tmp_path}/lo-profile",
+            "--headless",
+            "--convert-to",
+            "csv:Text - txt - csv (StarCalc):44,34,76,1,,0,false,true,false,false,false,-1",
+            "--outdir",
+            str(out),
+            str(p),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    assert r.returncode == 0, r.stderr
+    with open(out / "m-nodes.csv", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["id", "x [m]", "y [m]", "z [m]", "tags"]
+    assert [int(r[0]) for r in rows[1:]] == m.nodes["id"].tolist()
+    xyz = np.array([[float(v) for v in r[1:4]] for r in rows[1:]])
+    np.testing.assert_allclose(xyz, m.xyz, rtol=1e-12, atol=1e-15)
+    assert [r[4] for r in rows[1:]] == m.nodes["tags"].tolist()
+    with open(out / "m-cells.csv", encoding="utf-8") as f:
+        cells = list(csv.reader(f))
+    assert [int(v) for v in cells[1][:6]] == [3, 4, 10, 11, 21, 20]
+
+
+def test_cli_round_trip(tmp_path):
+    from cellwall.formats.native import dumps
+
+    m = tagged_model()
+    (tmp_path / "m.txt").write_text(dumps(m))
+    exe = str(Path(sys.executable).with_name("cw-convert"))
+    for a, b in (("m.txt", "m.xlsx"), ("m.xlsx", "back.txt")):
+        r = subprocess.run([exe, a, "-o", b], cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+    back = read_model(str(tmp_path / "back.txt"))
+    assert model_differences(m, back) == []
+    assert back.provenance[: len(m.provenance)] == m.provenance
+    assert back.provenance[-2].startswith("cw-convert m.txt -o m.xlsx")
