@@ -165,6 +165,9 @@ def _cells_text(model: Model, owner: str, seed: int) -> str:
 # -- reading -------------------------------------------------------------------------------
 def read_dxf(path: str, tol: float = 1e-6) -> Model:
     """Read a DXF: exactly when written by cellwall, else by merging end points within ``tol``."""
+    fast = _read_fast(path)
+    if fast is not None:
+        return fast
     doc = _open(path)
     msp = doc.modelspace()
     kinds = ("POINT", "LINE", "3DFACE", "MESH", "LWPOLYLINE", "POLYLINE")
@@ -180,6 +183,60 @@ def read_dxf(path: str, tol: float = 1e-6) -> Model:
     if all(tagged):
         return _read_exact(entities, path)
     return _read_drawn(entities, path, tol)
+
+
+def _read_fast(path: str) -> Model | None:
+    """An untouched cellwall DXF, read by position (see :mod:`._dxf_fast`); else ``None``."""
+    from . import _dxf_fast as fast
+
+    try:
+        text = Path(path).read_bytes().decode("utf-8")
+    except (UnicodeDecodeError, OSError):
+        return None
+    head = text[:20000]
+    if "\nAC1024\n" not in head or f"\n{APPID}\n" not in text[: text.find("ENTITIES")]:
+        return None
+    parsed = fast.parse(text)
+    if parsed is None:
+        return None
+    (nh, nid, x, y, z, tags), (lh, lid, li, lj, sec), (ch, cid, verts) = parsed
+    try:
+        nodes = Table(
+            {
+                "id": fast.to_int(nid),
+                "x": fast.to_float(x),
+                "y": fast.to_float(y),
+                "z": fast.to_float(z),
+                "tags": np.asarray([_unesc(t) for t in tags] or [""], str)[: len(tags)],
+            }
+        )
+        secs = {u: _unesc(u) for u in set(sec)}
+        lines = Table(
+            {
+                "id": fast.to_int(lid),
+                "i": fast.to_int(li),
+                "j": fast.to_int(lj),
+                "section": np.asarray([secs[u] for u in sec] or [""], str)[: len(sec)],
+            }
+        )
+        counts = np.fromiter(map(len, verts), np.int64, len(verts))
+        offsets = np.zeros(len(verts) + 1, np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        flat = list(itertools.chain.from_iterable(verts))
+        cells = Table({"id": fast.to_int(cid), "nodes": Ragged(offsets, fast.to_int(flat))})
+    except ValueError:
+        return None  # let ezdxf read it and name the bad entity
+    model = Model({"nodes": nodes, "lines": lines, "cells": cells})
+    from ._convert import require_consistent
+
+    where = {"nodes": ("POINT", nh), "lines": ("LINE", lh), "cells": ("face", ch)}
+
+    def locate(table: str, row: int):
+        kind, handles = where.get(table, ("entity", []))
+        place = f"{kind} entity #{handles[row]}" if 0 <= row < len(handles) else None
+        return path, place
+
+    return require_consistent(model, locate)
 
 
 def _open(path: str):

@@ -152,3 +152,23 @@ def test_cli_round_trip(tmp_path):
     assert audit_errors(str(tmp_path / "m.dxf")) == []
     back = read_model(str(tmp_path / "back.txt"))
     assert model_differences(m, back, GEOMETRY) == []
+
+
+def test_ezdxf_reading_gives_the_same_model(tmp_path, monkeypatch):
+    """Re-saved by ezdxf, the file no longer matches the fast templates: ezdxf reads it."""
+    import cellwall.formats._dxf_fast as fast
+
+    m = tagged_model()
+    p = str(tmp_path / "m.dxf")
+    write_model(m, p)
+    doc = ezdxf.readfile(p)
+    doc.saveas(str(tmp_path / "resaved.dxf"))
+    calls = []
+    parse = fast.parse
+    monkeypatch.setattr(fast, "parse", lambda text: calls.append(parse(text)) or calls[-1])
+    for name in ("m.dxf", "resaved.dxf"):
+        back = read_model(str(tmp_path / name))
+        assert model_differences(m, back, GEOMETRY) == []
+    assert calls[0] is not None  # the untouched file took the fast path
+    monkeypatch.setattr(fast, "parse", lambda text: None)  # force ezdxf
+    assert model_differences(m, read_model(p), GEOMETRY) == []
