@@ -6,7 +6,9 @@ first bad value, so that the error can name its line (or cell, or entity).
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable, Sequence
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -69,3 +71,15 @@ def require_consistent(
         source, place = locate(p.table, p.row)
         raise InputError(p.message, source, place)
     return model
+
+
+@contextmanager
+def no_gc():
+    """Pause the cyclic garbage collector while a parser makes millions of small objects."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()

@@ -11,7 +11,6 @@ ezdxf.
 from __future__ import annotations
 
 import functools
-import gc
 
 import numpy as np
 
@@ -40,13 +39,10 @@ def mesh_codes(c: int) -> list[str]:
 
 def parse(text: str):
     """The records of a cellwall DXF text, or ``None`` (see :func:`_parse`)."""
-    enabled = gc.isenabled()
-    gc.disable()  # millions of small objects and no cycles: the collector only slows this
-    try:
+    from ._convert import no_gc
+
+    with no_gc():  # millions of small objects and no cycles: the collector only slows this
         return _parse(text)
-    finally:
-        if enabled:
-            gc.enable()
 
 
 def _parse(text: str):

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._convert import require_consistent, to_float, to_int
+from ._convert import no_gc, require_consistent, to_float, to_int
 from .errors import InputError
 from .model import Model, Ragged, Table
 
@@ -51,8 +51,9 @@ def read_pair(path: str, conn: str | None = None) -> Model:
     for p, what in ((nodes_path, "nodal coordinate list"), (conn_path, "connectivity list")):
         if not Path(p).is_file():
             raise InputError(f"no such file (the {what} of the pair read from {path})", p)
-    nodes, node_lines = _read_nodes(_text(nodes_path), nodes_path)
-    lines, line_lines, cells, cell_lines = _read_conn(_text(conn_path), conn_path)
+    with no_gc():
+        nodes, node_lines = _read_nodes(_text(nodes_path), nodes_path)
+        lines, line_lines, cells, cell_lines = _read_conn(_text(conn_path), conn_path)
     model = Model({"nodes": nodes, "lines": lines, "cells": cells})
     where = {"nodes": (nodes_path, node_lines), "lines": (conn_path, line_lines)}
     where["cells"] = (conn_path, cell_lines)

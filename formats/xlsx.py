@@ -17,6 +17,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from ._convert import no_gc
 from .errors import InputError
 from .model import Model, Ragged, Table
 from .schema import TABLES, kind_of, missing_columns, unit_of
@@ -38,7 +39,7 @@ def write_xlsx(model: Model, path: str) -> None:
     import openpyxl
 
     wb = openpyxl.Workbook(write_only=True)
-    with _exact_floats():  # write-only sheets serialise rows as they are appended
+    with _exact_floats(), no_gc():  # write-only sheets serialise rows as they are appended
         for name, table in model.tables.items():
             header, columns = _sheet_columns(name, table)
             _write_sheet(wb, name, header, columns, len(table))
@@ -162,7 +163,8 @@ def read_xlsx(path: str) -> Model:
         msg = " ".join(str(e).split()) or type(e).__name__
         raise InputError(f"not an xlsx workbook ({msg})", path) from None
     try:
-        return _read_workbook(wb, path)
+        with no_gc():
+            return _read_workbook(wb, path)
     finally:
         wb.close()
 

@@ -1,0 +1,109 @@
+"""Speed of the file carriers: prints a table (run: python tests/bench/bench_carriers.py).
+
+Targets: native text read and write of a 200k-node / 600k-line model within 2 s each;
+``cw-convert --help`` start-up under 0.25 s (median of 5 runs). Every other carrier is
+timed at 100k nodes (about 300k lines and 200k triangular cells).
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from cellwall.formats._samples import grid_model
+from cellwall.formats.io import read_model, write_model
+from cellwall.formats.model import Model
+
+
+def machine() -> list[str]:
+    cpu = "?"
+    try:
+        for ln in Path("/proc/cpuinfo").read_text().splitlines():
+            if ln.startswith("model name"):
+                cpu = ln.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    import ezdxf
+    import meshio
+    import openpyxl
+
+    return [
+        f"machine: {platform.machine()} {cpu}, {os.cpu_count()} cores, {mem:.1f} GiB",
+        f"load average (1, 5, 15 min): {load}",
+        f"python {platform.python_version()}, numpy {np.__version__}, ezdxf {ezdxf.__version__}, "
+        f"openpyxl {openpyxl.__version__}, meshio {meshio.__version__}",
+    ]
+
+
+def timed(fn, repeat: int = 1) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def cw_convert_help(runs: int = 5) -> float:
+    exe = Path(sys.executable).with_name("cw-convert")
+    cmd = [str(exe), "--help"] if exe.exists() else [sys.executable, "-m", "cellwall.tools.convert"]
+    times = []
+    for _ in range(runs):
+        t = time.perf_counter()
+        subprocess.run(cmd, capture_output=True, check=True)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def main() -> None:
+    rows: list[tuple[str, str, str, str, str]] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        big = grid_model(400, 500)  # 200k nodes, 598k lines
+        big = Model({"nodes": big.nodes, "lines": big.lines})
+        p = os.path.join(tmp, "big.txt")
+        w = timed(lambda: write_model(big, p), 3)
+        r = timed(lambda: read_model(p), 3)
+        size = f"{os.path.getsize(p) / 2**20:.0f} MiB"
+        what = f"{len(big.nodes) // 1000}k nodes, {len(big.lines) // 1000}k lines"
+        rows.append(("native .txt (target 2 s)", what, f"{w:.2f}", f"{r:.2f}", size))
+        m = grid_model(250, 400)
+        what = f"{len(m.nodes) // 1000}k n, {len(m.lines) // 1000}k l, {len(m.cells) // 1000}k c"
+        for ext in ("txt", "nodes", "vtu", "vtk", "dxf", "xlsx"):
+            p = os.path.join(tmp, f"m.{ext}")
+            w = timed(lambda p=p: write_model(m, p))
+            r = timed(lambda p=p: read_model(p))
+            size = sum(
+                os.path.getsize(os.path.join(tmp, f))
+                for f in os.listdir(tmp)
+                if f.startswith("m.")
+                and f.split(".")[1] in ({ext, "conn"} if ext == "nodes" else {ext})
+            )
+            name = {"nodes": "pair .nodes/.conn"}.get(ext, f".{ext}")
+            rows.append((name, what, f"{w:.2f}", f"{r:.2f}", f"{size / 2**20:.0f} MiB"))
+    start = cw_convert_help()
+    for ln in machine():
+        print(ln)
+    print()
+    head = ("carrier", "model", "write s", "read s", "size")
+    widths = [max(len(str(x[k])) for x in [head, *rows]) for k in range(5)]
+    line = "  ".join(f"{{:<{w}}}" for w in widths)
+    print(line.format(*head))
+    print(line.format(*("-" * w for w in widths)))
+    for row in rows:
+        print(line.format(*row))
+    print()
+    print(f"cw-convert --help start-up, median of 5: {start:.3f} s (target 0.25 s)")
+
+
+if __name__ == "__main__":
+    main()
