@@ -252,7 +252,7 @@ def _open(path: str):
         return ezdxf.readfile(path)
     except ezdxf.DXFStructureError as e:
         msg = " ".join(str(e).split())
-        m = re.search(r"line (\d+)", msg)
+        m = re.search(r"line:? (\d+)", msg)
         raise InputError(
             f"not a valid DXF file: {msg}", path, int(m.group(1)) if m else None
         ) from None

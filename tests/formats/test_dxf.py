@@ -172,3 +172,29 @@ def test_ezdxf_reading_gives_the_same_model(tmp_path, monkeypatch):
     assert calls[0] is not None  # the untouched file took the fast path
     monkeypatch.setattr(fast, "parse", lambda text: None)  # force ezdxf
     assert model_differences(m, read_model(p), GEOMETRY) == []
+
+
+def test_truncated_dxf(tmp_path):
+    p = tmp_path / "m.dxf"
+    write_model(tagged_model(), str(p))
+    data = p.read_bytes()
+    p.write_bytes(data[: len(data) // 2])
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    assert str(e.value).startswith(f"{p}: ")
+    assert "\n" not in str(e.value)
+
+
+def test_bad_xdata_names_the_line(tmp_path):
+    p = tmp_path / "m.dxf"
+    write_model(tagged_model(), str(p))
+    text = p.read_text()
+    # the id of line 4 becomes text: '1000\nline\n1071\n4\n' -> '1071\nfour\n'
+    bad = text.replace("1000\nline\n1071\n4\n", "1000\nline\n1071\nfour\n", 1)
+    assert bad != text
+    p.write_text(bad)
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    msg = str(e.value)
+    line = int(msg[len(str(p)) + 1 :].split(":")[0])
+    assert bad.split("\n")[line - 1 : line + 1] in (["1071", "four"], ["four", "1071"]), msg
