@@ -169,9 +169,12 @@ def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
     model.tables = tables
     model.__post_init__()
     if validate:
-        require_valid(
-            model, locate=lambda t, r: row_lines[t](r) if t in row_lines and r >= 0 else None
-        )
+        try:
+            require_valid(
+                model, locate=lambda t, r: row_lines[t](r) if t in row_lines and r >= 0 else None
+            )
+        except InputError as e:
+            raise e.located(source) from None
     return model
 
 
