@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 from cellwall.formats._samples import grid_model
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model

@@ -10,6 +10,7 @@ from urllib.parse import unquote
 import meshio
 import numpy as np
 import pytest
+
 from cellwall.formats._samples import (
     grid_model,
     model_differences,

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import openpyxl
 import pytest
+
 from cellwall.formats._samples import grid_model, model_differences, results_model, tagged_model
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
