@@ -8,7 +8,7 @@ application ``CELLWALL``: ``node id tags``, ``line id i j section``, ``cell id n
 vn`` (strings escaped as in the native format), so a cellwall DXF reads back exactly.
 
 A DXF drawn by hand (LINEs, LWPOLYLINEs, POLYLINEs, POINTs, 3DFACEs without that XDATA)
-reads too: the end points are merged within ``tol`` metres into nodes numbered 1.. in
+(and MESH faces) reads too: the end points are merged within ``tol`` metres into nodes numbered 1.. in
 drawing order, polylines become one line per segment, each line's section is its layer
 name, zero-length and repeated lines are dropped (thesis 7.1).
 
@@ -361,6 +361,10 @@ def _read_drawn(entities, path: str, tol: float) -> Model:
             if len(uniq) > 1 and uniq[-1] == uniq[0]:
                 uniq.pop()
             faces.append([add(v) + 1 for v in uniq])
+        elif t == "MESH":
+            vs = list(e.vertices)
+            for face in e.faces:
+                faces.append([add(vs[k]) + 1 for k in face])
         if pts and not all(np.isfinite(pts[-1])):
             raise InputError("non-finite coordinate", path, _where(e))
     n = len(pts)

@@ -118,11 +118,16 @@ def test_hand_drawn_faces_become_cells(tmp_path):
     msp = doc.modelspace()
     msp.add_3dface([(0, 0, 0), (1, 0, 0), (1, 1, 0), (1, 1, 0)])
     msp.add_3dface([(0, 0, 0), (1, 1, 0), (0, 1, 0), (0, 1, 0)])
+    mesh = msp.add_mesh()
+    with mesh.edit_data() as d:
+        d.vertices = [(1, 0, 0), (2, 0, 0), (2.5, 1, 0), (2, 2, 0), (1, 1, 0)]
+        d.faces = [(0, 1, 2, 3, 4)]
     p = str(tmp_path / "faces.dxf")
     doc.saveas(p)
     m = read_dxf(p)
-    assert len(m.nodes) == 4
-    assert m.cells["nodes"].tolists() == [[1, 2, 3], [1, 3, 4]]
+    assert len(m.nodes) == 7
+    np.testing.assert_array_equal(m.xyz[4:], [(2, 0, 0), (2.5, 1, 0), (2, 2, 0)])
+    assert m.cells["nodes"].tolists() == [[1, 2, 3], [1, 3, 4], [2, 5, 6, 7, 3]]
 
 
 def test_not_a_dxf(tmp_path):

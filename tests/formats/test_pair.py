@@ -130,3 +130,17 @@ def test_cli_round_trip(tmp_path):
         assert r.returncode == 0, r.stderr
     back = read_model(str(tmp_path / "back.txt"))
     assert model_differences(m, back, GEOMETRY) == []
+
+
+def test_format_page_example_is_what_the_writer_gives():
+    import re
+
+    from cellwall.formats.native import loads
+    from cellwall.formats.pair import dumps_pair
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "formats-carriers.md").read_text()
+    native = re.search(r"```\n(cellwall-model 1\n.*?)```", doc, re.S).group(1)
+    m = loads(native, "docs/formats-carriers.md")
+    nodes_text, conn_text = dumps_pair(m)
+    assert f"```\n{nodes_text}```" in doc
+    assert f"```\n{conn_text}```" in doc
