@@ -7,9 +7,10 @@ layer ``CELLS``. ``$INSUNITS`` is 6 (metres). Every entity carries XDATA of the
 application ``CELLWALL``: ``node id tags``, ``line id i j section``, ``cell id n v1 ..
 vn`` (strings escaped as in the native format), so a cellwall DXF reads back exactly.
 
-A DXF drawn by hand (LINEs, LWPOLYLINEs, POLYLINEs, POINTs, 3DFACEs without that XDATA)
-(and MESH faces) reads too: the end points are merged within ``tol`` metres into nodes numbered 1.. in
-drawing order, polylines become one line per segment, each line's section is its layer
+A DXF drawn by hand (LINEs, LWPOLYLINEs, POLYLINEs, POINTs, 3DFACEs and MESHes without
+that XDATA) reads too: the end points are merged within ``tol`` metres into nodes
+numbered 1.. in drawing order, polylines become one line per segment, faces become
+cells, each line's section is its layer
 name, zero-length and repeated lines are dropped (thesis 7.1).
 
 The document skeleton (header, tables, objects) is made by ezdxf; the entities, which are
