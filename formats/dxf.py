@@ -45,9 +45,12 @@ def layer_name(section: str) -> str:
 
 
 def _esc(values) -> list[str]:
+    """Native-format escapes of ``values``, each distinct string escaped once."""
     from .native import _escape
 
-    return _escape([str(v) for v in values])
+    uniq, inv = np.unique(np.asarray(values, dtype=str), return_inverse=True)
+    esc = _escape(uniq.tolist())
+    return [esc[k] for k in inv.ravel().tolist()]
 
 
 def _unesc(s: str) -> str:
@@ -96,48 +99,55 @@ def _chain(*cols) -> tuple:
     return tuple(itertools.chain.from_iterable(zip(*cols, strict=True)))
 
 
+def _coordinate_strings(model: Model) -> np.ndarray:
+    """``(n, 3)`` object array of each node coordinate's shortest exact text (``repr``)."""
+    xyz = model.xyz
+    out = np.empty(xyz.shape, dtype=object)
+    for q in range(3):
+        out[:, q] = [repr(v) for v in xyz[:, q].tolist()]
+    return out
+
+
 def _entities(model: Model, owner: str, seed: int, line_layers: np.ndarray) -> tuple[str, int]:
     nodes, lines, cells = model.nodes, model.lines, model.cells
     out = []
     n = len(nodes)
-    x, y, z = (np.asarray(nodes[c], float).tolist() for c in ("x", "y", "z"))
+    sxyz = _coordinate_strings(model)  # formatted once, picked by index for lines and faces
     if n:
         tmpl = _HEAD.format(kind="POINT", owner=owner, sub="AcDbPoint") + (
-            f" 10\n%r\n 20\n%r\n 30\n%r\n{_XD}1000\nnode\n1071\n%d\n1000\n%s\n"
+            f" 10\n%s\n 20\n%s\n 30\n%s\n{_XD}1000\nnode\n1071\n%d\n1000\n%s\n"
         )
         handles = range(seed, seed + n)
         seed += n
         ids = nodes["id"].tolist()
         tags = _esc(nodes["tags"].tolist())
-        out.append((tmpl * n) % _chain(handles, ["NODES"] * n, x, y, z, ids, tags))
+        coords = [sxyz[:, q].tolist() for q in range(3)]
+        out.append((tmpl * n) % _chain(handles, ["NODES"] * n, *coords, ids, tags))
     m = len(lines)
     if m:
         ends = model.line_nodes()
-        xyz = model.xyz
-        a, b = xyz[ends[:, 0]], xyz[ends[:, 1]]
         tmpl = _HEAD.format(kind="LINE", owner=owner, sub="AcDbLine") + (
-            " 10\n%r\n 20\n%r\n 30\n%r\n 11\n%r\n 21\n%r\n 31\n%r\n"
+            " 10\n%s\n 20\n%s\n 30\n%s\n 11\n%s\n 21\n%s\n 31\n%s\n"
             f"{_XD}1000\nline\n1071\n%d\n1071\n%d\n1071\n%d\n1000\n%s\n"
         )
         handles = range(seed, seed + m)
         seed += m
-        cols = [a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]]
-        cols = [c.tolist() for c in cols]
+        cols = [sxyz[ends[:, e], q].tolist() for e in (0, 1) for q in range(3)]
         sec = _esc(np.asarray(lines["section"], str).tolist())
         ij = [lines["id"].tolist(), lines["i"].tolist(), lines["j"].tolist()]
         out.append((tmpl * m) % _chain(handles, line_layers.tolist(), *cols, *ij, sec))
     if len(cells):
-        out.append(_cells_text(model, owner, seed))
+        out.append(_cells_text(model, owner, seed, sxyz))
         seed += len(cells)
     return "".join(out), seed
 
 
-def _cells_text(model: Model, owner: str, seed: int) -> str:
+def _cells_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> str:
+    """3DFACE / MESH entities in the cells' order (formatted a vertex count at a time)."""
     cells = model.cells
     rag: Ragged = cells["nodes"]
     counts = rag.counts
     vidx = model.node_index(rag.values)
-    xyz = model.xyz
     ids = cells["id"]
     texts = np.empty(len(cells), dtype=object)
     handles = np.arange(seed, seed + len(cells))
@@ -147,19 +157,24 @@ def _cells_text(model: Model, owner: str, seed: int) -> str:
         vids = rag.values[rag.offsets[rows][:, None] + np.arange(c)]
         xd = f"{_XD}1000\ncell\n1071\n%d\n1070\n{c}\n" + "1071\n%d\n" * c
         if c <= 4:
-            tmpl = _HEAD.format(kind="3DFACE", owner=owner, sub="AcDbFace")
+            kind = "3DFACE"
+            tmpl = _HEAD.format(kind=kind, owner=owner, sub="AcDbFace")
             corner = [conn[:, min(k, c - 1)] for k in range(4)]
-            tmpl += "".join(f" 1{k}\n%r\n 2{k}\n%r\n 3{k}\n%r\n" for k in range(4)) + xd
-            coords = [xyz[v, q].tolist() for v in corner for q in range(3)]
+            tmpl += "".join(f" 1{k}\n%s\n 2{k}\n%s\n 3{k}\n%s\n" for k in range(4)) + xd
+            coords = [sxyz[v, q].tolist() for v in corner for q in range(3)]
         else:
-            tmpl = _HEAD.format(kind="MESH", owner=owner, sub="AcDbSubDMesh")
-            tmpl += f" 71\n2\n 72\n0\n 91\n0\n 92\n{c}\n" + " 10\n%r\n 20\n%r\n 30\n%r\n" * c
+            kind = "MESH"
+            tmpl = _HEAD.format(kind=kind, owner=owner, sub="AcDbSubDMesh")
+            tmpl += f" 71\n2\n 72\n0\n 91\n0\n 92\n{c}\n" + " 10\n%s\n 20\n%s\n 30\n%s\n" * c
             tmpl += f" 93\n{c + 1}\n 90\n{c}\n" + "".join(f" 90\n{k}\n" for k in range(c))
             tmpl += " 94\n0\n 95\n0\n 90\n0\n" + xd
-            coords = [xyz[conn[:, k], q].tolist() for k in range(c) for q in range(3)]
+            coords = [sxyz[conn[:, k], q].tolist() for k in range(c) for q in range(3)]
         cols = [handles[rows].tolist(), ["CELLS"] * len(rows), *coords, ids[rows].tolist()]
         cols += [vids[:, k].tolist() for k in range(c)]
-        texts[rows] = [tmpl % t for t in zip(*cols, strict=True)]
+        # one formatting pass for the group, cut back into entities at their first line
+        marker = f"  0\n{kind}\n"
+        body = (tmpl * len(rows)) % _chain(*cols)
+        texts[rows] = [marker + t for t in body.split(marker)[1:]]
     return "".join(texts.tolist())
 
 
@@ -201,6 +216,7 @@ def _read_fast(path: str) -> Model | None:
     if parsed is None:
         return None
     (nh, nid, x, y, z, tags), (lh, lid, li, lj, sec), (ch, cid, verts) = parsed
+    tag_map = {u: _unesc(u) for u in set(tags)}
     try:
         nodes = Table(
             {
@@ -208,7 +224,7 @@ def _read_fast(path: str) -> Model | None:
                 "x": fast.to_float(x),
                 "y": fast.to_float(y),
                 "z": fast.to_float(z),
-                "tags": np.asarray([_unesc(t) for t in tags] or [""], str)[: len(tags)],
+                "tags": np.asarray([tag_map[t] for t in tags] or [""], str)[: len(tags)],
             }
         )
         secs = {u: _unesc(u) for u in set(sec)}
