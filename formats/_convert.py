@@ -24,8 +24,8 @@ def to_int(
     if len(tokens) == 0:
         return np.zeros(0, np.int64)
     try:
-        return np.asarray(tokens, dtype=str).astype(np.int64)
-    except (ValueError, OverflowError):
+        return np.fromiter(map(int, tokens), np.int64, len(tokens))
+    except (ValueError, OverflowError, TypeError):
         pass
     for k, s in enumerate(tokens):
         try:
@@ -42,8 +42,8 @@ def to_float(
     if len(tokens) == 0:
         return np.zeros(0, float)
     try:
-        a = np.asarray(tokens, dtype=str).astype(float)
-    except (ValueError, OverflowError):
+        a = np.fromiter(map(float, tokens), float, len(tokens))
+    except (ValueError, OverflowError, TypeError):
         a = None
     if a is not None and np.isfinite(a).all():
         return a

@@ -126,8 +126,8 @@ def _count_back(codes: list[str], s: int, e: int) -> int:
 
 
 def to_int(tokens: list[str]) -> np.ndarray:
-    return np.asarray(tokens, dtype=str).astype(np.int64) if tokens else np.zeros(0, np.int64)
+    return np.fromiter(map(int, tokens), np.int64, len(tokens))
 
 
 def to_float(tokens: list[str]) -> np.ndarray:
-    return np.asarray(tokens, dtype=str).astype(float) if tokens else np.zeros(0, float)
+    return np.fromiter(map(float, tokens), float, len(tokens))
