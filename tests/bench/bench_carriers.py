@@ -46,13 +46,14 @@ def machine() -> list[str]:
     ]
 
 
-def timed(fn, repeat: int = 1) -> float:
-    best = float("inf")
+def timed(fn, repeat: int = 1) -> str:
+    """Best wall-clock time of ``repeat`` runs, and its CPU time (the machine is shared)."""
+    best = (float("inf"), 0.0)
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn()
-        best = min(best, time.perf_counter() - t)
-    return best
+        best = min(best, (time.perf_counter() - t, time.process_time() - c))
+    return f"{best[0]:.2f} ({best[1]:.2f})"
 
 
 def cw_convert_help(runs: int = 5) -> float:
@@ -76,7 +77,7 @@ def main() -> None:
         r = timed(lambda: read_model(p), 3)
         size = f"{os.path.getsize(p) / 2**20:.0f} MiB"
         what = f"{len(big.nodes) // 1000}k nodes, {len(big.lines) // 1000}k lines"
-        rows.append(("native .txt (target 2 s)", what, f"{w:.2f}", f"{r:.2f}", size))
+        rows.append(("native .txt (target 2 s)", what, w, r, size))
         m = grid_model(250, 400)
         what = f"{len(m.nodes) // 1000}k n, {len(m.lines) // 1000}k l, {len(m.cells) // 1000}k c"
         for ext in ("txt", "nodes", "vtu", "vtk", "dxf", "xlsx"):
@@ -90,12 +91,12 @@ def main() -> None:
                 and f.split(".")[1] in ({ext, "conn"} if ext == "nodes" else {ext})
             )
             name = {"nodes": "pair .nodes/.conn"}.get(ext, f".{ext}")
-            rows.append((name, what, f"{w:.2f}", f"{r:.2f}", f"{size / 2**20:.0f} MiB"))
+            rows.append((name, what, w, r, f"{size / 2**20:.0f} MiB"))
     start = cw_convert_help()
     for ln in machine():
         print(ln)
     print()
-    head = ("carrier", "model", "write s", "read s", "size")
+    head = ("carrier", "model", "write s (cpu)", "read s (cpu)", "size")
     widths = [max(len(str(x[k])) for x in [head, *rows]) for k in range(5)]
     line = "  ".join(f"{{:<{w}}}" for w in widths)
     print(line.format(*head))
@@ -103,6 +104,7 @@ def main() -> None:
     for row in rows:
         print(line.format(*row))
     print()
+    print("times: best wall-clock seconds, in brackets the CPU seconds of this process")
     print(f"cw-convert --help start-up, median of 5: {start:.3f} s (target 0.25 s)")
 
 
