@@ -189,7 +189,9 @@ def _read_workbook(wb, path: str) -> Model:
             else:
                 model.provenance = [str(r[0]) for r in body if r and r[0] is not None]
             continue
-        tables[sheet], row_numbers[sheet] = _read_sheet(sheet, rows, path)
+        table, numbers = _read_sheet(sheet, rows, path)
+        if table.names or sheet in TABLES:  # an empty sheet of no known table is skipped
+            tables[sheet], row_numbers[sheet] = table, numbers
     model.tables = tables
     model.__post_init__()
     from ._convert import require_consistent
@@ -210,7 +212,7 @@ def _read_sheet(sheet: str, rows: list[tuple], path: str) -> Table:
     if not rows or not any(v not in (None, "") for v in rows[0]):
         if sheet in TABLES:
             raise InputError("no header row (row 1 is empty)", path, _place(sheet, 0, 1))
-        return Table()
+        return Table(), []
     head = list(rows[0])
     while head and head[-1] in (None, ""):
         head.pop()

@@ -96,6 +96,10 @@ def test_workbook_laid_out_by_hand(tmp_path):
     ws2.append(["id", "i", "j", "section"])
     ws2.append([1, 1, 2, 200])  # a numeric section name
     ws2.append([2, 2.0, 3, "RHS"])
+    wb.create_sheet("Sheet2")  # an empty scratch sheet is skipped
+    notes = wb.create_sheet("notes")  # any other sheet is carried as a table
+    notes.append(["who", "weight [kg]"])
+    notes.append(["Li", 72.5])
     p = tmp_path / "hand.xlsx"
     wb.save(p)
     m = read_model(str(p))
@@ -104,6 +108,9 @@ def test_workbook_laid_out_by_hand(tmp_path):
     assert m.nodes["tags"].tolist() == ["bottom", "", ""]
     assert m.lines["section"].tolist() == ["200", "RHS"]
     assert m.lines["i"].tolist() == [1, 2]
+    assert list(m.tables) == ["nodes", "lines", "cells", "notes"]
+    assert m.tables["notes"]["who"].tolist() == ["Li"]
+    assert m.tables["notes"]["weight"].tolist() == [72.5]
 
 
 @pytest.mark.parametrize(
