@@ -6,7 +6,9 @@ first bad value, so that the error can name its line (or cell, or entity).
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable, Sequence
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -22,8 +24,8 @@ def to_int(
     if len(tokens) == 0:
         return np.zeros(0, np.int64)
     try:
-        return np.asarray(tokens, dtype=str).astype(np.int64)
-    except (ValueError, OverflowError):
+        return np.fromiter(map(int, tokens), np.int64, len(tokens))
+    except (ValueError, OverflowError, TypeError):
         pass
     for k, s in enumerate(tokens):
         try:
@@ -40,8 +42,8 @@ def to_float(
     if len(tokens) == 0:
         return np.zeros(0, float)
     try:
-        a = np.asarray(tokens, dtype=str).astype(float)
-    except (ValueError, OverflowError):
+        a = np.fromiter(map(float, tokens), float, len(tokens))
+    except (ValueError, OverflowError, TypeError):
         a = None
     if a is not None and np.isfinite(a).all():
         return a
@@ -69,3 +71,15 @@ def require_consistent(
         source, place = locate(p.table, p.row)
         raise InputError(p.message, source, place)
     return model
+
+
+@contextmanager
+def no_gc():
+    """Pause the cyclic garbage collector while a parser makes millions of small objects."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
