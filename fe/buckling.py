@@ -92,9 +92,8 @@ def linear_buckling(
     k = min(n_modes, nf - 1)
     if k < 1:
         raise ValueError("model too small for buckling analysis")
-    Minv = LinearOperator(
-        (nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()), dtype=float
-    )
+    Minv = LinearOperator((nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()),
+                          dtype=float)
     ncv = min(nf, max(2 * k + 1, k + 20))
     mu, vec = eigsh(-Kg, k=k, M=st.K, Minv=Minv, which="LA", tol=tol, ncv=ncv)
     order = np.argsort(-mu)

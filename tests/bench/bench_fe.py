@@ -44,8 +44,9 @@ def limit_threads(n: int) -> str:
 
 def child_cellwall(args) -> dict:
     import numpy as np
-    from cellwall.fe import LinearStatic, linear_buckling
     from fe_lattice import lattice_wall
+
+    from cellwall.fe import LinearStatic, linear_buckling
 
     fr = lattice_wall(args.nodes)
     times = []
@@ -79,8 +80,9 @@ def child_compare(args) -> dict:
     """cellwall and another program on the same model in the same process."""
     import fe_others
     import numpy as np
-    from cellwall.fe import LinearStatic
     from fe_lattice import lattice_wall
+
+    from cellwall.fe import LinearStatic
 
     fr = lattice_wall(args.nodes)
     LinearStatic(fr, backend=args.backend).run()  # warm-up (imports, first touch)
@@ -113,6 +115,7 @@ def child_compare(args) -> dict:
 def child_euler(args) -> dict:
     """Euler column convergence with subdivision (Timoshenko & Gere)."""
     import numpy as np
+
     from cellwall.fe import Frame, LoadCase, linear_buckling, rhs, subdivide
 
     sec = rhs(0.3, 0.008, 0.2)
@@ -165,6 +168,7 @@ def run_child(kind: str, args, **extra) -> dict | None:
 def machine() -> dict:
     import numpy
     import scipy
+
     from cellwall.fe import available_backends
 
     cpu = platform.processor()

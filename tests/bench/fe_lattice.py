@@ -4,6 +4,7 @@ wall surface with the thesis' support conditions and two load cases."""
 from __future__ import annotations
 
 import numpy as np
+
 from cellwall.fe import Frame, LoadCase, rhs
 
 

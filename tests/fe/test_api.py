@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from cellwall.fe import (
     Frame,
     LinearStatic,
@@ -79,6 +80,7 @@ def test_out_of_memory_is_a_clear_error(monkeypatch):
     """A failed SuperLU allocation (SystemError from gstrf) or a MemoryError
     becomes SolverMemoryError (a MemoryError) naming the model size."""
     import scipy.sparse.linalg as spla
+
     from cellwall.fe import SolverMemoryError
 
     def fail(*a, **k):

@@ -41,12 +41,8 @@ def column(condition: str, n_lines: int = 1) -> Frame:
     return Frame(nodes, [[0, 1]], SEC, fixed=fixed, load_cases={"P": LoadCase(nodal=P)})
 
 
-K_FACTOR = {
-    "pinned-pinned": 1.0,
-    "fixed-free": 2.0,
-    "fixed-fixed": 0.5,
-    "fixed-pinned": K_FIXED_PINNED,
-}
+K_FACTOR = {"pinned-pinned": 1.0, "fixed-free": 2.0, "fixed-fixed": 0.5,
+            "fixed-pinned": K_FIXED_PINNED}
 
 
 def euler(condition: str) -> float:

@@ -9,6 +9,7 @@ Matrix Analysis of Structures, Table 7.1, MT = 1).
 
 import numpy as np
 import pytest
+
 from cellwall.fe import geometric_stiffness, local_stiffness, uniform_load_vector
 from cellwall.fe.elements import apply_condensation, condensation_matrices
 

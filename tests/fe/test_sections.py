@@ -13,6 +13,7 @@ RHS 400 x 200 x 12 (D = 0.4 m along local z, B = 0.2 m, t = 0.012 m):
 """
 
 import pytest
+
 from cellwall.fe import rhs
 
 A = 0.013824

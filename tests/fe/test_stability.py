@@ -103,8 +103,6 @@ def test_stable_model_passes_checks():
     fixed[0] = True
     r = solve_static(Frame(nodes, el, SEC, fixed=fixed, load_cases=load(3)))
     assert np.isfinite(r["p"].displacements).all()
-<<<<<<< HEAD
-=======
 
 
 
@@ -123,4 +121,3 @@ def test_hinged_post_mechanism_with_roundoff_pivots(pivots):
     with pytest.raises(UnstableError, match="mechanism") as ei:
         solve_static(fr, backend="superlu", pivots=pivots)
     assert {a for a, _ in ei.value.dofs} == {1, 2}
->>>>>>> fe
