@@ -3,9 +3,9 @@
 Backends: ``"superlu"`` (scipy ``splu`` in symmetric mode: MMD on A+A^T,
 diagonal pivoting, SymmetricMode), ``"cholmod"`` (scikit-sparse, if
 importable), ``"pardiso"`` (pypardiso, if importable). ``"auto"`` takes
-CHOLMOD, then PARDISO, then SuperLU. Every backend checks for mechanisms:
-a pivot ratio test (diag(K)_i / pivot_i > ``max_ratio``, as Nastran
-MAXRATIO) for SuperLU and CHOLMOD, a residual test for PARDISO.
+CHOLMOD, then PARDISO, then SuperLU. With ``pivots=True`` SuperLU and
+CHOLMOD also return the pivots as ``pivot_ratio`` = diag(K)_i / pivot_i
+(Nastran MAXRATIO style); this copies the factor and costs time.
 """
 
 from __future__ import annotations
@@ -48,13 +48,13 @@ class Factorization:
         return self._solve(b)
 
 
-def _superlu(K, fac: Factorization, check: bool) -> None:
+def _superlu(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     from scipy.sparse.linalg import splu
 
     try:
         lu = splu(
             K,
-            permc_spec="MMD_AT_PLUS_A",
+            permc_spec="NATURAL" if preordered else "MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
             options=dict(SymmetricMode=True),
         )
@@ -63,8 +63,11 @@ def _superlu(K, fac: Factorization, check: bool) -> None:
             raise
         fac.singular = True
         return
+    except SystemError as exc:
+        # SuperLU reports a failed allocation of its work arrays this way
+        raise MemoryError(f"SuperLU could not allocate its factor ({exc})") from exc
     fac._solve = lu.solve
-    if check:
+    if pivots:
         # With diagonal pivoting and SymmetricMode, pivot k is taken on DOF perm_c[k].
         u = lu.U
         piv = np.abs(u.diagonal())
@@ -75,17 +78,22 @@ def _superlu(K, fac: Factorization, check: bool) -> None:
         fac.pivot_ratio = ratio
 
 
-def _cholmod(K, fac: Factorization, check: bool) -> None:
+def _cholmod(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
 
     try:
-        f = cholesky(K.tocsc(), mode="auto")
+        f = cholesky(K.tocsc(), mode="auto",
+                     ordering_method="natural" if preordered else "default")
     except CholmodNotPositiveDefiniteError:
         fac.singular = True
         return
     fac._solve = f.solve_A
-    if check:
-        L = f.L()
+    if pivots:
+        try:
+            L = f.L()
+        except CholmodNotPositiveDefiniteError:
+            fac.singular = True
+            return
         piv = L.diagonal() ** 2
         del L
         p = f.P()
@@ -95,7 +103,7 @@ def _cholmod(K, fac: Factorization, check: bool) -> None:
         fac.pivot_ratio = ratio
 
 
-def _pardiso(K, fac: Factorization, check: bool) -> None:
+def _pardiso(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     import pypardiso
 
     solver = pypardiso.PyPardisoSolver(mtype=11)
@@ -108,8 +116,17 @@ def _pardiso(K, fac: Factorization, check: bool) -> None:
     fac._solve = solve
 
 
-def factorize(K, backend: str = "auto", check: bool = True) -> Factorization:
+def factorize(
+    K, backend: str = "auto", pivots: bool = False, preordered: bool = False
+) -> Factorization:
     """Factorise the free-DOF stiffness K (scipy sparse, symmetric).
+
+    preordered: K is already numbered in a fill-reducing order (see
+    :mod:`cellwall.fe.ordering`), so SuperLU and CHOLMOD keep it
+    (``permc_spec="NATURAL"`` / ``ordering_method="natural"``); otherwise
+    SuperLU orders with MMD on A^T + A and CHOLMOD with its default.
+    SuperLU always runs in symmetric mode (diag_pivot_thresh=0,
+    SymmetricMode=True).
 
     Raises SolverMemoryError (a MemoryError) with a clear message if memory
     runs out during factorisation.
@@ -121,7 +138,7 @@ def factorize(K, backend: str = "auto", check: bool = True) -> Factorization:
         raise ValueError(f"unknown backend {backend!r}; use auto, superlu, cholmod or pardiso")
     fac = Factorization(K, backend)
     try:
-        impl(K, fac, check)
+        impl(K, fac, pivots, preordered)
     except MemoryError as exc:
         raise SolverMemoryError(
             f"out of memory factorising a {K.shape[0]}-DOF stiffness matrix "

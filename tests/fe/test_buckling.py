@@ -41,12 +41,8 @@ def column(condition: str, n_lines: int = 1) -> Frame:
     return Frame(nodes, [[0, 1]], SEC, fixed=fixed, load_cases={"P": LoadCase(nodal=P)})
 
 
-K_FACTOR = {
-    "pinned-pinned": 1.0,
-    "fixed-free": 2.0,
-    "fixed-fixed": 0.5,
-    "fixed-pinned": K_FIXED_PINNED,
-}
+K_FACTOR = {"pinned-pinned": 1.0, "fixed-free": 2.0, "fixed-fixed": 0.5,
+            "fixed-pinned": K_FIXED_PINNED}
 
 
 def euler(condition: str) -> float:
@@ -106,3 +102,13 @@ def test_subdivide_keeps_map_and_loads():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         subdivide(base, 1)
+
+
+def test_subdivisions_option_matches_refined_frame():
+    """linear_buckling(subdivisions=k) equals solving subdivide(frame, k)."""
+    base = column("fixed-pinned")
+    a = linear_buckling(base, "P", n_modes=2, subdivisions=8)
+    b = linear_buckling(subdivide(base, 8).frame, "P", n_modes=2)
+    assert np.allclose(a.factors, b.factors, rtol=1e-9)
+    assert a.refined is not None and a.modes.shape[1] == a.refined.frame.n_nodes
+    assert abs(a.factors[0] - euler("fixed-pinned")) / euler("fixed-pinned") < 1e-3

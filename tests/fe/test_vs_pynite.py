@@ -1,5 +1,6 @@
-"""Random curved-surface lattices solved by cellwall and by PyNite (an
-independent open-source program, PyNiteFEA). Displacements and support
+"""Random curved-surface lattices (nodal loads, global and local member
+loads, self-weight, springs, end releases) solved by cellwall and by PyNite
+(an independent open-source program, PyNiteFEA). Displacements and support
 reactions must agree to 1e-8 relative (to the largest value).
 
 PyNite's default local axes differ from GSA's, so each PyNite member gets
@@ -31,10 +32,8 @@ def lattice(rng, nu=7, nv=5, radius=12.0, height=8.0):
     nodes = np.c_[X.ravel(), Y.ravel(), Z.ravel()]
     nodes += rng.normal(scale=0.15, size=nodes.shape) * np.array([1, 1, 1])
     idx = np.arange(nu * nv).reshape(nu, nv)
-    el = [
-        np.c_[idx[:-1, :].ravel(), idx[1:, :].ravel()],
-        np.c_[idx[:, :-1].ravel(), idx[:, 1:].ravel()],
-    ]
+    el = [np.c_[idx[:-1, :].ravel(), idx[1:, :].ravel()],
+          np.c_[idx[:, :-1].ravel(), idx[:, 1:].ravel()]]
     a, b = idx[:-1, :-1].ravel(), idx[1:, 1:].ravel()
     c, d = idx[1:, :-1].ravel(), idx[:-1, 1:].ravel()
     flip = rng.random(a.size) < 0.5
@@ -83,20 +82,11 @@ def random_model(seed: int, square: bool) -> Frame:
         w = np.zeros((m, 3))
         wp = rng.choice(m, m // 3, replace=False)
         w[wp] = rng.normal(scale=3.0, size=(wp.size, 3))
-        cases[name] = LoadCase(nodal=P, member_uniform=w, member_local=(name == "L2"))
-    return Frame(
-        nodes,
-        el,
-        secs,
-        element_section=es,
-        orientation=ori,
-        angle_deg=angle,
-        releases=rel,
-        fixed=fixed,
-        springs=springs,
-        load_cases=cases,
-        combinations={"ULS": {"L1": 1.35, "L2": 1.5}},
-    )
+        cases[name] = LoadCase(nodal=P, member_uniform=w, member_local=(name == "L2"),
+                               gravity=(0.0, 0.0, -1.0) if name == "L1" else None)
+    return Frame(nodes, el, secs, element_section=es, orientation=ori, angle_deg=angle,
+                 releases=rel, fixed=fixed, springs=springs, load_cases=cases,
+                 combinations={"ULS": {"L1": 1.35, "L2": 1.5}})
 
 
 def pynite_model(fr: Frame):
@@ -104,7 +94,8 @@ def pynite_model(fr: Frame):
 
     R = local_axes(fr.nodes, fr.elements, fr.orientation, fr.angle_deg, fr.vertical_tol_deg)
     mdl = FEModel3D()
-    mdl.add_material("S", E, G, 0.3, 1.0)
+    # PyNite's self-weight is rho * A per length: give it the unit weight [kN/m3]
+    mdl.add_material("S", E, G, 0.3, fr.material.unit_weight)
     for k, s in enumerate(fr.sections):
         mdl.add_section(f"S{k}", s.A, s.Iy, s.Iz, s.J)
     for a, x in enumerate(fr.nodes):
@@ -131,18 +122,16 @@ def pynite_model(fr: Frame):
         for a in range(fr.n_nodes):
             for d in range(6):
                 if c.nodal[a, d]:
-                    mdl.add_node_load(
-                        f"N{a}",
-                        ["FX", "FY", "FZ", "MX", "MY", "MZ"][d],
-                        float(c.nodal[a, d]),
-                        case=cname,
-                    )
+                    mdl.add_node_load(f"N{a}", ["FX", "FY", "FZ", "MX", "MY", "MZ"][d],
+                                      float(c.nodal[a, d]), case=cname)
         dirs = ["Fx", "Fy", "Fz"] if c.member_local else ["FX", "FY", "FZ"]
         for e in np.flatnonzero(np.any(c.member_uniform != 0, axis=1)):
             for d in range(3):
                 w = float(c.member_uniform[e, d])
                 if w:
                     mdl.add_member_dist_load(f"M{e}", dirs[d], w, w, case=cname)
+        if c.gravity is not None:
+            mdl.add_member_self_weight("FZ", float(c.gravity[2]), case=cname)
         mdl.add_load_combo(cname, {cname: 1.0})
     for cname, f in fr.combinations.items():
         mdl.add_load_combo(cname, dict(f))
@@ -157,14 +146,8 @@ def pynite_results(mdl, fr: Frame, combo: str):
     for a in range(n):
         nd = mdl.nodes[f"N{a}"]
         u[a] = [nd.DX[combo], nd.DY[combo], nd.DZ[combo], nd.RX[combo], nd.RY[combo], nd.RZ[combo]]
-        r[a] = [
-            nd.RxnFX[combo],
-            nd.RxnFY[combo],
-            nd.RxnFZ[combo],
-            nd.RxnMX[combo],
-            nd.RxnMY[combo],
-            nd.RxnMZ[combo],
-        ]
+        r[a] = [nd.RxnFX[combo], nd.RxnFY[combo], nd.RxnFZ[combo],
+                nd.RxnMX[combo], nd.RxnMY[combo], nd.RxnMZ[combo]]
     return u, r
 
 

@@ -118,11 +118,16 @@ def test_hand_drawn_faces_become_cells(tmp_path):
     msp = doc.modelspace()
     msp.add_3dface([(0, 0, 0), (1, 0, 0), (1, 1, 0), (1, 1, 0)])
     msp.add_3dface([(0, 0, 0), (1, 1, 0), (0, 1, 0), (0, 1, 0)])
+    mesh = msp.add_mesh()
+    with mesh.edit_data() as d:
+        d.vertices = [(1, 0, 0), (2, 0, 0), (2.5, 1, 0), (2, 2, 0), (1, 1, 0)]
+        d.faces = [(0, 1, 2, 3, 4)]
     p = str(tmp_path / "faces.dxf")
     doc.saveas(p)
     m = read_dxf(p)
-    assert len(m.nodes) == 4
-    assert m.cells["nodes"].tolists() == [[1, 2, 3], [1, 3, 4]]
+    assert len(m.nodes) == 7
+    np.testing.assert_array_equal(m.xyz[4:], [(2, 0, 0), (2.5, 1, 0), (2, 2, 0)])
+    assert m.cells["nodes"].tolists() == [[1, 2, 3], [1, 3, 4], [2, 5, 6, 7, 3]]
 
 
 def test_not_a_dxf(tmp_path):
@@ -153,3 +158,49 @@ def test_cli_round_trip(tmp_path):
     assert audit_errors(str(tmp_path / "m.dxf")) == []
     back = read_model(str(tmp_path / "back.txt"))
     assert model_differences(m, back, GEOMETRY) == []
+
+
+def test_ezdxf_reading_gives_the_same_model(tmp_path, monkeypatch):
+    """Re-saved by ezdxf, the file no longer matches the fast templates: ezdxf reads it."""
+    import cellwall.formats._dxf_fast as fast
+
+    m = tagged_model()
+    p = str(tmp_path / "m.dxf")
+    write_model(m, p)
+    doc = ezdxf.readfile(p)
+    doc.saveas(str(tmp_path / "resaved.dxf"))
+    calls = []
+    parse = fast.parse
+    monkeypatch.setattr(fast, "parse", lambda text: calls.append(parse(text)) or calls[-1])
+    for name in ("m.dxf", "resaved.dxf"):
+        back = read_model(str(tmp_path / name))
+        assert model_differences(m, back, GEOMETRY) == []
+    assert calls[0] is not None  # the untouched file took the fast path
+    monkeypatch.setattr(fast, "parse", lambda text: None)  # force ezdxf
+    assert model_differences(m, read_model(p), GEOMETRY) == []
+
+
+def test_truncated_dxf(tmp_path):
+    p = tmp_path / "m.dxf"
+    write_model(tagged_model(), str(p))
+    data = p.read_bytes()
+    p.write_bytes(data[: len(data) // 2])
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    assert str(e.value).startswith(f"{p}: ")
+    assert "\n" not in str(e.value)
+
+
+def test_bad_xdata_names_the_line(tmp_path):
+    p = tmp_path / "m.dxf"
+    write_model(tagged_model(), str(p))
+    text = p.read_text()
+    # the id of line 4 becomes text: '1000\nline\n1071\n4\n' -> '1071\nfour\n'
+    bad = text.replace("1000\nline\n1071\n4\n", "1000\nline\n1071\nfour\n", 1)
+    assert bad != text
+    p.write_text(bad)
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    msg = str(e.value)
+    line = int(msg[len(str(p)) + 1 :].split(":")[0])
+    assert bad.split("\n")[line - 1 : line + 1] in (["1071", "four"], ["four", "1071"]), msg

@@ -6,6 +6,7 @@ thesis's connectivity list can be reused (6.4.3, step 3)."""
 from __future__ import annotations
 
 import numpy as np
+
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
 
@@ -62,8 +63,8 @@ def map_model(
         n_out = int((above | side | below).sum())
         if n_out:
             report.append(
-                f"warning: {n_out} nodes lie outside the domain; mapped onto the surface "
-                "extended beyond its curves"
+                f"warning: {n_out} {'node lies' if n_out == 1 else 'nodes lie'} outside the "
+                "domain; mapped onto the surface extended beyond its curves"
             )
     out = model.copy()
     nodes = out.nodes
