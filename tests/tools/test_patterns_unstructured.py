@@ -190,3 +190,21 @@ def test_springs_with_pressure_meet_the_delaunay_targets(snhm):
         u, w = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
         cos.append((u * w).sum(1) / np.hypot(*u.T) / np.hypot(*w.T))
     assert np.degrees(np.arccos(np.max(cos))) >= 30.0
+
+
+def test_steep_region_field_stays_stable(snhm):
+    """A 3:1 jump between two regions: graded at 0.2, springs + cvt still give only 5-7
+    sided interior cells and follow the graded field."""
+    left = np.array([[0, 0], [80, 0], [80, 40], [0, 40]], float)
+    field = sf.build(snhm, sf.regions(sf.constant(3.6), [(left, 1.2)]), grade=0.2)
+    assert field.hmin == pytest.approx(1.2) and field.hmax == pytest.approx(3.6)
+    x, fixed, _ = springs(snhm, field, seed=5, iterations=10)
+    y, fy, _ = cvt(x, fixed, snhm, field)
+    vm = voronoi_mesh(y, snhm)
+    counts = np.diff(vm.offsets)
+    on_b = snhm.near_boundary(vm.xy, 1e-6)
+    row = np.repeat(np.arange(len(counts)), counts)
+    interior = np.bincount(row, weights=on_b[vm.cells], minlength=len(counts)) == 0
+    assert ((counts[interior] >= 5) & (counts[interior] <= 7)).all()
+    r = report(vm.xy, vm.lines, vm.offsets, vm.cells, on_b, cell_size=field(y[vm.site]))
+    assert r["fidelity_mean"] <= 0.05 and r["fidelity_p95"] <= 0.15
