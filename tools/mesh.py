@@ -196,7 +196,8 @@ def voronoi(
 
 
 @app.command(
-    help="Centroidal Voronoi (Lloyd, over-relaxed) with density 1/h^4; boundary points fixed."
+    help="Centroidal Voronoi (Lloyd, over-relaxed) with density 1/h^4; boundary points fixed. "
+    "Target size h: the nodes' h from cw-grid, or the size options."
 )
 @cli.guarded
 def cvt(
