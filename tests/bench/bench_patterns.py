@@ -131,15 +131,17 @@ def main() -> None:
             target,
             quality_of(dom, x, fixed, field),
         )
-        (x, fixed, info), s_sp = timed(springs, dom, field, 1, iterations=60, pressure=0.15)
+        # the recommended route: pressure springs, then a few CVT steps
+        (x, fixed, info), s_sp = timed(springs, dom, field, 1, iterations=40, pressure=0.15)
+        (y, fy, it), s_cvt = timed(cvt, x, fixed, dom, field, iterations=10)
         row(
-            f"springs --pressure 0.15 ({info['iterations']} steps)",
-            len(x),
-            s_sp,
+            f"springs --pressure 0.15 (40 steps) + cvt {it} steps",
+            len(y),
+            s_sp + s_cvt,
             target,
-            quality_of(dom, x, fixed, field),
+            quality_of(dom, y, fy, field),
         )
-        # the pipeline: a short spring relaxation as the start of the CVT
+        # the thesis's springs as a short start of a full CVT
         (x, fixed, info), s_sp = timed(springs, dom, field, 1, iterations=10)
         (y, fy, it), s_cvt = timed(cvt, x, fixed, dom, field)
         row(
