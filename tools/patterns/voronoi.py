@@ -185,9 +185,10 @@ def cvt(
 
     ``fixed`` sites (the boundary points) stay; the others move ``relax`` times the way
     to their cell centroid (over-relaxation, 1 = plain Lloyd), falling back to the
-    centroid itself where that would leave the domain. Every 10 steps an interior cell
-    with 4 or fewer sides loses its site and one with 8 or more is split in two, so the
-    interior ends with 5-7 sided cells only. Stops when the largest move is below ``tol``
+    centroid itself where that would leave the domain. Every 10 steps, and in up to 5
+    rounds of 5 more steps at the end, an interior cell with 4 or fewer sides loses its
+    site and one with 8 or more is split in two, so the interior ends with 5-7 sided
+    cells only. Stops when the largest move is below ``tol``
     times the local size and no such cell is left. Returns (sites, fixed mask, steps).
     """
     x = np.asarray(sites, float).copy()
@@ -221,11 +222,11 @@ def cvt(
         return x, fixed
 
     x, fixed = lloyd(x, fixed, iterations, 10)
-    for _ in range(3):  # clear the last 4- and 8-sided interior cells
+    for _ in range(5):  # clear the last 4- and 8-sided interior cells
         x, fixed, changed = _fix_defects(x, fixed, voronoi_cells(x, domain), size)
         if not changed:
             break
-        x, fixed = lloyd(x, fixed, 10, 0)
+        x, fixed = lloyd(x, fixed, 5, 0)
     return x, fixed, steps
 
 
