@@ -208,3 +208,13 @@ def test_steep_region_field_stays_stable(snhm):
     assert ((counts[interior] >= 5) & (counts[interior] <= 7)).all()
     r = report(vm.xy, vm.lines, vm.offsets, vm.cells, on_b, cell_size=field(y[vm.site]))
     assert r["fidelity_mean"] <= 0.05 and r["fidelity_p95"] <= 0.15
+
+
+def test_size_field_interpolation_matches_scipy(snhm):
+    from scipy.interpolate import RegularGridInterpolator
+
+    f = sf.build(snhm, lambda xy: 1 + 0.02 * xy[:, 0] + 0.3 * np.sin(xy[:, 1]), grade=0)
+    rng = np.random.default_rng(0)
+    q = np.column_stack([rng.uniform(0, 165, 5000), rng.uniform(0, 33, 5000)])
+    ref = RegularGridInterpolator((f.v, f.u), f.h)(q[:, ::-1])
+    assert np.allclose(f(q), ref, rtol=0, atol=1e-12)

@@ -32,14 +32,18 @@ class SizeField:
     grade: float
 
     def __call__(self, xy: np.ndarray) -> np.ndarray:
-        from scipy.interpolate import RegularGridInterpolator
-
+        """Bilinear interpolation on the (uniform) background grid, clamped at its edges."""
         xy = np.asarray(xy, float).reshape(-1, 2)
-        f = RegularGridInterpolator((self.v, self.u), self.h, bounds_error=False, fill_value=None)
-        q = np.column_stack(
-            [np.clip(xy[:, 1], self.v[0], self.v[-1]), np.clip(xy[:, 0], self.u[0], self.u[-1])]
+        nu, nv = len(self.u), len(self.v)
+        fu = np.clip((xy[:, 0] - self.u[0]) / (self.u[-1] - self.u[0]) * (nu - 1), 0, nu - 1)
+        fv = np.clip((xy[:, 1] - self.v[0]) / (self.v[-1] - self.v[0]) * (nv - 1), 0, nv - 1)
+        i = np.minimum(fu.astype(np.int64), nu - 2)
+        j = np.minimum(fv.astype(np.int64), nv - 2)
+        tu, tv = fu - i, fv - j
+        h = self.h
+        return (1 - tv) * ((1 - tu) * h[j, i] + tu * h[j, i + 1]) + tv * (
+            (1 - tu) * h[j + 1, i] + tu * h[j + 1, i + 1]
         )
-        return f(q)
 
     @property
     def hmin(self) -> float:
