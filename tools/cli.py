@@ -21,9 +21,9 @@ _level = 1  # 0 quiet, 1 normal, 2 verbose
 _prog = "cw"
 
 
-def _version_cb(value: bool) -> None:
+def _version_cb(ctx: typer.Context, value: bool) -> None:
     if value:
-        typer.echo(f"{_prog} (cellwall) {VERSION}")
+        typer.echo(f"{ctx.find_root().info_name or _prog} (cellwall) {VERSION}")
         raise typer.Exit()
 
 
@@ -63,8 +63,6 @@ SeedOpt = Annotated[
 
 def make_app(name: str) -> typer.Typer:
     """A one-command typer application for ``cw-NAME``."""
-    global _prog
-    _prog = name  # run() sets it again, for commands that import another's module
     return typer.Typer(
         name=name,
         add_completion=False,
@@ -125,9 +123,19 @@ def resolve_output(output: str | None) -> str:
 def guarded(fn):
     """Turn the library's input errors into one line on stderr and exit status 2."""
 
+    module = fn.__module__.rsplit(".", 1)[-1]
+    if module == "__main__":  # python -m cellwall.tools.NAME
+        from pathlib import Path
+
+        module = Path(sys.argv[0]).stem
+    prog = "cw-" + module
+
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         from cellwall.formats.errors import InputError
+
+        global _prog
+        _prog = prog  # the command's own name, whatever modules it imports later
 
         try:
             return fn(*args, **kwargs)
@@ -149,8 +157,6 @@ def guarded(fn):
 
 def run(app: typer.Typer) -> None:
     """Entry point: run ``app`` and map broken pipes to a quiet exit."""
-    global _prog
-    _prog = app.info.name or _prog
     try:
         app()
     except BrokenPipeError:
