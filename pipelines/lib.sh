@@ -49,6 +49,10 @@ chain() {
     step "$name-grid" cw-grid "${grid[@]}" 0_surface.txt -o "${name}_grid.txt"
     if [ ${#mesh[@]} -gt 0 ]; then
         step "$name-mesh" cw-mesh "${mesh[0]}" "${name}_grid.txt" "${mesh[@]:1}" -o "${name}_pattern.txt"
+        case ${mesh[0]} in
+            voronoi | cvt | delaunay | combine)  # clipped cells leave short boundary edges
+                step "$name-clean" cw-mesh clean "${name}_pattern.txt" -o "${name}_pattern.txt" ;;
+        esac
     else
         cp "${name}_grid.txt" "${name}_pattern.txt"
     fi

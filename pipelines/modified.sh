@@ -13,6 +13,7 @@ step base-solve cw-solve base_loaded.txt -o base_solved.txt
 for mod in insert-triangles double-up; do
     step "$mod" cw-mesh "$mod" base_pattern.txt --select-field "vm>$VM" --results base_solved.txt \
         -o "${mod}_pattern.txt"
+    step "$mod-clean" cw-mesh clean "${mod}_pattern.txt" --collapse 0 -o "${mod}_pattern.txt"
     step "$mod-map" cw-uvmap "${mod}_pattern.txt" --surface 0_surface.txt -o "${mod}_wall.txt"
     step "$mod-loads" cw-loads "${mod}_wall.txt" -o "${mod}_loaded.txt"
     step "$mod-solve" cw-solve "${mod}_loaded.txt" -o "${mod}_solved.txt"

@@ -267,6 +267,8 @@ def _buckle(an: Analysis, name: str, n_modes: int, subdivide: int, backend: str)
 
 def _unstable_message(e, ids: np.ndarray) -> str:
     msg = str(e).split("\n")[0]
+    if msg.lower().startswith("unstable model: "):
+        msg = msg[len("unstable model: ") :]
     nodes = [int(ids[k]) for k in getattr(e, "nodes", [])[:10] if k < len(ids)]
     if nodes:
         more = "" if len(e.nodes) <= 10 else f" and {len(e.nodes) - 10} more"
