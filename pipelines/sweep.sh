@@ -16,7 +16,9 @@ shift $(( $# < 3 ? $# : 3 ))
 [ -f "$params" ] || { echo "sweep.sh: $params: no such file" >&2; exit 2; }
 command -v snakemake >/dev/null || { echo "sweep.sh: snakemake is not installed (pip install 'cellwall[sweep]')" >&2; exit 2; }
 mkdir -p "$out"
-snakemake -s "$here/sweep/Snakefile" --config params="$params" out="$out" \
+params_abs=$(cd "$(dirname "$params")" && pwd)/$(basename "$params")
+# Snakemake runs inside OUTDIR, so its bookkeeping (.snakemake/) stays with the results
+snakemake -s "$here/sweep/Snakefile" -d "$out" --config params="$params_abs" out=. \
     --cores "$cores" --keep-going --rerun-incomplete --quiet rules "$@" \
     2> "$out/snakemake.log"
 status=$?
@@ -50,7 +52,11 @@ if [ "${#models[@]}" -gt 0 ]; then
         --md "$out/summary.md" --png "$out/sweep.png" -q || { echo "sweep.sh: collecting the summary failed" >&2; exit 1; }
 fi
 n_failed=$(grep -c . "$out/failures.txt" || true)
-echo "sweep.sh: ${#models[@]} variants finished, $n_failed failed; summary in $out/summary.csv" >&2
+if [ "${#models[@]}" -gt 0 ]; then
+    echo "sweep.sh: ${#models[@]} variants finished, $n_failed failed; summary in $out/summary.csv" >&2
+else
+    echo "sweep.sh: no variant finished, $n_failed failed" >&2
+fi
 if [ "$n_failed" -gt 0 ]; then
     sed 's/^/sweep.sh: failed: /' "$out/failures.txt" >&2
     exit 1
