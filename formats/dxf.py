@@ -11,7 +11,9 @@ A DXF drawn by hand (LINEs, LWPOLYLINEs, POLYLINEs, POINTs, 3DFACEs and MESHes w
 that XDATA) reads too: the end points are merged within ``tol`` metres into nodes
 numbered 1.. in drawing order, polylines become one line per segment, faces become
 cells, each line's section is its layer
-name, zero-length and repeated lines are dropped (thesis 7.1).
+name, zero-length and repeated lines are dropped (thesis 7.1). Coordinates are scaled
+to metres by the drawing's ``$INSUNITS`` (millimetres, centimetres, inches, feet, ...;
+unitless is taken as metres) before merging.
 
 The document skeleton (header, tables, objects) is made by ezdxf; the entities, which are
 most of a large file, are formatted directly as DXF text (ezdxf would take minutes at a
@@ -198,7 +200,7 @@ def read_dxf(path: str, tol: float = 1e-6) -> Model:
     tagged = [e.has_xdata(APPID) for e in entities]
     if all(tagged):
         return _read_exact(entities, path)
-    return _read_drawn(entities, path, tol)
+    return _read_drawn(entities, path, tol, metres_per_unit(doc.header.get("$INSUNITS", 0)))
 
 
 def _read_fast(path: str) -> Model | None:
@@ -342,7 +344,20 @@ def _read_exact(entities, path: str) -> Model:
     )
 
 
-def _read_drawn(entities, path: str, tol: float) -> Model:
+# $INSUNITS code -> metres per drawing unit (0, unitless, is taken as metres)
+UNIT_METRES = {0: 1.0, 1: 0.0254, 2: 0.3048, 4: 1e-3, 5: 1e-2, 6: 1.0, 7: 1e3, 14: 0.1}
+
+
+def metres_per_unit(insunits) -> float:
+    """The length of one drawing unit in metres, from the ``$INSUNITS`` header code."""
+    try:
+        code = int(insunits)
+    except (TypeError, ValueError):
+        code = 0
+    return UNIT_METRES.get(code, 1.0)
+
+
+def _read_drawn(entities, path: str, tol: float, scale: float = 1.0) -> Model:
     from .clean import merge_nodes
 
     pts: list[tuple[float, float, float]] = []
@@ -389,7 +404,7 @@ def _read_drawn(entities, path: str, tol: float) -> Model:
     segs_a = np.asarray(segs, np.int64).reshape(-1, 2) + 1
     model = Model.from_arrays(
         ids,
-        np.asarray(pts, float).reshape(-1, 3),
+        np.asarray(pts, float).reshape(-1, 3) * scale,
         lines=segs_a,
         cells=faces,
         section=seg_layer,

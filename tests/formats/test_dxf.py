@@ -204,3 +204,16 @@ def test_bad_xdata_names_the_line(tmp_path):
     msg = str(e.value)
     line = int(msg[len(str(p)) + 1 :].split(":")[0])
     assert bad.split("\n")[line - 1 : line + 1] in (["1071", "four"], ["four", "1071"]), msg
+
+
+def test_hand_drawn_in_millimetres_reads_in_metres(tmp_path):
+    doc = ezdxf.new("R2010")
+    doc.header["$INSUNITS"] = 4  # millimetres
+    msp = doc.modelspace()
+    msp.add_line((0, 0, 0), (1500, 0, 0))
+    msp.add_line((1500.0004, 0, 0), (1500, 2000, 0))  # 0.4 micrometres apart: merged
+    p = str(tmp_path / "mm.dxf")
+    doc.saveas(p)
+    m = read_dxf(p)
+    np.testing.assert_allclose(m.xyz, [(0, 0, 0), (1.5, 0, 0), (1.5, 2.0, 0)], atol=1e-12)
+    assert len(m.lines) == 2
