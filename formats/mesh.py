@@ -5,7 +5,8 @@ Written: points = nodes; a ``line`` block for the lines; ``triangle``, ``quad`` 
 array ``tag_<name>`` per tag, ``normal`` (if the nodes have nx ny nz), and per result case
 ``U_<case>`` / ``R_<case>`` (displacements, rotations), ``F_<case>`` / ``M_<case>``
 (reactions), ``mode<k>_<case>`` / ``mode<k>_rot_<case>`` (buckling modes). Cell data:
-``line_id`` and ``cell_id`` (-1 where not applicable), ``section`` (index into the field
+``line_id`` and ``cell_id`` (-1 where not applicable), ``orientation`` (the lines'
+``vx vy vz`` when present), ``section`` (index into the field
 data legend ``section:<name>``), ``von_mises_<case>`` (the largest value over a line's
 stations, MPa). Names are escaped like native strings (``%20`` for a space).
 
@@ -127,6 +128,9 @@ def to_meshio(model: Model):
             parts = [vm] + [np.full(s, np.nan) for s in sizes[1:]]
             von_mises[f"von_mises_{_esc(case)}"] = parts
         cell_data.update(von_mises)
+        if len(lines) and all(c in lines for c in ("vx", "vy", "vz")):
+            v = np.column_stack([lines["vx"], lines["vy"], lines["vz"]]).astype(float)
+            cell_data["orientation"] = [v] + [np.full((s, 3), np.nan) for s in sizes[1:]]
         if cell_row is not None:
             pad = [np.full(sizes[0], -1, np.int64)] if len(lines) else []
             rows = [cell_row[o : o + s] for o, s in _splits(sizes[len(pad) :])]
@@ -314,6 +318,12 @@ def from_meshio(mesh, source: str = "<mesh>") -> Model:
         tables["lines"] = Table(
             {"id": lid, "i": ids[conn[:, 0]], "j": ids[conn[:, 1]], "section": sec}
         )
+        if "orientation" in cd:
+            v = np.concatenate(
+                [np.asarray(cd["orientation"][b]).reshape(-1, 3) for b, _ in line_parts]
+            )
+            for k, c in enumerate(("vx", "vy", "vz")):
+                tables["lines"][c] = v[:, k].astype(float)
         stresses = _stresses_from(cd, [b for b, _ in line_parts], tables["lines"]["id"])
         if stresses is not None:
             tables["stresses"] = stresses

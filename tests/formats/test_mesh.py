@@ -102,6 +102,22 @@ def test_what_paraview_sees(tmp_path):
     assert back.nodes["ny"].tolist() == [1.0] * 9
 
 
+@pytest.mark.parametrize("ext", ["vtu", "vtk"])
+def test_line_orientation_vectors(tmp_path, ext):
+    m = tagged_model()
+    rng = np.random.default_rng(1)
+    for c in ("vx", "vy", "vz"):
+        m.lines[c] = rng.normal(size=len(m.lines))
+    p = str(tmp_path / f"m.{ext}")
+    write_model(m, p)
+    mesh = meshio.read(p)
+    np.testing.assert_array_equal(
+        mesh.cell_data["orientation"][0],
+        np.column_stack([m.lines["vx"], m.lines["vy"], m.lines["vz"]]),
+    )
+    assert model_differences(m, read_model(p), ["lines"]) == []
+
+
 def test_round_trip_100k_nodes(tmp_path):
     m = grid_model(250, 400)
     p = str(tmp_path / "big.vtu")
