@@ -101,6 +101,7 @@ CASES = [
     ("empty file", "m.txt", b"", "m.txt:"),
     ("binary garbage", "m.txt", bytes(range(256)) * 8, "m.txt:1:"),
     ("a DXF that is not DXF", "m.dxf", b"hello, this is a memo\nnot a drawing\n", "m.dxf"),
+    ("a truncated DXF", "m.dxf", lambda tmp: dxf_bytes_missing_node(tmp)[:3000], "m.dxf:"),
     ("a DXF line naming a missing node", "m.dxf", dxf_bytes_missing_node, "LINE entity #"),
     (
         "xlsx without a nodes sheet",
