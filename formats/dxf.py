@@ -36,6 +36,7 @@ APPID = "CELLWALL"
 INSUNITS_METRES = 6
 _BAD_LAYER = re.compile(r'[<>/\\":;?*|=`,\x00-\x1f]')
 INT32 = 2**31 - 1
+XDATA_TEXT = 255  # bytes in one XDATA string (group 1000)
 
 _HEAD = "  0\n{kind}\n  5\n%X\n330\n{owner}\n100\nAcDbEntity\n  8\n%s\n100\n{sub}\n"
 _XD = f"1001\n{APPID}\n"
@@ -75,6 +76,14 @@ def dxf_text(model: Model) -> str:
         ids = model.tables[name]["id"]
         if len(ids) and (ids.max() > INT32 or ids.min() < -INT32):
             raise InputError(f"{name} ids beyond 32 bits cannot be stored in DXF XDATA")
+    for table, col in (("nodes", "tags"), ("lines", "section")):
+        values = np.asarray(model.tables[table][col], dtype=str)
+        long = [v for v in np.unique(values).tolist() if len(_esc([v])[0].encode()) > XDATA_TEXT]
+        if long:
+            raise InputError(
+                f"{table} {col} {long[0][:40]!r}... is longer than the {XDATA_TEXT} bytes "
+                "a DXF XDATA string holds"
+            )
     doc = ezdxf.new("R2010", setup=False)
     doc.header["$INSUNITS"] = INSUNITS_METRES
     doc.header["$MEASUREMENT"] = 1

@@ -217,3 +217,12 @@ def test_hand_drawn_in_millimetres_reads_in_metres(tmp_path):
     m = read_dxf(p)
     np.testing.assert_allclose(m.xyz, [(0, 0, 0), (1.5, 0, 0), (1.5, 2.0, 0)], atol=1e-12)
     assert len(m.lines) == 2
+
+
+def test_too_long_text_is_refused_before_writing(tmp_path):
+    m = Model.from_arrays([1, 2], [(0, 0, 0), (1, 0, 0)], lines=[(1, 2)], section=["S" * 300])
+    out = tmp_path / "m.dxf"
+    out.write_text("old")
+    with pytest.raises(InputError, match="255 bytes"):
+        write_model(m, str(out))
+    assert out.read_text() == "old"
