@@ -1,4 +1,5 @@
-"""RHS properties and von Mises arithmetic checked against hand calculation.
+"""Von Mises (thesis 7.6.1) and internal forces checked by hand; section values
+of the RHS 400 x 200 x 12 as derived in test_sections.py:
 
 RHS 400 x 200 x 12 (D = 0.4 m along local z, B = 0.2 m, t = 0.012 m):
   A  = 0.4*0.2 - 0.376*0.176                       = 0.013824 m2
@@ -24,46 +25,14 @@ J = 2.2170113066666667e-4
 AM = 0.072944
 
 
-def test_rhs_properties_by_hand():
-    s = rhs(0.4, 0.012, 0.2)
-    assert s.A == pytest.approx(A, rel=1e-12)
-    assert s.Iy == pytest.approx(IY, rel=1e-12)
-    assert s.Iz == pytest.approx(IZ, rel=1e-12)
-    assert s.J == pytest.approx(J, rel=1e-12)
-    assert s.Asz == pytest.approx(0.009216, rel=1e-12)
-    assert s.Asy == pytest.approx(0.004608, rel=1e-12)
-    assert s.Wy == pytest.approx(1.43512576e-3, rel=1e-12)
-    assert s.Wz == pytest.approx(9.5844352e-4, rel=1e-12)
-    assert s.Am == pytest.approx(AM, rel=1e-12)
-    pts = s.check_points
-    assert pts.shape == (8, 2)
-    assert pts[0].tolist() == [0.1, 0.2] and pts[5].tolist() == [0.0, -0.2]
-
-
-def test_square_rhs_shear_area_is_2t_d_minus_t():
-    s = rhs(0.3, 0.01)
-    assert s.Asz == pytest.approx(2 * 0.01 * (0.3 - 0.01), rel=1e-12)
-    assert s.Iy == s.Iz
-
-
-def test_invalid_rhs():
-    with pytest.raises(ValueError):
-        rhs(0.2, 0.11)
-
-
 def cantilever(tip):
     """One element, L = 2 m along X, fixed at node 0, tip load (6,) at node 1."""
     P = np.zeros((2, 6))
     P[1] = tip
     fixed = np.zeros((2, 6), bool)
     fixed[0] = True
-    fr = Frame(
-        [[0, 0, 0], [2, 0, 0]],
-        [[0, 1]],
-        rhs(0.4, 0.012, 0.2),
-        fixed=fixed,
-        load_cases={"p": LoadCase(nodal=P)},
-    )
+    fr = Frame([[0, 0, 0], [2, 0, 0]], [[0, 1]], rhs(0.4, 0.012, 0.2), fixed=fixed,
+               load_cases={"p": LoadCase(nodal=P)})
     return fr, solve_static(fr)["p"]
 
 
@@ -80,13 +49,13 @@ def test_von_mises_axial_bending_shear_by_hand():
     assert vm.station[0] == 0 and vm.point[0] in (4, 6)
     # mid-web (point 7, y = +B/2, z = 0): sigma = N/A, tau = Vz (b h/4 + h^2/8)/Iy
     tau_web = 10 * (0.188 * 0.388 / 4 + 0.388**2 / 8) / IY
-    assert vm.values[0, 0, 7] == pytest.approx(
-        np.sqrt((100 / A) ** 2 + 3 * tau_web**2) / 1000, rel=1e-10
-    )
+    assert vm.values[0, 0, 7] == pytest.approx(np.sqrt((100 / A) ** 2 + 3 * tau_web**2) / 1000,
+                                               rel=1e-10)
     # free end: only N and Vz remain
     assert vm.values[0, 2, 1] == pytest.approx(100 / A / 1000, rel=1e-10)
     gsa = von_mises(fr, r, stations=3, convention="gsa")
-    assert gsa.max[0] == pytest.approx(np.sqrt(sig**2 + 3 * (10 / 0.009216) ** 2) / 1000, rel=1e-10)
+    assert gsa.max[0] == pytest.approx(np.sqrt(sig**2 + 3 * (10 / 0.009216) ** 2) / 1000,
+                                       rel=1e-10)
 
 
 def test_von_mises_torsion_bredt():
@@ -116,13 +85,8 @@ def test_internal_forces_under_udl():
     w, L = 3.0, 2.0
     fixed = np.zeros((2, 6), bool)
     fixed[0] = True
-    fr = Frame(
-        [[0, 0, 0], [L, 0, 0]],
-        [[0, 1]],
-        rhs(0.4, 0.012, 0.2),
-        fixed=fixed,
-        load_cases={"w": LoadCase(member_uniform=[[0, 0, -w]])},
-    )
+    fr = Frame([[0, 0, 0], [L, 0, 0]], [[0, 1]], rhs(0.4, 0.012, 0.2), fixed=fixed,
+               load_cases={"w": LoadCase(member_uniform=[[0, 0, -w]])})
     r = solve_static(fr)["w"]
     f = internal_forces(r, np.array([0.0, 0.25, 0.5, 1.0]))[0]
     s = np.array([0.0, 0.25, 0.5, 1.0]) * L
