@@ -138,9 +138,10 @@ def test_format_page_example_is_what_the_writer_gives():
     from cellwall.formats.native import loads
     from cellwall.formats.pair import dumps_pair
 
-    doc = (Path(__file__).resolve().parents[2] / "docs" / "formats-carriers.md").read_text()
-    native = re.search(r"```\n(cellwall-model 1\n.*?)```", doc, re.S).group(1)
-    m = loads(native, "docs/formats-carriers.md")
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "formats.md").read_text()
+    pattern = r"example used below.*?```\n(cellwall-model 1\n.*?)```"
+    native = re.search(pattern, doc, re.S).group(1)
+    m = loads(native, "docs/formats.md")
     nodes_text, conn_text = dumps_pair(m)
     assert f"```\n{nodes_text}```" in doc
     assert f"```\n{conn_text}```" in doc
