@@ -13,8 +13,13 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_adaptive_loop_beats_the_structured_hex_wall(tmp_path):
     out = tmp_path / "adaptive"
     env = dict(os.environ, ITER="1")
-    r = subprocess.run(["bash", str(ROOT / "pipelines" / "adaptive.sh"), str(out)],
-                       capture_output=True, text=True, env=env, timeout=900)
+    r = subprocess.run(
+        ["bash", str(ROOT / "pipelines" / "adaptive.sh"), str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
     assert r.returncode == 0, r.stderr
     rows = list(csv.DictReader((out / "convergence.csv").open()))
     assert rows[0]["model"].startswith("structured hex")

@@ -24,14 +24,17 @@ def test_sweep_survives_a_failed_variant(tmp_path):
     rows[5][3] = -3  # a grid size the grid refuses: this variant must fail alone
     with params.open("w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["variant", "grid", "mesh", "grid.size", "grid.rsc", "grid.seed",
-                    "solve.buckling"])
+        w.writerow(
+            ["variant", "grid", "mesh", "grid.size", "grid.rsc", "grid.seed", "solve.buckling"]
+        )
         w.writerows(rows)
     assert len(rows) == 24
     out = tmp_path / "sweep"
     r = subprocess.run(
         ["bash", str(ROOT / "pipelines" / "sweep.sh"), str(params), str(out), "2"],
-        capture_output=True, text=True, timeout=1500,
+        capture_output=True,
+        text=True,
+        timeout=1500,
     )
     assert r.returncode == 1, r.stderr  # one variant failed
     bad = rows[5][0]
@@ -51,7 +54,9 @@ def test_sweep_survives_a_failed_variant(tmp_path):
     before = {p: p.stat().st_mtime_ns for p in out.glob("*/solved.txt")}
     r2 = subprocess.run(
         ["bash", str(ROOT / "pipelines" / "sweep.sh"), str(params), str(out), "2"],
-        capture_output=True, text=True, timeout=600,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert r2.returncode == 1
     assert {p: p.stat().st_mtime_ns for p in out.glob("*/solved.txt")} == before
