@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from machine import describe
 
 
 def sh(cmd: str, cwd: Path) -> float:
@@ -75,18 +76,7 @@ def main() -> None:
             sys.exit(r.stderr)
         line = next(x for x in r.stderr.splitlines() if "member design" in x)
         rows.append(("cw-members (stress groups), SNHM L=11", n_default, t, 30.0))
-    cpu = platform.processor() or platform.machine()
-    try:
-        for ln in Path("/proc/cpuinfo").read_text().splitlines():
-            if ln.startswith("model name"):
-                cpu = ln.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    print(
-        f"machine: {cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-        f"load average {os.getloadavg()[0]:.2f}"
-    )
+    print(describe())
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     print()
     print(f"{'run':<44} {'nodes':>7} {'seconds':>8} {'target':>7}  ok")
