@@ -156,6 +156,9 @@ def main() -> None:
             row("clipped Voronoi mesh", len(y), s, 5.0)
 
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    from machine import describe  # tests/bench/machine.py, beside this script
+
+    print(describe())
     print()
     print("| pattern | points | wall s | CPU s | target | | quality |")
     print("|---|---:|---:|---:|---|---|---|")
