@@ -1,6 +1,7 @@
 """Planar-graph helpers and the short-line collapse on small hand-made cases."""
 
 import numpy as np
+import pytest
 
 from cellwall.tools.patterns.graph import faces, merge_points, polygon_areas, unique_edges
 from cellwall.tools.patterns.modify import collapse_short
@@ -55,3 +56,30 @@ def test_collapse_short_keeps_corners():
     assert n == 1
     assert np.allclose(xy2[mp[0]], [0, 0])  # the corner stays where it was
     assert len(unique_edges(lines2)) == 4 and np.diff(off2).tolist() == [4]
+
+
+def test_non_convex_domain_is_covered_exactly():
+    """A U-shaped wall: the clipped Voronoi cells and the clipped Delaunay triangles cover
+    the polygon exactly, and no two lines cross (shapely)."""
+    import shapely
+
+    from cellwall.tools.patterns import sizefield as sf
+    from cellwall.tools.patterns.domain import Domain
+    from cellwall.tools.patterns.graph import delaunay
+    from cellwall.tools.patterns.unstructured import springs
+    from cellwall.tools.patterns.voronoi import voronoi_mesh
+
+    uv = np.array([[0, 0], [60, 0], [60, 30], [40, 30], [40, 12], [20, 12], [20, 30], [0, 30]])
+    dom = Domain.make(uv.astype(float), None, "U")
+    x, _, _ = springs(dom, sf.build(dom, sf.constant(2.0)), seed=1, iterations=10)
+    vm = voronoi_mesh(x, dom)
+    polys = [
+        shapely.Polygon(vm.xy[vm.cells[vm.offsets[k] : vm.offsets[k + 1]]])
+        for k in range(len(vm.site))
+    ]
+    assert sum(p.area for p in polys) == pytest.approx(1440.0, rel=1e-9)
+    lines = shapely.MultiLineString([vm.xy[[a, b]] for a, b in vm.lines.tolist()])
+    assert lines.is_simple
+    t = delaunay(x, dom)
+    area = sum(shapely.Polygon(x[r]).area for r in t)
+    assert area == pytest.approx(1440.0, rel=1e-9)
