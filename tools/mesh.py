@@ -655,7 +655,10 @@ def _local_size(model, xy, lines, off, cells, size):
     return s / c
 
 
-@app.command(help="Quality report (7.5) on stderr (xlsx with -o); --fail-on gives exit 1.")
+@app.command(
+    help="Quality report (7.5) on stderr; -o FILE.xlsx adds a sheet with every cell's sides, "
+    "smallest angle and planarity (3-D); --fail-on gives exit 1."
+)
 @cli.guarded
 def check(
     input: ModelArg = "-",
@@ -708,7 +711,7 @@ def check(
         for k, v in r.items():
             print(f"{k:<{width}}  {v:.6g}", file=sys.stderr)
     if output is not None:
-        _write_report(r, output)
+        _write_report(r, output, _per_cell(model, xy, off, cells))
     failed = []
     for name, op, val in rules:
         if name not in r:
@@ -733,7 +736,29 @@ def _parse_rules(text):
     return out
 
 
-def _write_report(r, output):
+def _per_cell(model, xy, off, cells):
+    """Per cell: id, sides, smallest corner angle (deg), and for a 3-D model the largest
+    out-of-plane deviation of its vertices (m, planarity for glass)."""
+    import numpy as np
+
+    from cellwall.tools.patterns.quality import cell_angles, planarity
+
+    n = len(off) - 1
+    if n == 0:
+        return None
+    counts = np.diff(off)
+    row = np.repeat(np.arange(n), counts)
+    ang = np.full(n, 360.0)
+    np.minimum.at(ang, row, cell_angles(xy, off, cells))
+    cols = {"cell": np.asarray(model.cells["id"]), "sides": counts, "min_angle": ang}
+    if xy.shape[1] == 3:
+        cols["planarity"] = planarity(xy, off, cells)
+    if "kind" in model.cells:
+        cols["kind"] = np.asarray(model.cells["kind"])
+    return cols
+
+
+def _write_report(r, output, per_cell=None):
     from pathlib import Path
 
     from cellwall.formats.errors import InputError
@@ -748,6 +773,13 @@ def _write_report(r, output):
         ws.append(["measure", "value"])
         for k, v in r.items():
             ws.append([k, float(v)])
+        if per_cell is not None:
+            wc = wb.create_sheet("cells")
+            names = list(per_cell)
+            wc.append(names)
+            cols = [per_cell[k].tolist() for k in names]
+            for vals in zip(*cols, strict=True):
+                wc.append(list(vals))
         with atomic_path(output) as tmp:
             wb.save(tmp)
     elif Path(output).suffix.lower() in (".txt", ".tsv", ".csv"):

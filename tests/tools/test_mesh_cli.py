@@ -80,9 +80,13 @@ def test_check_and_fail_on(tmp_path, cvt_model):
     ok("check", cvt_model, "-o", x)
     from openpyxl import load_workbook
 
-    ws = load_workbook(x)["quality"]
-    names = [c.value for c in ws["A"]]
+    wb = load_workbook(x)
+    names = [c.value for c in wb["quality"]["A"]]
     assert "min_angle" in names
+    cells = list(wb["cells"].values)
+    assert cells[0][:3] == ("cell", "sides", "min_angle")
+    m = loads(cvt_model.read_text())
+    assert [r[1] for r in cells[1:]] == m.cells["nodes"].counts.tolist()
 
 
 def test_clean_removes_short_lines(tmp_path, cvt_model):
