@@ -317,20 +317,11 @@ def read_polygon_file(path: str) -> Domain:
     return Domain.make(np.array(pts), edges, path)
 
 
-def snhm_fallback() -> tuple[np.ndarray, list[str]]:
-    """The SNHM unfolded domain as a polygon: 165 m long, 15 m high at the left rising to
-    33 m at u = 118 m, flat beyond (used only until the surface module is installed)."""
-    uv = np.array([[0.0, 0.0], [165.0, 0.0], [165.0, 33.0], [118.0, 33.0], [0.0, 15.0]])
-    return uv, ["bottom", "right", "top", "top", "left"]
-
-
 def default_domain() -> Domain:
-    """The built-in SNHM domain from :mod:`cellwall.tools.surface`."""
-    try:
-        from cellwall.tools.surface import load_surface  # type: ignore[import-not-found]
-    except ImportError:
-        uv, edges = snhm_fallback()
-        return Domain.make(uv, edges, "<SNHM default domain>")
+    """The built-in SNHM domain from :mod:`cellwall.tools.surface` (the reconstruction's
+    unfolded polygon and edge tags)."""
+    from cellwall.tools.surface import load_surface
+
     uv, edges = load_surface(None).domain()
     return Domain.make(uv, edges, "<SNHM default domain>")
 
