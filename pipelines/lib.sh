@@ -38,7 +38,9 @@ finish() {
 }
 
 # chain NAME GRID_ARGS... -- MESH_ARGS... : surface 0_surface.txt must exist in the folder;
-# writes NAME_pattern.txt, NAME_wall.txt, NAME_loaded.txt (mesh step skipped when empty)
+# writes NAME_pattern.txt, NAME_wall.txt, NAME_loaded.txt (mesh step skipped when empty).
+# Hexagons are built on the mapped triangles (planar); other patterns are made in the
+# domain and then mapped.
 chain() {
     local name=$1
     shift
@@ -47,6 +49,14 @@ chain() {
     [ $# -gt 0 ] && shift
     mesh=("$@")
     step "$name-grid" cw-grid "${grid[@]}" 0_surface.txt -o "${name}_grid.txt"
+    if [ ${#mesh[@]} -gt 0 ] && [ "${mesh[0]}" = hex ]; then
+        # hexagons on the mapped triangles: planar, as in thesis 6.2.2
+        step "$name-map" cw-uvmap "${name}_grid.txt" --surface 0_surface.txt -o "${name}_tri.txt"
+        step "$name-mesh" cw-mesh hex "${name}_tri.txt" "${mesh[@]:1}" -o "${name}_wall.txt"
+        cp "${name}_wall.txt" "${name}_pattern.txt"
+        step "$name-loads" cw-loads "${name}_wall.txt" -o "${name}_loaded.txt"
+        return
+    fi
     if [ ${#mesh[@]} -gt 0 ]; then
         step "$name-mesh" cw-mesh "${mesh[0]}" "${name}_grid.txt" "${mesh[@]:1}" -o "${name}_pattern.txt"
         case ${mesh[0]} in

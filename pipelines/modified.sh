@@ -8,7 +8,11 @@
 VM=${VM:-300}
 begin "${1:?usage: pipelines/modified.sh OUTDIR}"
 step loft cw-loft -o 0_surface.txt
-chain base tri -L 11 --rsc 0.2 --seed 1 -- hex
+# the modifications work on the pattern in the unfolded domain: hexagons made there
+step base-grid cw-grid tri 0_surface.txt -L 11 --rsc 0.2 --seed 1 -o base_grid.txt
+step base-hex cw-mesh hex base_grid.txt -o base_pattern.txt
+step base-map cw-uvmap base_pattern.txt --surface 0_surface.txt -o base_wall.txt
+step base-loads cw-loads base_wall.txt -o base_loaded.txt
 step base-solve cw-solve base_loaded.txt -o base_solved.txt
 for mod in insert-triangles double-up; do
     step "$mod" cw-mesh "$mod" base_pattern.txt --select-field "vm>$VM" --results base_solved.txt \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the built-in SNHM wall (thesis Appendix B flow, as one script):
-#   loft -> structured hex grid (L = 11 m, RSc = 20 %) -> map -> loads
+#   loft -> structured triangle grid (L = 11 m, RSc = 20 %) -> map -> hexagons on the
+#   mapped triangles (planar glass panels) -> loads
 #   -> ULS/SLS statics + buckling -> member design -> pictures and summary.
 #
 #   pipelines/snhm.sh OUTDIR
@@ -18,15 +19,15 @@ begin "${1:?usage: pipelines/snhm.sh OUTDIR}"
 step loft     cw-loft -o 0_surface.txt --dxf surface.dxf --segments 8 2 \
               --segments-xlsx segments.xlsx --segments-dxf segments.dxf
 step grid     cw-grid tri 0_surface.txt -L "$L" --rsc "$RSC" --seed "$SEED" -o 1_grid.txt
-step mesh     cw-mesh hex 1_grid.txt -o 2_pattern.txt
-step uvmap    cw-uvmap 2_pattern.txt --surface 0_surface.txt -o 3_wall.txt
+step uvmap    cw-uvmap 1_grid.txt --surface 0_surface.txt -o 2_triangles.txt
+step mesh     cw-mesh hex 2_triangles.txt -o 3_wall.txt
 step loads    cw-loads 3_wall.txt -o 4_loaded.txt --report loads.xlsx
 step solve    cw-solve 4_loaded.txt -o 5_solved.txt --xlsx results.xlsx --vtu wall.vtu \
               --dxf wall.dxf
 step members  cw-members 5_solved.txt -o 6_designed.txt --report members.xlsx --dxf members.dxf
 step check    cw-mesh check 3_wall.txt -o quality.xlsx
 name="SNHM hex L=$L m RSc=$RSC"
-step plot-pattern  cw-plot 2_pattern.txt --kind pattern --name "$name" -o pattern.png
+step plot-pattern  cw-plot 3_wall.txt --kind pattern --name "$name" -o pattern.png
 step plot-stress   cw-plot 5_solved.txt --kind stress --case ULS --name "$name" -o stress.png
 step plot-deformed cw-plot 5_solved.txt --kind deformed --case SLS --scale 100 --name "$name" \
                    -o deformed.png

@@ -29,7 +29,7 @@ def test_main_job_outputs_open(snhm_out):
     for name in (
         "0_surface.txt",
         "1_grid.txt",
-        "2_pattern.txt",
+        "2_triangles.txt",
         "3_wall.txt",
         "4_loaded.txt",
         "5_solved.txt",

@@ -305,7 +305,15 @@ def hex(
     if dom is None:
         dom = _domain_of(model, input)
     m = pattern_model(
-        dom, hm.xy, hm.lines, hm.offsets, hm.cells, model, tags=tags, cell_cols={"kind": hm.kind}
+        dom,
+        hm.xy,
+        hm.lines,
+        hm.offsets,
+        hm.cells,
+        model,
+        tags=tags,
+        cell_cols={"kind": hm.kind},
+        node_cols=_carried_node_columns(model, hm.parent),
     )
     if xy.shape[1] == 3:
         m.meta["space"] = model.meta.get("space", "surface")
@@ -316,6 +324,32 @@ def hex(
         f"hex: {int((hm.kind == 'tri').sum())} hexagons on triangles, "
         f"{int((hm.kind == 'vertex').sum())} around grid points",
     )
+
+
+def _carried_node_columns(model, parent):
+    """The domain coordinates u v and the surface normals nx ny nz of a mapped model,
+    carried to the hexagon nodes: rows of ``parent`` (a, b) in the first two thirds of the
+    rows lie at 1/3 and 2/3 of the way from a to b, the rest (a, -1) at grid point a."""
+    import numpy as np
+
+    cols = [c for c in ("u", "v", "nx", "ny", "nz") if c in model.nodes]
+    if not cols:
+        return {}
+    n_edge = int((parent[:, 1] >= 0).sum()) // 2
+    f = np.zeros(len(parent))
+    f[:n_edge] = 1 / 3
+    f[n_edge : 2 * n_edge] = 2 / 3
+    a = parent[:, 0]
+    b = np.where(parent[:, 1] >= 0, parent[:, 1], parent[:, 0])
+    out = {}
+    for c in cols:
+        col = np.asarray(model.nodes[c], float)
+        out[c] = col[a] + f * (col[b] - col[a])
+    if "nx" in out:
+        n = np.column_stack([out["nx"], out["ny"], out["nz"]])
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        out["nx"], out["ny"], out["nz"] = n[:, 0], n[:, 1], n[:, 2]
+    return out
 
 
 def _plan(model, xyz):

@@ -147,3 +147,21 @@ def test_floating_part_is_refused():
     assert len(m.nodes) == n + 2
     r = run(["-"], dumps(m))
     assert r.returncode == 2 and "no support" in r.stderr and "1000" in r.stderr
+
+
+def test_members_are_oriented_normal_to_the_cells_when_the_model_has_no_vectors():
+    from cellwall.tools.design.analysis import member_orientation
+    from cellwall.tools.design.geometry import node_normals_from_cells
+
+    m = flat_wall(10, 4, 5, 2)
+    # flip every other cell: the normals must still come out consistent (all along +-y)
+    rag = m.cells["nodes"]
+    polys = [p[::-1] if k % 2 else p for k, p in enumerate(rag.tolists())]
+    from cellwall.formats.model import Ragged
+
+    m.cells["nodes"] = Ragged.from_lists(polys)
+    n = node_normals_from_cells(m)
+    assert np.allclose(np.abs(n[:, 1]), 1.0)
+    assert len(set(np.sign(n[:, 1]).tolist())) == 1
+    v = member_orientation(m, m.line_nodes())
+    assert np.allclose(np.abs(v[:, 1]) / np.linalg.norm(v, axis=1), 1.0)

@@ -117,12 +117,7 @@ def build_frame(
     specs, index = resolve(model, default)
     ends = model.line_nodes()
     fixed, springs = support_arrays(model)
-    orient = None
-    if "vx" in model.lines:
-        orient = np.column_stack([model.lines["vx"], model.lines["vy"], model.lines["vz"]])
-        orient = np.where(np.isfinite(orient), orient, np.nan)
-        zero = np.linalg.norm(np.nan_to_num(orient), axis=1) == 0
-        orient[zero] = np.nan
+    orient = member_orientation(model, ends)
     cases = _load_cases(model)
     combos = _combinations(model, set(cases))
     frame = Frame(
@@ -140,6 +135,36 @@ def build_frame(
     )
     del LoadCase
     return Analysis(model, frame, specs, index)
+
+
+def member_orientation(model: Model, ends: np.ndarray) -> np.ndarray | None:
+    """Orientation vectors (m, 3) putting local y normal to the surface (thesis 7.5).
+
+    The lines' ``vx vy vz`` when the model has them (cw-uvmap writes them); otherwise,
+    for a model with cells, the mean of the end nodes' normals (from the nodes' ``nx ny
+    nz``, else from the cells) made perpendicular to the line. NaN rows (no vector, or one
+    along the line) fall back to the GSA default axes.
+    """
+    if "vx" in model.lines:
+        v = np.column_stack([model.lines["vx"], model.lines["vy"], model.lines["vz"]])
+    elif "nx" in model.nodes or len(model.cells):
+        from .geometry import node_normals_from_cells
+
+        if "nx" in model.nodes:
+            n = np.column_stack([model.nodes["nx"], model.nodes["ny"], model.nodes["nz"]])
+        else:
+            n = node_normals_from_cells(model)
+        xyz = model.xyz
+        e = xyz[ends[:, 1]] - xyz[ends[:, 0]]
+        e /= np.linalg.norm(e, axis=1, keepdims=True)
+        v = n[ends[:, 0]] + n[ends[:, 1]]
+        v -= np.sum(v * e, axis=1, keepdims=True) * e
+    else:
+        return None
+    v = np.where(np.isfinite(v), v, np.nan)
+    norm = np.linalg.norm(np.nan_to_num(v), axis=1)
+    v[norm < 1e-9] = np.nan
+    return v
 
 
 def _load_cases(model: Model) -> dict:

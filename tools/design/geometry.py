@@ -65,11 +65,60 @@ def node_mean_line_length(model: Model) -> np.ndarray:
     return np.divide(tot, cnt, out=np.zeros_like(tot), where=cnt > 0)
 
 
+def consistent_cell_signs(cells: Ragged, rows: np.ndarray) -> np.ndarray:
+    """+1/-1 per cell so that neighbouring cells run their shared edge in opposite senses.
+
+    Walks the cell adjacency (cells sharing an edge) breadth first from each part's
+    first cell; the first cell of each part keeps its orientation.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import breadth_first_order
+
+    nxt = np.arange(len(rows)) + 1
+    nxt[cells.offsets[1:] - 1] = cells.offsets[:-1]
+    a, b = rows, rows[nxt]
+    cell = cells.row_ids()
+    key = np.minimum(a, b) * (rows.max() + 1) + np.maximum(a, b)
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    same = np.flatnonzero(k[1:] == k[:-1])  # pairs of half-edges on one edge
+    e1, e2 = order[same], order[same + 1]
+    c1, c2 = cell[e1], cell[e2]
+    agree = a[e1] != a[e2]  # opposite senses: consistently oriented already
+    n = len(cells)
+    sign = np.zeros(n, np.int8)
+    if not len(same):
+        return np.ones(n, np.int8)
+    w = np.where(agree, 1, 2)
+    g = coo_matrix(
+        (np.concatenate([w, w]), (np.concatenate([c1, c2]), np.concatenate([c2, c1]))), shape=(n, n)
+    ).tocsr()
+    for start in range(n):
+        if sign[start]:
+            continue
+        nodes, pred = breadth_first_order(g, start, directed=False)
+        sign[start] = 1
+        for v in nodes[1:]:
+            p = pred[v]
+            sign[v] = sign[p] if g[p, v] == 1 else -sign[p]
+    return sign
+
+
 def node_normals_from_cells(model: Model) -> np.ndarray:
-    """Unit normals at nodes: the sum of the vector areas of the cells around each node."""
+    """Unit normals at nodes: the sum of the vector areas of the cells around each node,
+    the cells first oriented consistently (see :func:`consistent_cell_signs`)."""
     cells: Ragged = model.cells["nodes"]
     rows = model.node_index(cells.values)
     va = cell_vector_areas(model.xyz, cells, rows)
+    va *= consistent_cell_signs(cells, rows)[:, None]
+    # outward: away from the wall's middle, in plan (no preference for a flat wall)
+    centre = np.zeros((len(cells), 3))
+    np.add.at(centre, cells.row_ids(), model.xyz[rows])
+    centre /= cells.counts[:, None]
+    away = centre - model.xyz.mean(axis=0)
+    away[:, 2] = 0
+    if np.sum(va * away) < 0:
+        va = -va
     acc = np.zeros((len(model.nodes), 3))
     np.add.at(acc, rows, np.repeat(va, cells.counts, axis=0))
     n = np.linalg.norm(acc, axis=1, keepdims=True)

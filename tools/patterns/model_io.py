@@ -92,6 +92,7 @@ def pattern_model(
                 m.tables[name] = source_model.tables[name].copy()
     m.tables["domain"] = domain.to_table()
     m.meta["space"] = "domain"
+    m.meta["kind"] = "pattern"  # not the surface it was made on
     m.meta.update(meta or {})
     return m
 
