@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["nested_dissection", "dof_permutation"]
+__all__ = ["nested_dissection"]
 
 
 def nested_dissection(xyz: np.ndarray, edges: np.ndarray, leaf: int = 48) -> np.ndarray:
@@ -54,10 +54,3 @@ def nested_dissection(xyz: np.ndarray, edges: np.ndarray, leaf: int = 48) -> np.
         stack.append((a_nodes, e[keep_a], start))
     return out
 
-
-def dof_permutation(node_order: np.ndarray, free_index: np.ndarray) -> np.ndarray:
-    """Free-DOF permutation (n_free,) from a node order and the free-DOF map
-    (6n,) (free DOF number or -1)."""
-    d = (6 * node_order[:, None] + np.arange(6)).ravel()
-    f = free_index[d]
-    return f[f >= 0]
