@@ -10,6 +10,7 @@ operator (shift-invert about lambda^-1 = 0, reusing the static factor).
 
 from __future__ import annotations
 
+import contextlib
 import warnings
 from dataclasses import dataclass
 
@@ -22,6 +23,20 @@ from .refine import RefinedFrame, subdivide
 from .static import CaseResult, LinearStatic
 
 __all__ = ["BucklingResult", "linear_buckling", "RepeatedFactorWarning"]
+
+
+@contextlib.contextmanager
+def _blas_limit(n: int | None):
+    if n is None:
+        yield
+        return
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        yield
+        return
+    with threadpool_limits(limits=n, user_api="blas"):
+        yield
 
 
 class RepeatedFactorWarning(UserWarning):
@@ -52,14 +67,19 @@ def linear_buckling(
     tol: float = 1e-10,
     backend: str = "auto",
     subdivisions: int = 1,
+    blas_threads: int | None = 1,
 ) -> BucklingResult:
     """The ``n_modes`` smallest positive buckling factors of ``frame``.
 
     load: a load case / combination name of ``frame`` or a CaseResult;
     static: a LinearStatic of the same frame to reuse its factorisation.
     subdivisions: split every element into this many for member buckling
-    (``load`` must then be a name). Elements with end releases use the
-    geometric stiffness condensed with the elastic condensation map.
+    (``load`` must then be a name). blas_threads: BLAS threads during the
+    eigensolver iterations (via threadpoolctl when installed; None leaves
+    the setting alone). One thread is fastest for the many small
+    triangular solves and was 2x faster than two on the benchmark machine.
+    Elements with end releases use the geometric stiffness condensed with
+    the elastic condensation map.
     Warns RepeatedFactorWarning on near-repeated factors (relative gap < 1e-6).
     """
     from scipy.sparse.linalg import LinearOperator, eigsh
@@ -68,7 +88,8 @@ def linear_buckling(
         if not isinstance(load, str):
             raise TypeError("with subdivisions > 1, give the load case or combination by name")
         rf = subdivide(frame, subdivisions)
-        out = linear_buckling(rf.frame, load, n_modes, tol=tol, backend=backend)
+        out = linear_buckling(rf.frame, load, n_modes, tol=tol, backend=backend,
+                              blas_threads=blas_threads)
         out.refined = rf
         return out
 
@@ -94,8 +115,9 @@ def linear_buckling(
         raise ValueError("model too small for buckling analysis")
     Minv = LinearOperator((nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()),
                           dtype=float)
-    ncv = min(nf, max(2 * k + 1, k + 20))
-    mu, vec = eigsh(-Kg, k=k, M=st.K, Minv=Minv, which="LA", tol=tol, ncv=ncv)
+    ncv = min(nf, max(2 * k + 1, k + 14))
+    with _blas_limit(blas_threads):
+        mu, vec = eigsh(-Kg, k=k, M=st.K, Minv=Minv, which="LA", tol=tol, ncv=ncv)
     order = np.argsort(-mu)
     mu, vec = mu[order], vec[:, order]
     pos = mu > 0

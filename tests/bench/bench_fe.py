@@ -5,7 +5,8 @@
 
 Each measurement runs in a fresh subprocess so that its peak memory
 (resource.getrusage ru_maxrss) is its own. BLAS threads are limited with
-threadpoolctl (``--threads``, default: the number of cores). Times are the best of
+threadpoolctl (``--threads``, default 1: on the shared 2-core machine two
+threads were slower). Times are the best of
 ``--repeat`` runs. Optional tools (OpenSeesPy, PyNite, scikit-sparse) are
 skipped when not importable.
 """
@@ -194,8 +195,8 @@ def fmt(x, spec=".2f"):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small smoke run")
-    ap.add_argument("--threads", type=int, default=os.cpu_count() or 1,
-                    help="BLAS threads (threadpoolctl), default: all cores")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="BLAS threads (threadpoolctl), default 1")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--timeout", type=float, default=1800.0)
     ap.add_argument("--no-opensees", action="store_true")
