@@ -23,23 +23,17 @@ _XZ = np.array([2, 4, 8, 10])  # uz_i, ry_i, uz_j, ry_j
 
 
 def _bending_block(EI: np.ndarray, L: np.ndarray, phi: np.ndarray, s: float) -> np.ndarray:
-    """4x4 bending block (m,4,4); s = +1 for the xy plane, -1 for xz."""
+    """4x4 bending block as (4, 4, m); s = +1 for the xy plane, -1 for xz."""
     L2 = L * L
     c = EI / ((1.0 + phi) * L2 * L)
-    b = np.empty((len(L), 4, 4))
-    b[:, 0, 0] = 12.0
-    b[:, 0, 1] = s * 6.0 * L
-    b[:, 0, 2] = -12.0
-    b[:, 0, 3] = s * 6.0 * L
-    b[:, 1, 1] = (4.0 + phi) * L2
-    b[:, 1, 2] = -s * 6.0 * L
-    b[:, 1, 3] = (2.0 - phi) * L2
-    b[:, 2, 2] = 12.0
-    b[:, 2, 3] = -s * 6.0 * L
-    b[:, 3, 3] = (4.0 + phi) * L2
-    iu = np.triu_indices(4, 1)
-    b[:, iu[1], iu[0]] = b[:, iu[0], iu[1]]
-    return b * c[:, None, None]
+    b = np.empty((4, 4, len(L)))
+    b[0, 0] = b[2, 2] = 12.0 * c
+    b[0, 2] = b[2, 0] = -12.0 * c
+    b[0, 1] = b[1, 0] = b[0, 3] = b[3, 0] = s * 6.0 * L * c
+    b[1, 2] = b[2, 1] = b[2, 3] = b[3, 2] = -s * 6.0 * L * c
+    b[1, 1] = b[3, 3] = (4.0 + phi) * L2 * c
+    b[1, 3] = b[3, 1] = (2.0 - phi) * L2 * c
+    return b
 
 
 def local_stiffness(
@@ -68,16 +62,16 @@ def local_stiffness(
         phi_z = 12.0 * E * Iy / (G * np.asarray(Asz) * L**2)
     else:
         phi_y = phi_z = np.zeros(m)
-    k = np.zeros((m, 12, 12))
+    kt = np.zeros((12, 12, m))  # entry-major scratch: contiguous writes
     ea = E * A / L
     gj = G * J / L
-    k[:, 0, 0] = k[:, 6, 6] = ea
-    k[:, 0, 6] = k[:, 6, 0] = -ea
-    k[:, 3, 3] = k[:, 9, 9] = gj
-    k[:, 3, 9] = k[:, 9, 3] = -gj
-    k[:, _XY[:, None], _XY[None, :]] = _bending_block(E * Iz, L, phi_y, 1.0)
-    k[:, _XZ[:, None], _XZ[None, :]] = _bending_block(E * Iy, L, phi_z, -1.0)
-    return k
+    kt[0, 0] = kt[6, 6] = ea
+    kt[0, 6] = kt[6, 0] = -ea
+    kt[3, 3] = kt[9, 9] = gj
+    kt[3, 9] = kt[9, 3] = -gj
+    kt[_XY[:, None], _XY[None, :]] = _bending_block(E * Iz, L, phi_y, 1.0)
+    kt[_XZ[:, None], _XZ[None, :]] = _bending_block(E * Iy, L, phi_z, -1.0)
+    return np.ascontiguousarray(kt.transpose(2, 0, 1))
 
 
 def geometric_stiffness(
@@ -93,28 +87,22 @@ def geometric_stiffness(
     L = np.asarray(L, dtype=float)
     m = len(L)
     c = np.asarray(N, dtype=float) / L
-    g = np.zeros((m, 12, 12))
-    g[:, 0, 0] = g[:, 6, 6] = 1.0
-    g[:, 0, 6] = g[:, 6, 0] = -1.0
-    r = (np.asarray(Iy) + np.asarray(Iz)) / np.asarray(A)
-    g[:, 3, 3] = g[:, 9, 9] = r
-    g[:, 3, 9] = g[:, 9, 3] = -r
+    g = np.zeros((12, 12, m))  # entry-major scratch
+    g[0, 0] = g[6, 6] = c
+    g[0, 6] = g[6, 0] = -c
+    r = c * (np.asarray(Iy) + np.asarray(Iz)) / np.asarray(A)
+    g[3, 3] = g[9, 9] = r
+    g[3, 9] = g[9, 3] = -r
     for idx, s in ((_XY, 1.0), (_XZ, -1.0)):
-        b = np.empty((m, 4, 4))
-        b[:, 0, 0] = 6.0 / 5.0
-        b[:, 0, 1] = s * L / 10.0
-        b[:, 0, 2] = -6.0 / 5.0
-        b[:, 0, 3] = s * L / 10.0
-        b[:, 1, 1] = 2.0 * L**2 / 15.0
-        b[:, 1, 2] = -s * L / 10.0
-        b[:, 1, 3] = -(L**2) / 30.0
-        b[:, 2, 2] = 6.0 / 5.0
-        b[:, 2, 3] = -s * L / 10.0
-        b[:, 3, 3] = 2.0 * L**2 / 15.0
-        iu = np.triu_indices(4, 1)
-        b[:, iu[1], iu[0]] = b[:, iu[0], iu[1]]
-        g[:, idx[:, None], idx[None, :]] = b
-    return g * c[:, None, None]
+        b = np.empty((4, 4, m))
+        b[0, 0] = b[2, 2] = 1.2 * c
+        b[0, 2] = b[2, 0] = -1.2 * c
+        b[0, 1] = b[1, 0] = b[0, 3] = b[3, 0] = s * L / 10.0 * c
+        b[1, 2] = b[2, 1] = b[2, 3] = b[3, 2] = -s * L / 10.0 * c
+        b[1, 1] = b[3, 3] = 2.0 * L**2 / 15.0 * c
+        b[1, 3] = b[3, 1] = -(L**2) / 30.0 * c
+        g[idx[:, None], idx[None, :]] = b
+    return np.ascontiguousarray(g.transpose(2, 0, 1))
 
 
 def uniform_load_vector(L: np.ndarray, w: np.ndarray) -> np.ndarray:
