@@ -115,10 +115,12 @@ class LinearStatic:
     ``LinearStatic(frame, backend="auto")`` assembles K and factorises it
     (raising UnstableModelError for mechanisms; ``pivots=True`` adds the
     pivot-ratio test, ``check=False`` skips the post-factorisation test).
-    ``ordering="nd"`` (default) numbers the DOFs by geometric nested
-    dissection of the nodes (:mod:`cellwall.fe.ordering`) and the backend
-    keeps that order; ``ordering="backend"`` leaves ordering to the backend
-    (SuperLU: MMD on A^T + A; CHOLMOD: its default); ``solve_case(case)``
+    ``ordering="nd"`` numbers the DOFs by geometric nested dissection of
+    the nodes (:mod:`cellwall.fe.ordering`) and the backend keeps that order;
+    ``ordering="backend"`` leaves ordering to the backend (SuperLU: MMD on
+    A^T + A; CHOLMOD: its default, AMD/METIS); ``"auto"`` (default) takes
+    "nd" for SuperLU and PARDISO and "backend" for CHOLMOD, the faster
+    choices measured on the lattice benchmark; ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
     """
 
@@ -129,10 +131,17 @@ class LinearStatic:
         max_ratio: float = DEFAULT_MAX_RATIO,
         pivots: bool = False,
         check: bool = True,
-        ordering: str = "nd",
+        ordering: str = "auto",
     ):
+        from .solvers import available_backends
+
         t0 = time.perf_counter()
         self.frame = frame
+        if backend == "auto":
+            backend = available_backends()[0]
+        if ordering == "auto":
+            ordering = "backend" if backend == "cholmod" else "nd"
+        self.ordering = ordering
         self.es: ElementSet = element_set(frame)
         if ordering == "nd":
             from .ordering import nested_dissection
@@ -141,7 +150,7 @@ class LinearStatic:
         elif ordering == "backend":
             self.dm = dof_map(frame)
         else:
-            raise ValueError(f"unknown ordering {ordering!r}; use 'nd' or 'backend'")
+            raise ValueError(f"unknown ordering {ordering!r}; use 'auto', 'nd' or 'backend'")
         try:
             self.K = assemble(self.es, self.dm, springs=frame.springs)
         except MemoryError as exc:
@@ -273,13 +282,13 @@ class LinearStatic:
 
 
 def solve_static(
-    frame: Frame, backend: str = "auto", pivots: bool = False, ordering: str = "nd"
+    frame: Frame, backend: str = "auto", pivots: bool = False, ordering: str = "auto"
 ) -> StaticResults:
     """Assemble, factorise once, solve every load case and combination of ``frame``.
 
     backend: "auto" | "superlu" | "cholmod" | "pardiso"; pivots: add the
-    pivot-ratio mechanism test (slower); ordering: "nd" | "backend" (see
-    LinearStatic). Raises UnstableModelError,
+    pivot-ratio mechanism test (slower); ordering: "auto" | "nd" | "backend"
+    (see LinearStatic). Raises UnstableModelError,
     GeometryError, SolverMemoryError.
     """
     return LinearStatic(frame, backend=backend, pivots=pivots, ordering=ordering).run()

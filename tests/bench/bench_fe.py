@@ -209,7 +209,7 @@ def main() -> None:
     ap.add_argument("--child", default=None)
     ap.add_argument("--nodes", type=int, default=5000)
     ap.add_argument("--backend", default="auto")
-    ap.add_argument("--ordering", default="nd")
+    ap.add_argument("--ordering", default="auto")
     ap.add_argument("--buckling", type=int, default=0)
     ap.add_argument("--as-limit", type=float, default=0.0)
     args = ap.parse_args()
@@ -318,16 +318,19 @@ def main() -> None:
     if not args.no_scale and not args.quick:
         print(f"Scale: ~{6 * args.scale_nodes:,} DOF linear static (address space limited to "
               f"{args.mem_limit_gib:g} GiB)")
-        for b in backends:
+        runs = [("superlu", "nd")] + [(b, o) for b in backends if b != "superlu"
+                                      for o in ("backend", "nd")]
+        for b, order in runs:
             t0 = time.perf_counter()
-            r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, repeat=1,
-                          as_limit=args.mem_limit_gib)
+            r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, ordering=order,
+                          repeat=1, as_limit=args.mem_limit_gib)
             wall = time.perf_counter() - t0
+            b = f"{b}/{'nd' if order == 'nd' else 'own'}"
             if "error" in r:
-                print(f"  {b:8s}: after {wall:.0f} s (incl. model generation): {r['error']}")
+                print(f"  {b:12s}: after {wall:.0f} s (incl. model generation): {r['error']}")
                 continue
             t = r["timings"]
-            print(f"  {b:8s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
+            print(f"  {b:12s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
                   f"{r['total']:.1f} s (assemble {t['assemble']:.1f}, factor "
                   f"{t['factorize']:.1f}, solve {t['solve']:.1f}; cpu {t['cpu']:.1f} s), "
                   f"peak {r['rss_static']:.0f} MiB")

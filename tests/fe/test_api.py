@@ -31,7 +31,7 @@ def small_frame() -> Frame:
                  combinations={"C": {"G": 1.2, "Q": 1.35}})
 
 
-@pytest.mark.parametrize("ordering", ["nd", "backend"])
+@pytest.mark.parametrize("ordering", ["auto", "nd", "backend"])
 @pytest.mark.parametrize("backend", available_backends())
 def test_backends_and_orderings_agree(backend, ordering):
     fr = small_frame()
