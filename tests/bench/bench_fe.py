@@ -263,7 +263,8 @@ def main() -> None:
     for n in sizes:
         for b in backends:
             for order in ("nd", "backend"):
-                buck = 6 if (n == sizes[-1] and order == "nd") else 0
+                default = "backend" if b == "cholmod" else "nd"  # ordering="auto"
+                buck = 6 if (n == sizes[-1] and order == default) else 0
                 r = run_child("cellwall", args, nodes=n, backend=b, ordering=order,
                               buckling=buck, repeat=rep)
                 results[(n, b, order)] = r
