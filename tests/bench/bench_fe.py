@@ -36,9 +36,13 @@ def limit_threads(n: int) -> str:
         from threadpoolctl import threadpool_info, threadpool_limits
     except ImportError:
         return "threadpoolctl not installed"
+    try:  # load CHOLMOD's (system) BLAS first so that the limit reaches it too
+        import sksparse.cholmod  # noqa: F401
+    except ImportError:
+        pass
     threadpool_limits(limits=n)
-    libs = {(i["internal_api"], i["num_threads"]) for i in threadpool_info()}
-    return ", ".join(f"{a}={t}" for a, t in sorted(libs)) or "no BLAS pools"
+    libs = sorted((Path(i["filepath"]).name, i["num_threads"]) for i in threadpool_info())
+    return ", ".join(f"{a}: {t}" for a, t in libs) or "no BLAS pools"
 
 
 # ---------------------------------------------------------------- children
