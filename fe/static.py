@@ -209,6 +209,17 @@ class LinearStatic:
 
     def solve_cases(self, cases: dict[str, LoadCase]) -> dict[str, CaseResult]:
         """Solve several load cases with one multi-column back-substitution."""
+        try:
+            return self._solve_cases(cases)
+        except MemoryError as exc:
+            from .errors import SolverMemoryError
+
+            raise SolverMemoryError(
+                f"out of memory solving {len(cases)} load case(s) of a "
+                f"{self.dm.n_free}-DOF model ({self.frame.n_elements} elements)"
+            ) from exc
+
+    def _solve_cases(self, cases: dict[str, LoadCase]) -> dict[str, CaseResult]:
         if not cases:
             return {}
         frame, es, dm = self.frame, self.es, self.dm

@@ -207,7 +207,7 @@ def main() -> None:
     ap.add_argument("--no-pynite", action="store_true")
     ap.add_argument("--no-scale", action="store_true", help="skip the ~1M DOF run")
     ap.add_argument("--scale-nodes", type=int, default=170_000)
-    ap.add_argument("--mem-limit-gib", type=float, default=16.0,
+    ap.add_argument("--mem-limit-gib", type=float, default=20.0,
                     help="address-space limit of the scale run (MemoryError instead of OOM)")
     # child-only options
     ap.add_argument("--child", default=None)
