@@ -111,3 +111,20 @@ def test_subdivisions_option_matches_refined_frame():
     assert np.allclose(a.factors, b.factors, rtol=1e-9)
     assert a.refined is not None and a.modes.shape[1] == a.refined.frame.n_nodes
     assert abs(a.factors[0] - euler("fixed-pinned")) / euler("fixed-pinned") < 1e-3
+
+
+def test_pinned_column_by_member_end_releases():
+    """Both nodes fully fixed except the axial DOF at the top; the member has
+    ry, rz released at both ends, so it is pinned-pinned (K = 1). The released
+    ends carry the condensed geometric stiffness; with 8 pieces the error is
+    below 0.1 % (Timoshenko & Gere, pi^2 E I / L^2)."""
+    fixed = np.ones((2, 6), bool)
+    fixed[1, 2] = False
+    rel = np.zeros((1, 12), bool)
+    rel[0, [4, 5, 10, 11]] = True
+    P = np.zeros((2, 6))
+    P[1, 2] = -1.0
+    fr = Frame([[0, 0, 0], [0, 0, L]], [[0, 1]], SEC, fixed=fixed, releases=rel,
+               load_cases={"P": LoadCase(nodal=P)})
+    lam = linear_buckling(fr, "P", n_modes=2, subdivisions=8).factors[0]
+    assert abs(lam - euler("pinned-pinned")) / euler("pinned-pinned") < 1e-3
