@@ -5,7 +5,8 @@
 
 Each measurement runs in a fresh subprocess so that its peak memory
 (resource.getrusage ru_maxrss) is its own. BLAS threads are limited with
-threadpoolctl (``--threads``, default: the number of cores). Times are the best of
+threadpoolctl (``--threads``, default 1: on the shared 2-core machine two
+threads were slower). Times are the best of
 ``--repeat`` runs. Optional tools (OpenSeesPy, PyNite, scikit-sparse) are
 skipped when not importable.
 """
@@ -35,9 +36,13 @@ def limit_threads(n: int) -> str:
         from threadpoolctl import threadpool_info, threadpool_limits
     except ImportError:
         return "threadpoolctl not installed"
+    try:  # load CHOLMOD's (system) BLAS first so that the limit reaches it too
+        import sksparse.cholmod  # noqa: F401
+    except ImportError:
+        pass
     threadpool_limits(limits=n)
-    libs = {(i["internal_api"], i["num_threads"]) for i in threadpool_info()}
-    return ", ".join(f"{a}={t}" for a, t in sorted(libs)) or "no BLAS pools"
+    libs = sorted((Path(i["filepath"]).name, i["num_threads"]) for i in threadpool_info())
+    return ", ".join(f"{a}: {t}" for a, t in libs) or "no BLAS pools"
 
 
 # ---------------------------------------------------------------- children
@@ -198,21 +203,21 @@ def fmt(x, spec=".2f"):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small smoke run")
-    ap.add_argument("--threads", type=int, default=os.cpu_count() or 1,
-                    help="BLAS threads (threadpoolctl), default: all cores")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="BLAS threads (threadpoolctl), default 1")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--timeout", type=float, default=1800.0)
     ap.add_argument("--no-opensees", action="store_true")
     ap.add_argument("--no-pynite", action="store_true")
     ap.add_argument("--no-scale", action="store_true", help="skip the ~1M DOF run")
     ap.add_argument("--scale-nodes", type=int, default=170_000)
-    ap.add_argument("--mem-limit-gib", type=float, default=16.0,
+    ap.add_argument("--mem-limit-gib", type=float, default=20.0,
                     help="address-space limit of the scale run (MemoryError instead of OOM)")
     # child-only options
     ap.add_argument("--child", default=None)
     ap.add_argument("--nodes", type=int, default=5000)
     ap.add_argument("--backend", default="auto")
-    ap.add_argument("--ordering", default="nd")
+    ap.add_argument("--ordering", default="auto")
     ap.add_argument("--buckling", type=int, default=0)
     ap.add_argument("--as-limit", type=float, default=0.0)
     args = ap.parse_args()
@@ -266,7 +271,8 @@ def main() -> None:
     for n in sizes:
         for b in backends:
             for order in ("nd", "backend"):
-                buck = 6 if (n == sizes[-1] and order == "nd") else 0
+                default = "backend" if b == "cholmod" else "nd"  # ordering="auto"
+                buck = 6 if (n == sizes[-1] and order == default) else 0
                 r = run_child("cellwall", args, nodes=n, backend=b, ordering=order,
                               buckling=buck, repeat=rep)
                 results[(n, b, order)] = r
@@ -321,16 +327,19 @@ def main() -> None:
     if not args.no_scale and not args.quick:
         print(f"Scale: ~{6 * args.scale_nodes:,} DOF linear static (address space limited to "
               f"{args.mem_limit_gib:g} GiB)")
-        for b in backends:
+        runs = [("superlu", "nd")] + [(b, o) for b in backends if b != "superlu"
+                                      for o in ("backend", "nd")]
+        for b, order in runs:
             t0 = time.perf_counter()
-            r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, repeat=1,
-                          as_limit=args.mem_limit_gib)
+            r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, ordering=order,
+                          repeat=1, as_limit=args.mem_limit_gib)
             wall = time.perf_counter() - t0
+            b = f"{b}/{'nd' if order == 'nd' else 'own'}"
             if "error" in r:
-                print(f"  {b:8s}: after {wall:.0f} s (incl. model generation): {r['error']}")
+                print(f"  {b:12s}: after {wall:.0f} s (incl. model generation): {r['error']}")
                 continue
             t = r["timings"]
-            print(f"  {b:8s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
+            print(f"  {b:12s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
                   f"{r['total']:.1f} s (assemble {t['assemble']:.1f}, factor "
                   f"{t['factorize']:.1f}, solve {t['solve']:.1f}; cpu {t['cpu']:.1f} s), "
                   f"peak {r['rss_static']:.0f} MiB")
