@@ -49,7 +49,15 @@ def element_set(frame: Frame) -> ElementSet:
     p = frame.section_properties()
     mat = frame.material
     k = local_stiffness(
-        L, mat.E, mat.shear_modulus, p["A"], p["Iy"], p["Iz"], p["J"], p["Asy"], p["Asz"],
+        L,
+        mat.E,
+        mat.shear_modulus,
+        p["A"],
+        p["Iy"],
+        p["Iz"],
+        p["J"],
+        p["Asy"],
+        p["Asz"],
         timoshenko=frame.timoshenko,
     )
     C = None

@@ -88,8 +88,9 @@ def linear_buckling(
         if not isinstance(load, str):
             raise TypeError("with subdivisions > 1, give the load case or combination by name")
         rf = subdivide(frame, subdivisions)
-        out = linear_buckling(rf.frame, load, n_modes, tol=tol, backend=backend,
-                              blas_threads=blas_threads)
+        out = linear_buckling(
+            rf.frame, load, n_modes, tol=tol, backend=backend, blas_threads=blas_threads
+        )
         out.refined = rf
         return out
 
@@ -113,8 +114,9 @@ def linear_buckling(
     k = min(n_modes, nf - 1)
     if k < 1:
         raise ValueError("model too small for buckling analysis")
-    Minv = LinearOperator((nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()),
-                          dtype=float)
+    Minv = LinearOperator(
+        (nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()), dtype=float
+    )
     ncv = min(nf, max(2 * k + 1, k + 14))
     with _blas_limit(blas_threads):
         mu, vec = eigsh(-Kg, k=k, M=st.K, Minv=Minv, which="LA", tol=tol, ncv=ncv)

@@ -106,4 +106,3 @@ class Frame:
 
     def case_names(self) -> list[str]:
         return list(self.load_cases)
-

@@ -28,14 +28,14 @@ def nested_dissection(xyz: np.ndarray, edges: np.ndarray, leaf: int = 48) -> np.
         nodes, e, start = stack.pop()
         k = len(nodes)
         if k <= leaf or len(e) == 0:
-            out[start:start + k] = nodes
+            out[start : start + k] = nodes
             continue
         c = xyz[nodes]
         axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
         med = np.median(c[:, axis])
         a_mask = c[:, axis] <= med
         if a_mask.all() or not a_mask.any():
-            out[start:start + k] = nodes
+            out[start : start + k] = nodes
             continue
         in_a[nodes] = a_mask
         ea, eb = in_a[e[:, 0]], in_a[e[:, 1]]
@@ -49,8 +49,7 @@ def nested_dissection(xyz: np.ndarray, edges: np.ndarray, leaf: int = 48) -> np.
         keep_b = ~ea & ~eb
         in_a[nodes] = False
         s0 = start + len(a_nodes) + len(b_nodes)
-        out[s0:start + k] = sep_nodes
+        out[s0 : start + k] = sep_nodes
         stack.append((b_nodes, e[keep_b], start + len(a_nodes)))
         stack.append((a_nodes, e[keep_a], start))
     return out
-

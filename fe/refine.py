@@ -63,7 +63,8 @@ def subdivide(frame: Frame, k: int) -> RefinedFrame:
         name: LoadCase(
             nodal=pad(None if c.nodal is None else np.asarray(c.nodal, float).reshape(n, 6), 0.0),
             member_uniform=rep(
-                None if c.member_uniform is None
+                None
+                if c.member_uniform is None
                 else np.asarray(c.member_uniform, float).reshape(m, 3)
             ),
             member_local=c.member_local,

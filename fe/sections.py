@@ -99,9 +99,7 @@ class Section:
 def rhs_check_points(B: float, D: float) -> np.ndarray:
     """The 8 check points (corners and mid-sides) of a B x D outline, (8, 2) (y, z) [m]."""
     b, d = B / 2.0, D / 2.0
-    return np.array(
-        [[b, d], [0.0, d], [-b, d], [-b, 0.0], [-b, -d], [0.0, -d], [b, -d], [b, 0.0]]
-    )
+    return np.array([[b, d], [0.0, d], [-b, d], [-b, 0.0], [-b, -d], [0.0, -d], [b, -d], [b, 0.0]])
 
 
 def rhs(D: float, t: float, B: float | None = None, name: str = "") -> Section:
@@ -144,8 +142,13 @@ def generic_section(
 ) -> Section:
     """Section from given properties [m2, m4]. Shear areas default to ``A``."""
     return Section(
-        A=A, Iy=Iy, Iz=Iz, J=J,
-        Asy=A if Asy is None else Asy, Asz=A if Asz is None else Asz, name=name,
+        A=A,
+        Iy=Iy,
+        Iz=Iz,
+        J=J,
+        Asy=A if Asy is None else Asy,
+        Asz=A if Asz is None else Asz,
+        name=name,
     )
 
 

@@ -82,8 +82,7 @@ def _cholmod(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
 
     try:
-        f = cholesky(K.tocsc(), mode="auto",
-                     ordering_method="natural" if preordered else "default")
+        f = cholesky(K.tocsc(), mode="auto", ordering_method="natural" if preordered else "default")
     except CholmodNotPositiveDefiniteError:
         fac.singular = True
         return

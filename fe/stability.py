@@ -154,7 +154,8 @@ def check_factorization(
         raise UnstableModelError(
             f"unstable model: mechanism (scaled condition ~{growth:.2g}"
             + (f", pivot ratio {worst:.2g}" if worst else "")
-            + ") moving " + describe_dofs(dofs),
+            + ") moving "
+            + describe_dofs(dofs),
             nodes=sorted({a for a, _ in dofs}),
             dofs=dofs,
         )

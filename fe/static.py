@@ -53,8 +53,14 @@ class CaseResult:
     applied_resultant: np.ndarray
     reaction_resultant: np.ndarray
 
-    _LINEAR = ("displacements", "reactions", "end_forces", "member_loads",
-               "applied_resultant", "reaction_resultant")
+    _LINEAR = (
+        "displacements",
+        "reactions",
+        "end_forces",
+        "member_loads",
+        "applied_resultant",
+        "reaction_resultant",
+    )
 
     def __mul__(self, a: float) -> CaseResult:
         vals = {k: float(a) * getattr(self, k) for k in self._LINEAR}
@@ -235,8 +241,7 @@ class LinearStatic:
         bad = np.abs(resid).max(axis=0) > 1e-6 * np.maximum(scale, np.finfo(float).tiny)
         if bad.any():
             raise UnstableModelError(
-                "unstable model: linear solve residual too large (ill-conditioned or "
-                "mechanism)"
+                "unstable model: linear solve residual too large (ill-conditioned or mechanism)"
             )
         out = {}
         x = frame.nodes

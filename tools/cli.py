@@ -180,3 +180,11 @@ def write_output(model, output: str | None, fmt: str | None = None, **options) -
     model.provenance.append(command_line())
     for f in write_model(model, target, fmt, **options):
         info(f"wrote {f} ({model.summary()})")
+
+
+def add_group_version(app: typer.Typer) -> None:
+    """``--version`` on a command with subcommands (cw-grid PATTERN, cw-mesh STEP)."""
+
+    @app.callback()
+    def _group(version: VersionOpt = None) -> None:
+        pass

@@ -9,6 +9,7 @@ import typer
 from . import cli
 
 app = cli.make_app("cw-grid")
+cli.add_group_version(app)
 app.info.help = (
     "Grid points in the unfolded 2-D domain (x = u, y = v, metres), thesis 6.2, 6.4.1, 7.7. "
     "The domain comes from INPUT (a cw-loft surface file with a 'domain' table, or a "

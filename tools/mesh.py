@@ -12,6 +12,7 @@ from .grid import Grade, ImageRange, Regions, SizeU, SizeV, progress
 from .grid import Image as ImageOpt
 
 app = cli.make_app("cw-mesh")
+cli.add_group_version(app)
 app.info.help = (
     "Lines and cells from the points of cw-grid, in the unfolded domain (thesis 6.2.2, "
     "6.3, 6.4.2, 7.5, 8.1.3): delaunay, voronoi (clipped to the domain), cvt (centroidal "

@@ -47,6 +47,7 @@ def limit_threads(n: int) -> str:
 
 # ---------------------------------------------------------------- children
 
+
 def child_cellwall(args) -> dict:
     import numpy as np
     from fe_lattice import lattice_wall
@@ -66,8 +67,13 @@ def child_cellwall(args) -> dict:
             rss_static = peak_rss_mib()  # one model in memory
     total, timings = min(times, key=lambda x: x[0])
     out = dict(
-        nodes=fr.n_nodes, elements=fr.n_elements, dof=res.n_free, backend=st.backend,
-        total=total, timings=timings, rss_static=rss_static,
+        nodes=fr.n_nodes,
+        elements=fr.n_elements,
+        dof=res.n_free,
+        backend=st.backend,
+        total=total,
+        timings=timings,
+        rss_static=rss_static,
     )
     out["equilibrium"] = max(res[n].equilibrium()["relative_error"] for n in res.names())
     out["max_disp"] = float(np.abs(res["ULS"].displacements[:, :3]).max())
@@ -108,13 +114,21 @@ def child_compare(args) -> dict:
         if best is None or o["total"] < best["total"]:
             best = o
     diff = max(
-        float(np.abs(best["disp"][n] - res[n].displacements).max()
-              / np.abs(res[n].displacements).max())
+        float(
+            np.abs(best["disp"][n] - res[n].displacements).max()
+            / np.abs(res[n].displacements).max()
+        )
         for n in res.names()
     )
-    return dict(nodes=fr.n_nodes, elements=fr.n_elements, dof=res.n_free, cellwall=best_cw,
-                cellwall_cpu=cpu_cw,
-                other={k: v for k, v in best.items() if k != "disp"}, max_rel_diff=diff)
+    return dict(
+        nodes=fr.n_nodes,
+        elements=fr.n_elements,
+        dof=res.n_free,
+        cellwall=best_cw,
+        cellwall_cpu=cpu_cw,
+        other={k: v for k, v in best.items() if k != "disp"},
+        max_rel_diff=diff,
+    )
 
 
 def child_euler(args) -> dict:
@@ -125,8 +139,12 @@ def child_euler(args) -> dict:
 
     sec = rhs(0.3, 0.008, 0.2)
     L = 5.0
-    kfac = {"pinned-pinned": 1.0, "fixed-free": 2.0, "fixed-fixed": 0.5,
-            "fixed-pinned": np.pi / 4.493409457909064}
+    kfac = {
+        "pinned-pinned": 1.0,
+        "fixed-free": 2.0,
+        "fixed-fixed": 0.5,
+        "fixed-pinned": np.pi / 4.493409457909064,
+    }
     table = {}
     for cond, K in kfac.items():
         fixed = np.zeros((2, 6), bool)
@@ -140,8 +158,9 @@ def child_euler(args) -> dict:
             fixed[1, [0, 1]] = True
         P = np.zeros((2, 6))
         P[1, 2] = -1.0
-        base = Frame([[0, 0, 0], [0, 0, L]], [[0, 1]], sec, fixed=fixed,
-                     load_cases={"P": LoadCase(nodal=P)})
+        base = Frame(
+            [[0, 0, 0], [0, 0, L]], [[0, 1]], sec, fixed=fixed, load_cases={"P": LoadCase(nodal=P)}
+        )
         exact = np.pi**2 * 210e6 * sec.Iz / (K * L) ** 2
         row = {}
         for k in (2, 4, 8, 16):
@@ -152,8 +171,16 @@ def child_euler(args) -> dict:
 
 
 def run_child(kind: str, args, **extra) -> dict | None:
-    cmd = [sys.executable, __file__, "--child", kind, "--threads", str(args.threads),
-           "--repeat", str(extra.pop("repeat", args.repeat))]
+    cmd = [
+        sys.executable,
+        __file__,
+        "--child",
+        kind,
+        "--threads",
+        str(args.threads),
+        "--repeat",
+        str(extra.pop("repeat", args.repeat)),
+    ]
     for k, v in extra.items():
         cmd += [f"--{k.replace('_', '-')}", str(v)]
     env = dict(os.environ)
@@ -169,6 +196,7 @@ def run_child(kind: str, args, **extra) -> dict | None:
 
 
 # ---------------------------------------------------------------- report
+
 
 def machine() -> dict:
     import numpy
@@ -191,9 +219,15 @@ def machine() -> dict:
         mem = f"{psutil.virtual_memory().total / 2**30:.1f} GiB"
     except ImportError:
         pass
-    return dict(cpu=cpu, cores=os.cpu_count(), memory=mem, python=platform.python_version(),
-                numpy=numpy.__version__, scipy=scipy.__version__,
-                backends=",".join(available_backends()))
+    return dict(
+        cpu=cpu,
+        cores=os.cpu_count(),
+        memory=mem,
+        python=platform.python_version(),
+        numpy=numpy.__version__,
+        scipy=scipy.__version__,
+        backends=",".join(available_backends()),
+    )
 
 
 def fmt(x, spec=".2f"):
@@ -203,16 +237,21 @@ def fmt(x, spec=".2f"):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small smoke run")
-    ap.add_argument("--threads", type=int, default=1,
-                    help="BLAS threads (threadpoolctl), default 1")
+    ap.add_argument(
+        "--threads", type=int, default=1, help="BLAS threads (threadpoolctl), default 1"
+    )
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--timeout", type=float, default=1800.0)
     ap.add_argument("--no-opensees", action="store_true")
     ap.add_argument("--no-pynite", action="store_true")
     ap.add_argument("--no-scale", action="store_true", help="skip the ~1M DOF run")
     ap.add_argument("--scale-nodes", type=int, default=170_000)
-    ap.add_argument("--mem-limit-gib", type=float, default=20.0,
-                    help="address-space limit of the scale run (MemoryError instead of OOM)")
+    ap.add_argument(
+        "--mem-limit-gib",
+        type=float,
+        default=20.0,
+        help="address-space limit of the scale run (MemoryError instead of OOM)",
+    )
     # child-only options
     ap.add_argument("--child", default=None)
     ap.add_argument("--nodes", type=int, default=5000)
@@ -227,8 +266,12 @@ def main() -> None:
             lim = int(args.as_limit * 2**30)
             resource.setrlimit(resource.RLIMIT_AS, (lim, lim))
         limit_threads(args.threads)
-        fn = {"cellwall": child_cellwall, "opensees": child_compare,
-              "pynite": child_compare, "euler": child_euler}[args.child]
+        fn = {
+            "cellwall": child_cellwall,
+            "opensees": child_compare,
+            "pynite": child_compare,
+            "euler": child_euler,
+        }[args.child]
         try:
             out = fn(args)
         except MemoryError as exc:
@@ -259,12 +302,16 @@ def main() -> None:
             print(f"  {cond:16s}" + "".join(f"{v:11.2e}" for v in row.values()))
     print()
 
-    print("Linear static, lattice wall, 2 load cases + 1 combination "
-          "(assembly + factorisation + solve + element forces + reactions), best of "
-          f"{rep}")
-    hdr = (f"  {'nodes':>7s} {'elements':>8s} {'DOF':>8s} {'backend':>8s} {'order':>7s} "
-           f"{'assemble':>8s} {'factor':>7s} {'solve':>6s} {'total s':>7s} {'peak MiB':>8s} "
-           f"{'cpu s':>6s} {'equil.':>8s}")
+    print(
+        "Linear static, lattice wall, 2 load cases + 1 combination "
+        "(assembly + factorisation + solve + element forces + reactions), best of "
+        f"{rep}"
+    )
+    hdr = (
+        f"  {'nodes':>7s} {'elements':>8s} {'DOF':>8s} {'backend':>8s} {'order':>7s} "
+        f"{'assemble':>8s} {'factor':>7s} {'solve':>6s} {'total s':>7s} {'peak MiB':>8s} "
+        f"{'cpu s':>6s} {'equil.':>8s}"
+    )
     print(hdr)
     backends = ["superlu"] + [b for b in info["backends"].split(",") if b != "superlu"]
     results = {}
@@ -273,42 +320,51 @@ def main() -> None:
             for order in ("nd", "backend"):
                 default = "backend" if b == "cholmod" else "nd"  # ordering="auto"
                 buck = 6 if (n == sizes[-1] and order == default) else 0
-                r = run_child("cellwall", args, nodes=n, backend=b, ordering=order,
-                              buckling=buck, repeat=rep)
+                r = run_child(
+                    "cellwall", args, nodes=n, backend=b, ordering=order, buckling=buck, repeat=rep
+                )
                 results[(n, b, order)] = r
                 oname = "nd" if order == "nd" else ("mmd" if b == "superlu" else "default")
                 if "error" in r:
                     print(f"  {n:7d} {b:>8s} {oname:>7s} ERROR {r['error']}")
                     continue
                 t = r["timings"]
-                print(f"  {r['nodes']:7d} {r['elements']:8d} {r['dof']:8d} {r['backend']:>8s} "
-                      f"{oname:>7s} {t['assemble']:8.2f} {t['factorize']:7.2f} "
-                      f"{t['solve']:6.2f} {r['total']:7.2f} {r['rss_static']:8.0f} "
-                      f"{t['cpu']:6.2f} {r['equilibrium']:8.1e}")
+                print(
+                    f"  {r['nodes']:7d} {r['elements']:8d} {r['dof']:8d} {r['backend']:>8s} "
+                    f"{oname:>7s} {t['assemble']:8.2f} {t['factorize']:7.2f} "
+                    f"{t['solve']:6.2f} {r['total']:7.2f} {r['rss_static']:8.0f} "
+                    f"{t['cpu']:6.2f} {r['equilibrium']:8.1e}"
+                )
     print()
     for (_n, b, _o), r in results.items():
         if "buckling_time" in r:
             f = ", ".join(f"{x:.2f}" for x in r["buckling_factors"])
-            print(f"Buckling, {r['dof']} DOF, {b}: 6 factors in {r['buckling_time']:.2f} s "
-                  f"(cpu {r['buckling_cpu']:.2f} s; reuses the static factorisation), "
-                  f"peak {r['rss_buckling']:.0f} MiB")
+            print(
+                f"Buckling, {r['dof']} DOF, {b}: 6 factors in {r['buckling_time']:.2f} s "
+                f"(cpu {r['buckling_cpu']:.2f} s; reuses the static factorisation), "
+                f"peak {r['rss_buckling']:.0f} MiB"
+            )
             print(f"  factors: {f}")
     print()
 
     if not args.no_opensees:
-        print("OpenSeesPy (SparseSYM, RCM, Linear) vs cellwall (default backend), "
-              "same model, same process")
+        print(
+            "OpenSeesPy (SparseSYM, RCM, Linear) vs cellwall (default backend), "
+            "same model, same process"
+        )
         for n in sizes:
             r = run_child("opensees", args, nodes=n, backend="superlu", repeat=rep)
             if "error" in r:
                 print(f"  {n}: {r['error']}")
                 continue
             o = r["other"]
-            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
-                  f"(cpu {r['cellwall_cpu']:.2f}) | OpenSees {o['total']:.2f} s (cpu "
-                  f"{o['cpu']:.2f}; build {o['build']:.2f}, analyse {o['analyze']:.2f}, "
-                  f"results {o['extract']:.2f}) | speed-up {o['total'] / r['cellwall']:.1f}x | "
-                  f"max rel. diff {r['max_rel_diff']:.1e}")
+            print(
+                f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
+                f"(cpu {r['cellwall_cpu']:.2f}) | OpenSees {o['total']:.2f} s (cpu "
+                f"{o['cpu']:.2f}; build {o['build']:.2f}, analyse {o['analyze']:.2f}, "
+                f"results {o['extract']:.2f}) | speed-up {o['total'] / r['cellwall']:.1f}x | "
+                f"max rel. diff {r['max_rel_diff']:.1e}"
+            )
         print()
     if not args.no_pynite:
         n = sizes[0]
@@ -318,31 +374,45 @@ def main() -> None:
             print(f"  {n}: {r['error']}")
         else:
             o = r["other"]
-            print(f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
-                  f"(cpu {r['cellwall_cpu']:.2f}) | PyNite {o['total']:.1f} s (cpu "
-                  f"{o['cpu']:.1f}; build {o['build']:.1f}, analyse {o['analyze']:.1f}) | "
-                  f"speed-up {o['total'] / r['cellwall']:.0f}x | "
-                  f"max rel. diff {r['max_rel_diff']:.1e}")
+            print(
+                f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
+                f"(cpu {r['cellwall_cpu']:.2f}) | PyNite {o['total']:.1f} s (cpu "
+                f"{o['cpu']:.1f}; build {o['build']:.1f}, analyse {o['analyze']:.1f}) | "
+                f"speed-up {o['total'] / r['cellwall']:.0f}x | "
+                f"max rel. diff {r['max_rel_diff']:.1e}"
+            )
         print()
     if not args.no_scale and not args.quick:
-        print(f"Scale: ~{6 * args.scale_nodes:,} DOF linear static (address space limited to "
-              f"{args.mem_limit_gib:g} GiB)")
-        runs = [("superlu", "nd")] + [(b, o) for b in backends if b != "superlu"
-                                      for o in ("backend", "nd")]
+        print(
+            f"Scale: ~{6 * args.scale_nodes:,} DOF linear static (address space limited to "
+            f"{args.mem_limit_gib:g} GiB)"
+        )
+        runs = [("superlu", "nd")] + [
+            (b, o) for b in backends if b != "superlu" for o in ("backend", "nd")
+        ]
         for b, order in runs:
             t0 = time.perf_counter()
-            r = run_child("cellwall", args, nodes=args.scale_nodes, backend=b, ordering=order,
-                          repeat=1, as_limit=args.mem_limit_gib)
+            r = run_child(
+                "cellwall",
+                args,
+                nodes=args.scale_nodes,
+                backend=b,
+                ordering=order,
+                repeat=1,
+                as_limit=args.mem_limit_gib,
+            )
             wall = time.perf_counter() - t0
             b = f"{b}/{'nd' if order == 'nd' else 'own'}"
             if "error" in r:
                 print(f"  {b:12s}: after {wall:.0f} s (incl. model generation): {r['error']}")
                 continue
             t = r["timings"]
-            print(f"  {b:12s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
-                  f"{r['total']:.1f} s (assemble {t['assemble']:.1f}, factor "
-                  f"{t['factorize']:.1f}, solve {t['solve']:.1f}; cpu {t['cpu']:.1f} s), "
-                  f"peak {r['rss_static']:.0f} MiB")
+            print(
+                f"  {b:12s}: {r['dof']:,} DOF, {r['elements']:,} elements: total "
+                f"{r['total']:.1f} s (assemble {t['assemble']:.1f}, factor "
+                f"{t['factorize']:.1f}, solve {t['solve']:.1f}; cpu {t['cpu']:.1f} s), "
+                f"peak {r['rss_static']:.0f} MiB"
+            )
 
 
 if __name__ == "__main__":

@@ -31,11 +31,13 @@ def lattice_wall(n_nodes: int, seed: int = 0) -> Frame:
     x += rng.uniform(-0.15, 0.15, x.shape) * du
     idx = np.arange(nu * nv).reshape(nu, nv)
     a, b = idx[:-1, :-1].ravel(), idx[1:, 1:].ravel()
-    elements = np.vstack([
-        np.c_[idx[:-1, :].ravel(), idx[1:, :].ravel()],
-        np.c_[idx[:, :-1].ravel(), idx[:, 1:].ravel()],
-        np.c_[a, b],
-    ])
+    elements = np.vstack(
+        [
+            np.c_[idx[:-1, :].ravel(), idx[1:, :].ravel()],
+            np.c_[idx[:, :-1].ravel(), idx[:, 1:].ravel()],
+            np.c_[a, b],
+        ]
+    )
     n = len(x)
     fixed = np.zeros((n, 6), bool)
     fixed[idx[:, 0]] = True
@@ -49,5 +51,11 @@ def lattice_wall(n_nodes: int, seed: int = 0) -> Frame:
         "L1": LoadCase(gravity=(0.0, 0.0, -1.0)),
         "L2": LoadCase(nodal=radial, member_uniform=w),
     }
-    return Frame(x, elements, rhs(0.6, 0.02), fixed=fixed, load_cases=cases,
-                 combinations={"ULS": {"L1": 1.2, "L2": 1.35}})
+    return Frame(
+        x,
+        elements,
+        rhs(0.6, 0.02),
+        fixed=fixed,
+        load_cases=cases,
+        combinations={"ULS": {"L1": 1.2, "L2": 1.35}},
+    )

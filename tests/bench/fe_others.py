@@ -43,8 +43,19 @@ def run_opensees(fr: Frame) -> dict:
         ops.fix(int(a) + 1, *map(int, fr.fixed[a]))
     for e, (i, j) in enumerate(fr.elements):
         ops.geomTransf("Linear", e + 1, *map(float, R[e, 2]))
-        ops.element("elasticBeamColumn", e + 1, int(i) + 1, int(j) + 1, float(p["A"][e]), E, G,
-                    float(p["J"][e]), float(p["Iy"][e]), float(p["Iz"][e]), e + 1)
+        ops.element(
+            "elasticBeamColumn",
+            e + 1,
+            int(i) + 1,
+            int(j) + 1,
+            float(p["A"][e]),
+            E,
+            G,
+            float(p["J"][e]),
+            float(p["Iy"][e]),
+            float(p["Iz"][e]),
+            e + 1,
+        )
     ops.timeSeries("Constant", 1)
     ops.system("SparseSYM")
     ops.numberer("RCM")
@@ -65,8 +76,15 @@ def run_opensees(fr: Frame) -> dict:
             for a in np.flatnonzero(np.any(c.nodal != 0, axis=1)):
                 ops.load(int(a) + 1, *map(float, c.nodal[a]))
         for e in np.flatnonzero(np.any(w != 0, axis=1)):
-            ops.eleLoad("-ele", int(e) + 1, "-type", "-beamUniform",
-                        float(w[e, 1]), float(w[e, 2]), float(w[e, 0]))
+            ops.eleLoad(
+                "-ele",
+                int(e) + 1,
+                "-type",
+                "-beamUniform",
+                float(w[e, 1]),
+                float(w[e, 2]),
+                float(w[e, 0]),
+            )
         ok = ops.analyze(1)
         if ok != 0:
             raise RuntimeError("OpenSees analysis failed")
@@ -82,8 +100,13 @@ def run_opensees(fr: Frame) -> dict:
     for cname, fac in fr.combinations.items():
         disp[cname] = sum(f * disp[c] for c, f in fac.items())
     ops.wipe()
-    return dict(build=t_build, analyze=t_analyze, extract=t_extract,
-                total=t_build + t_analyze + t_extract, disp=disp)
+    return dict(
+        build=t_build,
+        analyze=t_analyze,
+        extract=t_extract,
+        total=t_build + t_analyze + t_extract,
+        disp=disp,
+    )
 
 
 def run_pynite(fr: Frame) -> dict:
@@ -115,8 +138,9 @@ def run_pynite(fr: Frame) -> dict:
         for e in np.flatnonzero(np.any(wg != 0, axis=1)):
             for d, lab in enumerate(("FX", "FY", "FZ")):
                 if wg[e, d]:
-                    mdl.add_member_dist_load(f"M{e}", lab, float(wg[e, d]), float(wg[e, d]),
-                                             case=name)
+                    mdl.add_member_dist_load(
+                        f"M{e}", lab, float(wg[e, d]), float(wg[e, d]), case=name
+                    )
         mdl.add_load_combo(name, {name: 1.0})
     for cname, fac in fr.combinations.items():
         mdl.add_load_combo(cname, dict(fac))
@@ -125,8 +149,11 @@ def run_pynite(fr: Frame) -> dict:
     t2 = time.perf_counter()
     disp = {}
     for name in list(fr.load_cases) + list(fr.combinations):
-        disp[name] = np.array([[nd.DX[name], nd.DY[name], nd.DZ[name], nd.RX[name], nd.RY[name],
-                                nd.RZ[name]] for nd in (mdl.nodes[f"N{a}"]
-                                                        for a in range(fr.n_nodes))])
+        disp[name] = np.array(
+            [
+                [nd.DX[name], nd.DY[name], nd.DZ[name], nd.RX[name], nd.RY[name], nd.RZ[name]]
+                for nd in (mdl.nodes[f"N{a}"] for a in range(fr.n_nodes))
+            ]
+        )
     t3 = time.perf_counter()
     return dict(build=t1 - t0, analyze=t2 - t1, extract=t3 - t2, total=t3 - t0, disp=disp)

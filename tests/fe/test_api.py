@@ -26,10 +26,14 @@ def small_frame() -> Frame:
     P[2] = [3.0, -2.0, -10.0, 0.5, 0.0, 1.0]
     w = np.zeros((5, 3))
     w[1:3, 2] = -4.0
-    return Frame(nodes, el, rhs(0.3, 0.01, 0.2), fixed=fixed,
-                 load_cases={"G": LoadCase(gravity=(0, 0, -1)), "Q": LoadCase(nodal=P,
-                                                                            member_uniform=w)},
-                 combinations={"C": {"G": 1.2, "Q": 1.35}})
+    return Frame(
+        nodes,
+        el,
+        rhs(0.3, 0.01, 0.2),
+        fixed=fixed,
+        load_cases={"G": LoadCase(gravity=(0, 0, -1)), "Q": LoadCase(nodal=P, member_uniform=w)},
+        combinations={"C": {"G": 1.2, "Q": 1.35}},
+    )
 
 
 @pytest.mark.parametrize("ordering", ["auto", "nd", "backend"])
@@ -65,8 +69,11 @@ def test_linear_static_reuses_factorisation():
     fr = small_frame()
     st = LinearStatic(fr)
     a = st.solve_case(fr.load_cases["Q"])
-    b = st.solve_case(LoadCase(nodal=2 * fr.load_cases["Q"].nodal,
-                               member_uniform=2 * fr.load_cases["Q"].member_uniform))
+    b = st.solve_case(
+        LoadCase(
+            nodal=2 * fr.load_cases["Q"].nodal, member_uniform=2 * fr.load_cases["Q"].member_uniform
+        )
+    )
     assert np.allclose(b.displacements, 2 * a.displacements, rtol=1e-12, atol=0)
 
 

@@ -41,8 +41,12 @@ def column(condition: str, n_lines: int = 1) -> Frame:
     return Frame(nodes, [[0, 1]], SEC, fixed=fixed, load_cases={"P": LoadCase(nodal=P)})
 
 
-K_FACTOR = {"pinned-pinned": 1.0, "fixed-free": 2.0, "fixed-fixed": 0.5,
-            "fixed-pinned": K_FIXED_PINNED}
+K_FACTOR = {
+    "pinned-pinned": 1.0,
+    "fixed-free": 2.0,
+    "fixed-fixed": 0.5,
+    "fixed-pinned": K_FIXED_PINNED,
+}
 
 
 def euler(condition: str) -> float:
@@ -125,7 +129,13 @@ def test_pinned_column_by_member_end_releases():
     rel[0, [4, 5, 10, 11]] = True
     P = np.zeros((2, 6))
     P[1, 2] = -1.0
-    fr = Frame([[0, 0, 0], [0, 0, L]], [[0, 1]], SEC, fixed=fixed, releases=rel,
-               load_cases={"P": LoadCase(nodal=P)})
+    fr = Frame(
+        [[0, 0, 0], [0, 0, L]],
+        [[0, 1]],
+        SEC,
+        fixed=fixed,
+        releases=rel,
+        load_cases={"P": LoadCase(nodal=P)},
+    )
     lam = linear_buckling(fr, "P", n_modes=2, subdivisions=8).factors[0]
     assert abs(lam - euler("pinned-pinned")) / euler("pinned-pinned") < 1e-3

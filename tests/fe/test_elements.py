@@ -32,7 +32,7 @@ def rigid_modes(L):
         for d in range(3):  # rotation about axis d: u = e_d x r, theta = e_d
             e = np.zeros(3)
             e[d] = 1.0
-            modes[6 * node:6 * node + 3, 3 + d] = np.cross(e, r)
+            modes[6 * node : 6 * node + 3, 3 + d] = np.cross(e, r)
             modes[6 * node + 3 + d, 3 + d] = 1.0
     return modes
 

@@ -105,7 +105,6 @@ def test_stable_model_passes_checks():
     assert np.isfinite(r["p"].displacements).all()
 
 
-
 @pytest.mark.parametrize("pivots", [False, True])
 def test_hinged_post_mechanism_with_roundoff_pivots(pivots):
     """An inclined two-member post hinged (ry, rz released) at a fixed base:
@@ -116,8 +115,9 @@ def test_hinged_post_mechanism_with_roundoff_pivots(pivots):
     fixed[0] = True
     rel = np.zeros((2, 12), bool)
     rel[0, [4, 5]] = True
-    fr = Frame(nodes, [[0, 1], [1, 2]], rhs(0.3, 0.01, 0.2), fixed=fixed, releases=rel,
-               load_cases=load(3))
+    fr = Frame(
+        nodes, [[0, 1], [1, 2]], rhs(0.3, 0.01, 0.2), fixed=fixed, releases=rel, load_cases=load(3)
+    )
     with pytest.raises(UnstableError, match="mechanism") as ei:
         solve_static(fr, backend="superlu", pivots=pivots)
     assert {a for a, _ in ei.value.dofs} == {1, 2}

@@ -189,8 +189,14 @@ def test_fixed_base_portal_sway(h):
     fixed[[1, 2], 5] = True
     Hn = np.zeros((4, 6))
     Hn[1, 0] = 10.0
-    fr = Frame(nodes, [[0, 1], [1, 2], [3, 2]], [col, beam], element_section=[0, 1, 0],
-               fixed=fixed, load_cases={"h": LoadCase(nodal=Hn)})
+    fr = Frame(
+        nodes,
+        [[0, 1], [1, 2], [3, 2]],
+        [col, beam],
+        element_section=[0, 1, 0],
+        fixed=fixed,
+        load_cases={"h": LoadCase(nodal=Hn)},
+    )
     u = solve_static(fr)["h"].displacements
     k = (Ib / Lb) / (Ic / hc)
     expect = 10.0 * hc**3 / (12 * h.E * Ic) * (3 * k + 2) / (6 * k + 1)
@@ -305,8 +311,14 @@ def test_logan_example_5_8_space_frame():
     Pn[0, 1] = -50.0
     Pn[0, 3] = -1000.0
     sec = generic_section(A=10.0, Iy=100.0, Iz=100.0, J=50.0)
-    fr = Frame(nodes, [[1, 0], [2, 0], [3, 0]], sec, material=Material(E=30000.0, G=10000.0),
-               fixed=fixed, load_cases={"a": LoadCase(nodal=Pn)})
+    fr = Frame(
+        nodes,
+        [[1, 0], [2, 0], [3, 0]],
+        sec,
+        material=Material(E=30000.0, G=10000.0),
+        fixed=fixed,
+        load_cases={"a": LoadCase(nodal=Pn)},
+    )
     u = solve_static(fr)["a"].displacements[0]
     published = [7.098e-5, -0.014, -2.352e-3, -3.996e-3, 1.78e-5, -1.033e-4]
     half_unit = [0.0005e-5, 0.0005, 0.0005e-3, 0.0005e-3, 0.005e-5, 0.0005e-4]

@@ -31,8 +31,13 @@ def cantilever(tip):
     P[1] = tip
     fixed = np.zeros((2, 6), bool)
     fixed[0] = True
-    fr = Frame([[0, 0, 0], [2, 0, 0]], [[0, 1]], rhs(0.4, 0.012, 0.2), fixed=fixed,
-               load_cases={"p": LoadCase(nodal=P)})
+    fr = Frame(
+        [[0, 0, 0], [2, 0, 0]],
+        [[0, 1]],
+        rhs(0.4, 0.012, 0.2),
+        fixed=fixed,
+        load_cases={"p": LoadCase(nodal=P)},
+    )
     return fr, solve_static(fr)["p"]
 
 
@@ -49,13 +54,13 @@ def test_von_mises_axial_bending_shear_by_hand():
     assert vm.station[0] == 0 and vm.point[0] in (4, 6)
     # mid-web (point 7, y = +B/2, z = 0): sigma = N/A, tau = Vz (b h/4 + h^2/8)/Iy
     tau_web = 10 * (0.188 * 0.388 / 4 + 0.388**2 / 8) / IY
-    assert vm.values[0, 0, 7] == pytest.approx(np.sqrt((100 / A) ** 2 + 3 * tau_web**2) / 1000,
-                                               rel=1e-10)
+    assert vm.values[0, 0, 7] == pytest.approx(
+        np.sqrt((100 / A) ** 2 + 3 * tau_web**2) / 1000, rel=1e-10
+    )
     # free end: only N and Vz remain
     assert vm.values[0, 2, 1] == pytest.approx(100 / A / 1000, rel=1e-10)
     gsa = von_mises(fr, r, stations=3, convention="gsa")
-    assert gsa.max[0] == pytest.approx(np.sqrt(sig**2 + 3 * (10 / 0.009216) ** 2) / 1000,
-                                       rel=1e-10)
+    assert gsa.max[0] == pytest.approx(np.sqrt(sig**2 + 3 * (10 / 0.009216) ** 2) / 1000, rel=1e-10)
 
 
 def test_von_mises_torsion_bredt():
@@ -85,8 +90,13 @@ def test_internal_forces_under_udl():
     w, L = 3.0, 2.0
     fixed = np.zeros((2, 6), bool)
     fixed[0] = True
-    fr = Frame([[0, 0, 0], [L, 0, 0]], [[0, 1]], rhs(0.4, 0.012, 0.2), fixed=fixed,
-               load_cases={"w": LoadCase(member_uniform=[[0, 0, -w]])})
+    fr = Frame(
+        [[0, 0, 0], [L, 0, 0]],
+        [[0, 1]],
+        rhs(0.4, 0.012, 0.2),
+        fixed=fixed,
+        load_cases={"w": LoadCase(member_uniform=[[0, 0, -w]])},
+    )
     r = solve_static(fr)["w"]
     f = internal_forces(r, np.array([0.0, 0.25, 0.5, 1.0]))[0]
     s = np.array([0.0, 0.25, 0.5, 1.0]) * L

@@ -32,8 +32,10 @@ def lattice(rng, nu=7, nv=5, radius=12.0, height=8.0):
     nodes = np.c_[X.ravel(), Y.ravel(), Z.ravel()]
     nodes += rng.normal(scale=0.15, size=nodes.shape) * np.array([1, 1, 1])
     idx = np.arange(nu * nv).reshape(nu, nv)
-    el = [np.c_[idx[:-1, :].ravel(), idx[1:, :].ravel()],
-          np.c_[idx[:, :-1].ravel(), idx[:, 1:].ravel()]]
+    el = [
+        np.c_[idx[:-1, :].ravel(), idx[1:, :].ravel()],
+        np.c_[idx[:, :-1].ravel(), idx[:, 1:].ravel()],
+    ]
     a, b = idx[:-1, :-1].ravel(), idx[1:, 1:].ravel()
     c, d = idx[1:, :-1].ravel(), idx[:-1, 1:].ravel()
     flip = rng.random(a.size) < 0.5
@@ -82,11 +84,25 @@ def random_model(seed: int, square: bool) -> Frame:
         w = np.zeros((m, 3))
         wp = rng.choice(m, m // 3, replace=False)
         w[wp] = rng.normal(scale=3.0, size=(wp.size, 3))
-        cases[name] = LoadCase(nodal=P, member_uniform=w, member_local=(name == "L2"),
-                               gravity=(0.0, 0.0, -1.0) if name == "L1" else None)
-    return Frame(nodes, el, secs, element_section=es, orientation=ori, angle_deg=angle,
-                 releases=rel, fixed=fixed, springs=springs, load_cases=cases,
-                 combinations={"ULS": {"L1": 1.35, "L2": 1.5}})
+        cases[name] = LoadCase(
+            nodal=P,
+            member_uniform=w,
+            member_local=(name == "L2"),
+            gravity=(0.0, 0.0, -1.0) if name == "L1" else None,
+        )
+    return Frame(
+        nodes,
+        el,
+        secs,
+        element_section=es,
+        orientation=ori,
+        angle_deg=angle,
+        releases=rel,
+        fixed=fixed,
+        springs=springs,
+        load_cases=cases,
+        combinations={"ULS": {"L1": 1.35, "L2": 1.5}},
+    )
 
 
 def pynite_model(fr: Frame):
@@ -122,8 +138,12 @@ def pynite_model(fr: Frame):
         for a in range(fr.n_nodes):
             for d in range(6):
                 if c.nodal[a, d]:
-                    mdl.add_node_load(f"N{a}", ["FX", "FY", "FZ", "MX", "MY", "MZ"][d],
-                                      float(c.nodal[a, d]), case=cname)
+                    mdl.add_node_load(
+                        f"N{a}",
+                        ["FX", "FY", "FZ", "MX", "MY", "MZ"][d],
+                        float(c.nodal[a, d]),
+                        case=cname,
+                    )
         dirs = ["Fx", "Fy", "Fz"] if c.member_local else ["FX", "FY", "FZ"]
         for e in np.flatnonzero(np.any(c.member_uniform != 0, axis=1)):
             for d in range(3):
@@ -146,8 +166,14 @@ def pynite_results(mdl, fr: Frame, combo: str):
     for a in range(n):
         nd = mdl.nodes[f"N{a}"]
         u[a] = [nd.DX[combo], nd.DY[combo], nd.DZ[combo], nd.RX[combo], nd.RY[combo], nd.RZ[combo]]
-        r[a] = [nd.RxnFX[combo], nd.RxnFY[combo], nd.RxnFZ[combo],
-                nd.RxnMX[combo], nd.RxnMY[combo], nd.RxnMZ[combo]]
+        r[a] = [
+            nd.RxnFX[combo],
+            nd.RxnFY[combo],
+            nd.RxnFZ[combo],
+            nd.RxnMX[combo],
+            nd.RxnMY[combo],
+            nd.RxnMZ[combo],
+        ]
     return u, r
 
 

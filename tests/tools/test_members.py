@@ -130,11 +130,19 @@ def test_thickness_for_weight_reproduces_the_weight():
 def test_cli_match_weight(tmp_path):
     m = wall()
     ref = tmp_path / "ref.txt"
-    r = subprocess.run(["cw-solve", "-", "--t", "0.012", "-o", str(ref), "-q"],
-                       input=dumps(m), capture_output=True, text=True)
+    r = subprocess.run(
+        ["cw-solve", "-", "--t", "0.012", "-o", str(ref), "-q"],
+        input=dumps(m),
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
-    r = subprocess.run(["cw-members", "-", "--match-weight", str(ref)], input=dumps(m),
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        ["cw-members", "-", "--match-weight", str(ref)],
+        input=dumps(m),
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     out = loads(r.stdout)
     ref_w = loads(ref.read_text()).tables["summary"]["steel_t"][0]
