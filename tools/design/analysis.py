@@ -110,7 +110,7 @@ def build_frame(
     material=None,
 ) -> Analysis:
     """A :class:`cellwall.fe.Frame` of the model's lines, supports, sections and loads."""
-    from cellwall.fe import STEEL, Frame, LoadCase
+    from cellwall.fe import STEEL, Frame
 
     if len(model.lines) == 0:
         raise InputError("the model has no lines to analyse")
@@ -133,7 +133,6 @@ def build_frame(
         combinations=combos,
         timoshenko=timoshenko,
     )
-    del LoadCase
     return Analysis(model, frame, specs, index)
 
 

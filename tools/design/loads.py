@@ -217,8 +217,7 @@ def generate(model: Model, law: tuple[np.ndarray, np.ndarray], s: LoadSettings, 
         k = np.flatnonzero(fz)
         blocks.append((case, k, np.zeros(len(k)), np.zeros(len(k)), fz[k]))
     k = np.flatnonzero(wind)
-    blocks.append((case := "L5", k, wind[k] * wdir[0], wind[k] * wdir[1], np.zeros(len(k))))
-    del case
+    blocks.append(("L5", k, wind[k] * wdir[0], wind[k] * wdir[1], np.zeros(len(k))))
     model.tables["loads"] = Table(
         {
             "case": np.concatenate([np.full(len(b[1]), b[0]) for b in blocks]).astype(str),
