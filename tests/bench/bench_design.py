@@ -4,7 +4,7 @@
 
 Targets (issue: cw-loads, cw-solve, cw-members):
   loads + ULS statics + 6 buckling modes of the SNHM default wall at L = 11 m  < 3 s
-  the same for a wall of about 20,000 nodes                                    < 60 s
+  the same for a wall of about 20,000 nodes (L = 1.25 m)                       < 60 s
   cw-members on the default wall, converging within 10 iterations              < 30 s
 Times are wall-clock seconds of the commands as a user runs them (process start-up and
 file I/O included), the best of REPEAT runs; the pattern is built once beforehand.
@@ -55,7 +55,7 @@ def main() -> None:
         cwd = Path(d)
         sh("cw-loft -o surface.txt", cwd)
         n_default = wall(cwd, "snhm", 11, 0.2)
-        big_L = 3.0 if a.quick else 1.5
+        big_L = 3.0 if a.quick else 1.25
         n_big = wall(cwd, "big", big_L, 0.1)
         chain = "cw-loads {0}_wall.txt | cw-solve - --buckling ULS --modes 6 -o {0}_solved.txt"
         t = best(chain.format("snhm"), cwd, a.repeat)
