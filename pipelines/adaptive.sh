@@ -32,8 +32,9 @@ import csv, sys
 for r in csv.DictReader(sys.stdin):
     print(r["steel_t"])'
 }
-best=$(weights it0_designed.txt)
+best=$(weights it0_designed.txt)  # the lightest wall so far
 best_it=0
+ref=$best  # the weight the next iteration must improve on by TOL
 stale=0
 k=0
 while [ "$k" -lt "$ITER" ]; do
@@ -49,8 +50,11 @@ while [ "$k" -lt "$ITER" ]; do
     step "it$k-solve" cw-solve "it${k}_loaded.txt" -o "it${k}_solved.txt"
     step "it$k-design" cw-members "it${k}_loaded.txt" -o "it${k}_designed.txt"
     w=$(weights "it${k}_designed.txt")
-    if python3 -c "import sys; sys.exit(0 if $w < $best * (1 - $TOL) else 1)"; then
-        best=$w best_it=$k stale=0
+    if python3 -c "import sys; sys.exit(0 if $w < $best else 1)"; then
+        best=$w best_it=$k
+    fi
+    if python3 -c "import sys; sys.exit(0 if $w < $ref * (1 - $TOL) else 1)"; then
+        ref=$w stale=0
     else
         stale=$((stale + 1))
     fi
