@@ -4,10 +4,11 @@
 set -euo pipefail
 
 begin() {
-    out=${1%/}
     local parent
-    parent=$(dirname "$out")
+    parent=$(dirname "${1%/}")
     mkdir -p "$parent"
+    parent=$(cd "$parent" && pwd)
+    out="$parent/$(basename "${1%/}")"
     work=$(mktemp -d "$parent/.$(basename "$out").partial.XXXXXX")
     trap 'rm -rf "$work"' EXIT
     prog=$(basename "$0")

@@ -14,8 +14,12 @@ SNHM = ROOT / "pipelines" / "snhm.sh"
 
 @pytest.fixture(scope="module")
 def snhm_out(tmp_path_factory):
-    out = tmp_path_factory.mktemp("snhm") / "out"
-    r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True, timeout=900)
+    here = tmp_path_factory.mktemp("snhm")
+    out = here / "out"
+    # as the README runs it: a relative OUTDIR
+    r = subprocess.run(
+        ["bash", str(SNHM), "out"], capture_output=True, text=True, timeout=900, cwd=here
+    )
     assert r.returncode == 0, r.stderr
     return out, r.stderr
 
