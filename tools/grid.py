@@ -181,20 +181,7 @@ def rect(
     version: cli.VersionOpt = None,
 ) -> None:
     cli.setup(quiet, verbose)
-    _check_positive("--size-u", size_u)
-    _check_positive("--size-v", size_v)
-    from cellwall.tools.patterns.model_io import pattern_model
-    from cellwall.tools.patterns.structured import rect_grid
-
-    src, dom = _domain(input)
-    g = rect_grid(dom, size_u, size_v)
-    m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "rect"})
-    _finish(
-        m,
-        output,
-        to,
-        f"rect grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
-    )
+    _rectangular("rect", input, size_u, size_v, output, to)
 
 
 @app.command(help="Brick-like grid (7.7): continuous rows, verticals offset by half a brick.")
@@ -210,19 +197,24 @@ def brick(
     version: cli.VersionOpt = None,
 ) -> None:
     cli.setup(quiet, verbose)
+    _rectangular("brick", input, size_u, size_v, output, to)
+
+
+def _rectangular(pattern: str, input, size_u: float, size_v: float, output, to) -> None:
+    """The rect and brick grids: build, wrap as a pattern model, write."""
     _check_positive("--size-u", size_u)
     _check_positive("--size-v", size_v)
+    from cellwall.tools.patterns import structured
     from cellwall.tools.patterns.model_io import pattern_model
-    from cellwall.tools.patterns.structured import brick_grid
 
     src, dom = _domain(input)
-    g = brick_grid(dom, size_u, size_v)
-    m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "brick"})
+    g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v)
+    m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": pattern})
     _finish(
         m,
         output,
         to,
-        f"brick grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
+        f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
     )
 
 
