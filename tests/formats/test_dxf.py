@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -187,7 +188,9 @@ def test_truncated_dxf(tmp_path):
     p.write_bytes(data[: len(data) // 2])
     with pytest.raises(InputError) as e:
         read_model(str(p))
-    assert str(e.value).startswith(f"{p}: ")
+    # the file, and the line where ezdxf can tell one (where the cut falls varies: the
+    # header carries the time of writing)
+    assert re.match(rf"{re.escape(str(p))}(:\d+)?: ", str(e.value)), str(e.value)
     assert "\n" not in str(e.value)
 
 
