@@ -165,3 +165,24 @@ def test_members_are_oriented_normal_to_the_cells_when_the_model_has_no_vectors(
     assert len(set(np.sign(n[:, 1]).tolist())) == 1
     v = member_orientation(m, m.line_nodes())
     assert np.allclose(np.abs(v[:, 1]) / np.linalg.norm(v, axis=1), 1.0)
+
+
+def test_member_buckling_with_subdivision_matches_euler():
+    # Euler (Timoshenko & Gere, Theory of Elastic Stability): fixed-free column,
+    # P_cr = pi^2 E I / (4 L^2); one line split into 8 elements by --subdivide
+    P, H, D, t = 100.0, 5.0, 0.3, 0.01
+    m = cantilever(n=1, P=P, H=H)
+    loads_t = m.tables["loads"]
+    loads_t["fx"] = np.array([0.0])
+    loads_t["fz"] = np.array([-P])
+    I = (D**4 - (D - 2 * t) ** 4) / 12
+    expected = np.pi**2 * 210e6 * I / (4 * H**2) / P
+    factors = {}
+    for k in (1, 8):
+        args = ["-", "--D", str(D), "--t", str(t), "--buckling", "P", "--modes", "2"]
+        r = run([*args, "--subdivide", str(k)], dumps(m))
+        assert r.returncode == 0, r.stderr
+        b = loads(r.stdout).tables["buckling"]
+        factors[k] = b["factor"][0]
+    assert factors[8] == pytest.approx(expected, rel=1e-3)
+    assert abs(factors[8] - expected) < abs(factors[1] - expected)
