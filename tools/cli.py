@@ -172,6 +172,15 @@ def read_input(path: str, fmt: str | None = None, **options):
     return model
 
 
+def save_workbook(wb, path: str) -> None:
+    """Save an openpyxl workbook atomically and say so."""
+    from cellwall.formats.io import atomic_path
+
+    with atomic_path(path) as tmp:
+        wb.save(tmp)
+    info(f"wrote {path}")
+
+
 def write_output(model, output: str | None, fmt: str | None = None, **options) -> None:
     """Append this command to the provenance and write the model atomically."""
     from cellwall.formats.io import write_model

@@ -172,8 +172,6 @@ def _format(rows) -> str:
 def _write_report(path: str, rows) -> None:
     from openpyxl import Workbook
 
-    from cellwall.formats.io import atomic_path
-
     wb = Workbook()
     ws = wb.active
     ws.title = "load totals"
@@ -181,9 +179,7 @@ def _write_report(path: str, rows) -> None:
     for r in rows:
         ws.append(list(r))
     ws.freeze_panes = "A2"
-    with atomic_path(path) as tmp:
-        wb.save(tmp)
-    cli.info(f"wrote {path}")
+    cli.save_workbook(wb, path)
 
 
 def main() -> None:

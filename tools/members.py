@@ -237,8 +237,6 @@ def write_report(path, groups, iterations, an, case, allowable) -> None:
     import numpy as np
     from openpyxl import Workbook
 
-    from cellwall.formats.io import atomic_path
-
     wb = Workbook()
     ws = wb.active
     ws.title = "groups"
@@ -273,9 +271,7 @@ def write_report(path, groups, iterations, an, case, allowable) -> None:
     hist, _ = np.histogram(np.nan_to_num(u), bins=edges)
     for lo, hi, n in zip(edges[:-1], edges[1:], hist, strict=True):
         wu.append([float(lo), float(hi) if np.isfinite(hi) else "above", int(n)])
-    with atomic_path(path) as tmp:
-        wb.save(tmp)
-    cli.info(f"wrote {path}")
+    cli.save_workbook(wb, path)
 
 
 def write_group_dxf(model, thickness, path) -> None:

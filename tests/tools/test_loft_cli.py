@@ -5,31 +5,22 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
 from cellwall.formats.io import read_model
 
+from .cli_runner import invoke
+
 R1, R2, H, PHI = 10.0, 14.0, 8.0, math.pi / 2
 
 
-@dataclass
-class Result:
-    returncode: int
-    stdout: str
-    stderr: str
-
-
-def run(*args) -> Result:
-    """cw-loft in-process (typer's runner: stdout and stderr apart, exit code)."""
-    from typer.testing import CliRunner
-
+def run(*args):
+    """cw-loft in-process (stdout and stderr apart, exit code)."""
     from cellwall.tools import loft
 
-    r = CliRunner().invoke(loft.app, [str(a) for a in args])
-    return Result(r.exit_code, r.stdout, r.stderr)
+    return invoke(loft.app, *args)
 
 
 def run_process(*args) -> subprocess.CompletedProcess:

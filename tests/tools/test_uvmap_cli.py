@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -14,21 +13,14 @@ from cellwall.formats.model import Model
 from cellwall.formats.native import dumps
 from cellwall.tools.surface import snhm_surface
 
-
-@dataclass
-class Result:
-    returncode: int
-    stdout: str
-    stderr: str
+from .cli_runner import invoke
 
 
-def run(*args) -> Result:
-    from typer.testing import CliRunner
-
+def run(*args):
+    """cw-uvmap in-process (stdout and stderr apart, exit code)."""
     from cellwall.tools import uvmap
 
-    r = CliRunner().invoke(uvmap.app, [str(a) for a in args])
-    return Result(r.exit_code, r.stdout, r.stderr)
+    return invoke(uvmap.app, *args)
 
 
 def pattern(n_u: int = 12, n_v: int = 4) -> Model:
