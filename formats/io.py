@@ -1,59 +1,39 @@
-"""Read and write a model in any carrier, by format name or file extension.
+"""Read and write a model in any registered carrier, by format name or file extension.
 
-Writers are atomic: the data goes to a temporary file beside the target, which is renamed
-over it only when complete, so a failed write never leaves a half-written or clobbered
-output. Readers never modify their input.
+The carriers are those of :mod:`cellwall.formats.registry`. Writers are atomic: the data
+goes to a temporary file beside the target, which is renamed over it only when complete,
+so a failed write never leaves a half-written or clobbered output. A symbolic link is
+followed and its target replaced (the link stays); a device, FIFO or socket
+(``/dev/stdout``, ``/dev/null``, a named pipe) is written straight through once the data
+is complete, never replaced. Readers never modify their input.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
+import stat
 import sys
 import tempfile
-from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
 
+from . import registry
 from .errors import InputError
 from .model import Model
 
-# format name -> file endings (first is the default when writing)
-FORMATS: dict[str, tuple[str, ...]] = {
-    "native": (".txt", ".cw", ".cwm"),
-    "pair": (".nodes", ".conn"),
-    "dxf": (".dxf",),
-    "xlsx": (".xlsx",),
-    "vtu": (".vtu",),
-    "vtk": (".vtk",),
-}
-STDIO = "-"
+STDIO = registry.STDIO
 
 
 def format_of(path: str | None, explicit: str | None = None) -> str:
-    """The format for ``path``: ``explicit`` if given, else by extension; stdio is native."""
-    if explicit:
-        f = explicit.lower().lstrip(".")
-        for name, exts in FORMATS.items():
-            if f == name or f".{f}" in exts:
-                return name
-        raise InputError(f"unknown format {explicit!r} (known: {', '.join(FORMATS)})")
-    if path in (None, STDIO):
-        return "native"
-    suffix = Path(path).suffix.lower()
-    for name, exts in FORMATS.items():
-        if suffix in exts:
-            return name
-    raise InputError(
-        f"cannot tell the format from the extension {suffix or '(none)'!r}; "
-        f"use a known extension or --from/--to ({', '.join(FORMATS)})",
-        path,
-    )
+    """The carrier name for ``path``: ``explicit`` if given, else by extension."""
+    return registry.carrier_for(path, explicit).name
 
 
 def read_model(path: str, fmt: str | None = None, **options) -> Model:
-    """Read a model from ``path`` (``-`` for stdin)."""
-    fmt = format_of(path, fmt)
+    """Read a model from ``path`` (``-`` for stdin) with the carrier of its extension."""
     src = "<stdin>" if path == STDIO else path
+    carrier = registry.carrier_for(path, fmt, role="read")
     if path != STDIO:
         p = Path(path)
         if not p.exists():
@@ -61,69 +41,34 @@ def read_model(path: str, fmt: str | None = None, **options) -> Model:
         if p.is_dir():
             raise InputError("is a directory, not a file", src)
     try:
-        return _read(path, fmt, src, options)
+        if carrier.loads is not None and (path == STDIO or carrier.read is None):
+            return carrier.function("loads")(_read_text(path, src), src, **options)
+        if path == STDIO:
+            raise InputError(f"{carrier.name} input cannot come from stdin; give a file path", src)
+        return carrier.function("read")(path, **options)
     except InputError as e:
         if e.source is None:  # e.g. a consistency error located by line only
             raise e.located(src) from None
         raise
 
 
-def _read(path: str, fmt: str, src: str, options: dict) -> Model:
-    if fmt == "native":
-        from .native import loads
-
-        return loads(_read_text(path, src), src, **options)
-    if path == STDIO:
-        raise InputError(f"{fmt} input cannot come from stdin; give a file path", src)
-    if fmt == "pair":
-        from .pair import read_pair
-
-        return read_pair(path, **options)
-    if fmt == "dxf":
-        from .dxf import read_dxf
-
-        return read_dxf(path, **options)
-    if fmt == "xlsx":
-        from .xlsx import read_xlsx
-
-        return read_xlsx(path, **options)
-    from .mesh import read_mesh
-
-    return read_mesh(path, **options)
-
-
 def write_model(model: Model, path: str, fmt: str | None = None, **options) -> list[str]:
     """Write ``model`` to ``path`` (``-`` for stdout); return the files written."""
-    fmt = format_of(path, fmt)
-    if fmt == "native":
-        from .native import dumps
-
-        text = dumps(model)
+    carrier = registry.carrier_for(path, fmt, role="write")
+    if carrier.dumps is not None and (path == STDIO or carrier.write is None):
+        text = carrier.function("dumps")(model, **options)
         if path == STDIO:
             _write_stdout(text)
             return []
-        with atomic_path(path) as tmp:
+        with atomic_path(path, suffix=carrier.extensions[0]) as tmp:
             Path(tmp).write_text(text, encoding="utf-8")
         return [path]
     if path == STDIO:
-        raise InputError(f"{fmt} output cannot go to stdout; give a file path with -o")
-    if fmt == "pair":
-        from .pair import write_pair
-
-        return write_pair(model, path, **options)
-    if fmt == "dxf":
-        from .dxf import write_dxf
-
-        writer: Callable = write_dxf
-    elif fmt == "xlsx":
-        from .xlsx import write_xlsx
-
-        writer = write_xlsx
-    else:
-        from .mesh import write_mesh
-
-        writer = write_mesh
-    with atomic_path(path) as tmp:
+        raise InputError(f"{carrier.name} output cannot go to stdout; give a file path with -o")
+    writer = carrier.function("write")
+    if carrier.multi_file:
+        return list(writer(model, path, **options) or [path])
+    with atomic_path(path, suffix=carrier.extensions[0]) as tmp:
         writer(model, tmp, **options)
     return [path]
 
@@ -133,8 +78,11 @@ def _read_text(path: str, src: str) -> str:
         data = sys.stdin.buffer.read() if path == STDIO else Path(path).read_bytes()
     except OSError as e:
         raise InputError(f"cannot read: {e.strerror or e}", src) from None
-    if b"\x00" in data[:4096]:
-        raise InputError("not a text file (binary data)", src, 1)
+    except (AttributeError, ValueError):  # stdin closed or absent
+        raise InputError("cannot read: standard input is closed", src) from None
+    if b"\x00" in data:
+        line = data[: data.index(b"\x00")].count(b"\n") + 1
+        raise InputError("not a text file (binary data: a NUL byte)", src, line)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
@@ -151,15 +99,68 @@ def _write_stdout(text: str) -> None:
         os.dup2(devnull, sys.stdout.fileno())
 
 
+def is_special(path: str | os.PathLike) -> bool:
+    """True for an existing device, FIFO or socket (written through, never replaced)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
+
+
+def _final(path: str | os.PathLike) -> Path:
+    """The file a write to ``path`` lands in: a symbolic link's target, else ``path``."""
+    p = Path(path)
+    return Path(os.path.realpath(p)) if p.is_symlink() else p
+
+
+def check_writable(path: str) -> None:
+    """Refuse, before any work, an output that cannot be written (folder, permission)."""
+    if path == STDIO or is_special(path):
+        return
+    target = _final(path)
+    parent = target.parent
+    if target.is_dir():
+        raise InputError("is a directory, not a file", path)
+    if not parent.exists():
+        raise InputError("output folder does not exist", str(parent))
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError("cannot write in this folder (permission denied)", str(parent))
+
+
+@contextmanager
+def _through(target: Path, suffix: str):
+    """A temporary file whose complete content is then copied into a device or pipe."""
+    folder = tempfile.mkdtemp(prefix=".cellwall-")
+    tmp = os.path.join(folder, "out" + suffix)
+    try:
+        yield tmp
+        with open(tmp, "rb") as src, open(target, "wb") as dst:
+            shutil.copyfileobj(src, dst)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 @contextmanager
 def atomic_path(path: str | os.PathLike, suffix: str | None = None):
-    """Yield a temporary path beside ``path``; rename it over ``path`` on success."""
-    target = Path(path)
+    """Yield a temporary path beside ``path``; rename it over ``path`` on success.
+
+    ``suffix`` is the temporary file's ending (default: that of ``path``). A symbolic link
+    is followed (its target is replaced); a device or FIFO is written through.
+    """
+    if is_special(path):
+        with _through(Path(path), suffix or Path(path).suffix) as tmp:
+            yield tmp
+        return
+    target = _final(path)
     if target.parent and not target.parent.exists():
         raise InputError("output folder does not exist", str(target.parent))
-    fd, tmp = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=suffix or target.suffix, dir=target.parent or "."
-    )
+    try:
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{target.name}.", suffix=suffix or target.suffix, dir=target.parent or "."
+        )
+    except PermissionError:
+        raise InputError("cannot write in this folder (permission denied)", str(path)) from None
     os.close(fd)
     try:
         yield tmp
@@ -175,7 +176,7 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None):
 def atomic_paths(paths: list[str]):
     """Like :func:`atomic_path` for several files that must appear together."""
     tmps: list[str] = []
-    targets = [Path(p) for p in paths]
+    targets = [_final(p) for p in paths]
     try:
         for t in targets:
             if not t.parent.exists():
