@@ -229,6 +229,19 @@ class Model:
             [self.node_index(self.lines["i"]), self.node_index(self.lines["j"])]
         ).reshape(-1, 2)
 
+    def line_lengths(self) -> np.ndarray:
+        """Length of every line (m), in the order of the lines table."""
+        xyz = self.xyz
+        ends = self.line_nodes()
+        return np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1)
+
+    def steel_mass(self, density: float | None = None) -> float:
+        """Steel mass of the lines (t): sum of section area x length x density (kg/m3,
+        default steel's 7850)."""
+        from .sections import STEEL_DENSITY, steel_mass
+
+        return steel_mass(self, density=STEEL_DENSITY if density is None else density)
+
     def has_tag(self, tag: str) -> np.ndarray:
         """Boolean mask of the nodes that carry ``tag``."""
         return has_tag(self.nodes["tags"], tag)

@@ -88,7 +88,7 @@ def loads(
     from cellwall.formats.errors import InputError
 
     from .design import loads as L
-    from .design.sections import SectionSpec, resolve
+    from cellwall.formats.sections import SectionSpec, resolve
 
     for name, v in (("--glass-span", glass_span), ("--glass-area", glass_area)):
         allowed = ("edge", "diameter") if name == "--glass-span" else ("cells", "hex")

@@ -79,7 +79,7 @@ def members(
     from .design import analysis as A
     from .design import members as M
     from .design.report import criteria_text, summary_text
-    from .design.sections import SectionSpec, rhs_name
+    from cellwall.formats.sections import SectionSpec, rhs_name
     from .design.validity import check_model
     from .solve import prepare_supports
 
@@ -188,7 +188,7 @@ def members(
 
 
 def _uniform_start(model, default):
-    from .design.sections import resolve
+    from cellwall.formats.sections import resolve
 
     specs, _ = resolve(model, default)
     return specs[0] if len(specs) == 1 else default

@@ -222,7 +222,7 @@ def groups(model: Model, path: str, name: str) -> None:
 
 
 def _thickness_key(name: str) -> float:
-    from .design.sections import parse_rhs_name
+    from cellwall.formats.sections import parse_rhs_name
 
     spec = parse_rhs_name(name)
     return spec.t if spec else 0.0

@@ -94,7 +94,7 @@ def solve(
 
     from .design import analysis as A
     from .design.report import criteria_text, summary_text
-    from .design.sections import SectionSpec, rhs_name
+    from cellwall.formats.sections import SectionSpec, rhs_name
     from .design.validity import check_model
 
     if stress not in ("thin-walled", "gsa"):

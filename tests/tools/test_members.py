@@ -10,7 +10,7 @@ import pytest
 from cellwall.formats.native import dumps, loads
 from cellwall.tools.design import loads as L
 from cellwall.tools.design import members as M
-from cellwall.tools.design.sections import SectionSpec
+from cellwall.formats.sections import SectionSpec
 from cellwall.tools.solve import prepare_supports
 
 from .walls import flat_wall

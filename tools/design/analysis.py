@@ -15,7 +15,7 @@ import numpy as np
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
 
-from .sections import SectionSpec, resolve, sections_table
+from cellwall.formats.sections import SectionSpec, resolve, sections_table
 
 DOFS = "ux uy uz rx ry rz".split()
 # thesis 7.3: foundation fixed; side edges and roof edge Fx Fy fixed

@@ -23,7 +23,7 @@ from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model
 
 from . import analysis as A
-from .sections import SectionSpec, rhs_name
+from cellwall.formats.sections import SectionSpec, rhs_name
 
 THESIS_THICKNESSES = (0.024, 0.018, 0.014, 0.008)  # m, thesis 7.6.3
 
@@ -91,7 +91,7 @@ def _groups(D, B):
 
 
 def _analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
-    from .sections import assign
+    from cellwall.formats.sections import assign
 
     m = model.copy()
     assign(m, specs, index)

@@ -1,9 +1,15 @@
-"""Sections of a model's lines: the ``sections`` table, RHS names, and the default.
+"""Sections of a model's lines: the ``sections`` table, RHS names, mass, the default.
 
-A line's ``section`` names a row of the ``sections`` table; a name of the form
-``RHS600x20`` (D x t in mm, square) or ``RHS600x400x20`` (D x B x t) is understood
-without a table row; ``-`` (or any unknown name, with ``allow_default``) takes the
-default section (thesis 7.2: RHS D = 600 mm, t = 20 mm, steel).
+The one place where a section name is parsed or formatted. A line's ``section`` names a
+row of the ``sections`` table; a name of the form ``RHS600x20`` (D x t in mm, square) or
+``RHS600x400x20`` (D x B x t) is understood without a table row; ``-`` takes the default
+section (thesis 7.2: RHS D = 600 mm, t = 20 mm, steel: :data:`DEFAULT`). Properties (A,
+I, J) come from :mod:`cellwall.fe.sections`. Lengths m, areas m2, mass t.
+
+>>> parse_rhs_name("RHS600x400x20").t
+0.02
+>>> rhs_name(0.6, 0.016)
+'RHS600x16'
 """
 
 from __future__ import annotations
@@ -13,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cellwall.formats.errors import InputError
-from cellwall.formats.model import Model, Table
+from .errors import InputError
+from .model import Model, Table
 
 RHS_NAME = re.compile(r"^RHS(\d+(?:\.\d+)?)x(\d+(?:\.\d+)?)(?:x(\d+(?:\.\d+)?))?$", re.I)
 
@@ -53,7 +59,11 @@ def rhs_name(D: float, t: float, B: float | None = None) -> str:
     return f"RHS{mm(D)}x{mm(B)}x{mm(t)}"
 
 
+STEEL_DENSITY = 7850.0  # kg/m3 (EN 1993-1-1 3.2.6)
+
+
 def parse_rhs_name(name: str) -> SectionSpec | None:
+    """The RHS of a name like ``RHS600x20`` or ``RHS600x400x20`` (mm), else ``None``."""
     m = RHS_NAME.match(name)
     if not m:
         return None
@@ -61,6 +71,20 @@ def parse_rhs_name(name: str) -> SectionSpec | None:
     if c is None:
         return SectionSpec(name=name, D=a, B=a, t=b)
     return SectionSpec(name=name, D=a, B=b, t=c)
+
+
+DEFAULT = SectionSpec(name="RHS600x20", D=0.6, B=0.6, t=0.02)  # thesis 7.2
+
+
+def rhs(D: float, t: float, B: float | None = None) -> SectionSpec:
+    """The RHS section D x B x t (m) under its canonical name."""
+    B = D if B is None else B
+    return SectionSpec(name=rhs_name(D, t, B), D=D, B=B, t=t)
+
+
+def with_thickness(spec: SectionSpec, t: float) -> SectionSpec:
+    """``spec`` with wall thickness ``t`` (m), renamed."""
+    return rhs(spec.D, t, spec.B)
 
 
 def check_rhs(spec: SectionSpec, where: str = "") -> SectionSpec:
@@ -102,7 +126,7 @@ def table_specs(model: Model) -> dict[str, SectionSpec]:
     return out
 
 
-def resolve(model: Model, default: SectionSpec) -> tuple[list[SectionSpec], np.ndarray]:
+def resolve(model: Model, default: SectionSpec = DEFAULT) -> tuple[list[SectionSpec], np.ndarray]:
     """The distinct sections used by the lines and each line's index into them.
 
     Lines whose section is ``-``/empty take ``default``; names not in the table are read
@@ -153,3 +177,18 @@ def assign(model: Model, specs: list[SectionSpec], index: np.ndarray) -> None:
     model.lines["section"] = np.array([specs[k].name for k in index.tolist()], dtype=str)
     used = sorted(set(index.tolist()))
     model.tables["sections"] = sections_table([specs[k] for k in used])
+
+
+def areas(specs: list[SectionSpec]) -> np.ndarray:
+    """Cross-section areas (m2) of ``specs``."""
+    return np.array([s.to_fe().A for s in specs], float)
+
+
+def steel_mass(
+    model: Model, default: SectionSpec = DEFAULT, density: float = STEEL_DENSITY
+) -> float:
+    """Steel mass of the model's lines in tonnes: sum of A x length x density."""
+    if len(model.lines) == 0:
+        return 0.0
+    specs, index = resolve(model, default)
+    return float(np.sum(areas(specs)[index] * model.line_lengths()) * density / 1000.0)
