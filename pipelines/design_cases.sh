@@ -10,8 +10,8 @@ begin "${1:?usage: pipelines/design_cases.sh OUTDIR}"
 step loft cw-loft -o 0_surface.txt
 chain cell springs --size 7 --region "$here/data/centre.txt:5" --seed 1 -- cvt
 chain tri tri -L 6 --rsc 0 --seed 1
-chain rect rect --size-u 5 --size-v 5
-chain brick brick --size-u 5 --size-v 2.5
+chain rect rect --size 5 --height 5
+chain brick brick --size 5 --height 2.5
 for c in cell tri rect brick; do
     step "$c-reduce" cw-members "${c}_loaded.txt" --uniform -o "${c}_reduced.txt"
     step "$c-plot" cw-plot "${c}_reduced.txt" --kind stress --name "design case: $c" \

@@ -17,12 +17,12 @@ RSC=${RSC:-0.2}
 SEED=${SEED:-1}
 begin "${1:?usage: pipelines/snhm.sh OUTDIR}"
 step loft     cw-loft -o 0_surface.txt --dxf surface.dxf --segments 8 2 \
-              --segments-xlsx segments.xlsx --segments-dxf segments.dxf
+              --report segments.xlsx --segments-dxf segments.dxf
 step grid     cw-grid tri 0_surface.txt -L "$L" --rsc "$RSC" --seed "$SEED" -o 1_grid.txt
 step uvmap    cw-uvmap 1_grid.txt --surface 0_surface.txt -o 2_triangles.txt
 step mesh     cw-mesh hex 2_triangles.txt -o 3_wall.txt
 step loads    cw-loads 3_wall.txt -o 4_loaded.txt --report loads.xlsx
-step solve    cw-solve 4_loaded.txt -o 5_solved.txt --xlsx results.xlsx --vtu wall.vtu \
+step solve    cw-solve 4_loaded.txt -o 5_solved.txt --report results.xlsx --vtu wall.vtu \
               --dxf wall.dxf
 step members  cw-members 5_solved.txt -o 6_designed.txt --report members.xlsx --dxf members.dxf
 step check    cw-mesh check 3_wall.txt -o quality.xlsx

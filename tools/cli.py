@@ -1,71 +1,187 @@
-"""The plumbing every ``cw-*`` command shares.
+"""The plumbing every ``cw-*`` command shares (no engineering here).
 
+- :func:`command` declares a command: it adds ``-q/--quiet``, ``-v/--verbose`` and
+  ``--version``, sets the verbosity, turns the libraries' ``warnings`` into
+  ``cw-x: warning: ...`` lines and their :class:`InputError` into one
+  ``cw-x: error: SOURCE:PLACE: message`` line with exit status 2 (no traceback).
+- Bad options (a value out of range, an unknown flag) are one line and exit status 2 too.
+- SIGTERM is handled like Ctrl-C: temporary files are removed, the exit status is 130/143.
 - INPUT is a path or ``-`` (stdin); ``-o/--output`` a path or ``-`` (stdout, the default
   when stdout is a pipe); formats by extension or ``--from/--to``.
-- Diagnostics go to stderr; ``-q`` silences them, ``-v`` explains more.
-- Bad input ends with exit status 2 and one line ``cw-x: error: SOURCE:PLACE: message``.
 - Heavy modules (numpy included) are imported inside the commands, so ``--help`` is fast.
+
+The shared options themselves live in :mod:`cellwall.tools.options`.
 """
 
 from __future__ import annotations
 
 import functools
+import inspect
 import shlex
+import signal
 import sys
+import time
 from typing import Annotated
 
 import typer
+import typer.core
+
+try:  # typer >= 0.26 carries its own click
+    from typer import _click as click
+except ImportError:  # pragma: no cover - older typer on the real click
+    import click
 
 VERSION = "0.1.0"
-_level = 1  # 0 quiet, 1 normal, 2 verbose
-_prog = "cw"
+
+if hasattr(typer.core, "TyperArgument"):  # an argument's METAVAR says what it is: no '<str>'
+    _type_of = typer.core.TyperArgument.display_type_rich
+
+    def _argument_type(self, ctx):
+        return None if self.metavar else _type_of(self, ctx)
+
+    typer.core.TyperArgument.display_type_rich = _argument_type
 
 
+class _State:
+    level = 1  # 0 quiet, 1 normal, 2 verbose
+    prog = "cw"
+
+
+state = _State()
+
+
+# -- messages ------------------------------------------------------------------------------
+def setup(quiet: bool = False, verbose: bool = False) -> None:
+    state.level = 0 if quiet else (2 if verbose else 1)
+
+
+def prog() -> str:
+    """The running command's name (``cw-solve``)."""
+    return state.prog
+
+
+def info(msg: str) -> None:
+    """A summary line on stderr (silenced by ``-q``)."""
+    if state.level >= 1:
+        print(f"{state.prog}: {msg}", file=sys.stderr)
+
+
+def detail(msg: str) -> None:
+    """An explanation on stderr (only with ``-v``)."""
+    if state.level >= 2:
+        print(f"{state.prog}: {msg}", file=sys.stderr)
+
+
+def warn(msg: str) -> None:
+    """A warning on stderr (silenced by ``-q``)."""
+    if state.level >= 1:
+        print(f"{state.prog}: warning: {msg}", file=sys.stderr)
+
+
+def fail(msg: str, code: int = 2):
+    print(f"{state.prog}: error: {msg}", file=sys.stderr)
+    raise typer.Exit(code)
+
+
+def verbose() -> bool:
+    return state.level >= 2
+
+
+def quiet() -> bool:
+    return state.level == 0
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    warn(" ".join(str(message).split()))
+
+
+class Progress:
+    """Progress of a long step on stderr: a live counter with elapsed and remaining time
+    when stderr is a terminal (and not ``-q``), the ``-v`` detail lines otherwise."""
+
+    def __init__(self, what: str, total: int):
+        self.what, self.total = what, max(int(total), 1)
+        self.live = sys.stderr.isatty() and state.level == 1
+        self.t0 = time.perf_counter()
+
+    def __call__(self, step: int, move: float | None = None) -> None:
+        extra = "" if move is None else f", largest move {move:.1e} h"
+        if self.live:
+            el = time.perf_counter() - self.t0
+            left = el / max(step, 1) * max(self.total - step, 0)
+            bar = "#" * int(20 * min(step, self.total) / self.total)
+            end = "\n" if step >= self.total else ""
+            print(
+                f"\r{state.prog}: {self.what} [{bar:<20}] {step}/{self.total}{extra} "
+                f"{el:.0f} s, ~{left:.0f} s left ",
+                end=end,
+                file=sys.stderr,
+                flush=True,
+            )
+        else:
+            detail(f"{self.what} step {step}/{self.total}{extra}")
+
+    def done(self) -> None:
+        if self.live:
+            print(file=sys.stderr, flush=True)
+
+
+def progress(what: str, total: int) -> Progress:
+    return Progress(what, total)
+
+
+# -- the command decorator -----------------------------------------------------------------
 def _version_cb(ctx: typer.Context, value: bool) -> None:
     if value:
-        typer.echo(f"{ctx.find_root().info_name or _prog} (cellwall) {VERSION}")
+        typer.echo(f"{ctx.find_root().info_name or state.prog} (cellwall) {VERSION}")
         raise typer.Exit()
 
 
-# Options shared by every command (use as parameter annotations).
-InputArg = Annotated[
-    str,
-    typer.Argument(help="Input model: a path, or - for stdin.", show_default=True),
-]
-OutputOpt = Annotated[
-    str | None,
-    typer.Option(
-        "-o",
-        "--output",
-        help="Output path, or - for stdout (the default when stdout is a pipe). "
-        "The format follows the extension unless --to is given.",
-        show_default=False,
-    ),
-]
-FromOpt = Annotated[
-    str | None,
-    typer.Option("--from", help="Input format: native, pair, dxf, xlsx, vtu, vtk."),
-]
-ToOpt = Annotated[
-    str | None,
-    typer.Option("--to", help="Output format: native, pair, dxf, xlsx, vtu, vtk."),
-]
 QuietOpt = Annotated[bool, typer.Option("-q", "--quiet", help="Print nothing on stderr.")]
 VerboseOpt = Annotated[bool, typer.Option("-v", "--verbose", help="Explain more on stderr.")]
 VersionOpt = Annotated[
     bool | None,
     typer.Option("--version", callback=_version_cb, is_eager=True, help="Show the version."),
 ]
-SeedOpt = Annotated[
-    int, typer.Option("--seed", help="Seed of the random generator: same seed, same bytes.")
-]
+_COMMON = (
+    ("quiet", QuietOpt, False),
+    ("verbose", VerboseOpt, False),
+    ("version", VersionOpt, None),
+)
 
 
-def make_app(name: str) -> typer.Typer:
-    """A one-command typer application for ``cw-NAME``."""
+def _one_line_main(base, prog_name: str | None = None):
+    """A click command/group class whose usage errors are one line with exit status 2."""
+
+    class OneLine(base):
+        program = prog_name
+
+        def main(self, args=None, prog_name=None, standalone_mode=True, **extra):
+            if not standalone_mode:
+                return super().main(args, prog_name, standalone_mode=False, **extra)
+            name = prog_name or click.utils._detect_program_name()
+            try:
+                rv = super().main(args, name, standalone_mode=False, **extra)
+            except click.exceptions.ClickException as e:
+                where = self.program or (name.split()[0] if name else state.prog)
+                print(f"{where}: error: {e.format_message()} (see --help)", file=sys.stderr)
+                sys.exit(2)
+            except click.exceptions.Abort:
+                print(f"{state.prog}: error: interrupted", file=sys.stderr)
+                sys.exit(130)
+            sys.exit(rv if isinstance(rv, int) else 0)
+
+    OneLine.__name__ = base.__name__
+    return OneLine
+
+
+def make_app(name: str, help: str | None = None) -> typer.Typer:
+    """A typer application for ``cw-NAME`` (one command, or a group of subcommands)."""
     return typer.Typer(
         name=name,
-        add_completion=False,
+        help=help,
+        cls=_one_line_main(typer.core.TyperGroup, name),
+        add_completion=True,
         pretty_exceptions_enable=False,
         no_args_is_help=False,
         context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
@@ -73,72 +189,61 @@ def make_app(name: str) -> typer.Typer:
     )
 
 
-def setup(quiet: bool = False, verbose: bool = False) -> None:
-    global _level
-    _level = 0 if quiet else (2 if verbose else 1)
+def command(app: typer.Typer, help: str, name: str | None = None):
+    """Declare ``fn`` as a command of ``app``: shared -q/-v/--version, guarded errors.
+
+    The function receives its own parameters only; the verbosity is set before it runs.
+    """
+
+    def deco(fn):
+        guarded_fn = guarded(fn)
+
+        @functools.wraps(fn)
+        def wrapper(*args, quiet: bool = False, verbose: bool = False, version=None, **kw):
+            setup(quiet, verbose)
+            return guarded_fn(*args, **kw)
+
+        sig = inspect.signature(fn, eval_str=True)
+        params = list(sig.parameters.values()) + [
+            inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d, annotation=a)
+            for n, a, d in _COMMON
+        ]
+        wrapper.__signature__ = sig.replace(parameters=params)
+        wrapper.__annotations__ = {p.name: p.annotation for p in params}
+        del wrapper.__wrapped__  # typer reads the signature above, not fn's
+        cls = _one_line_main(typer.core.TyperCommand, app.info.name)
+        app.command(name=name, help=help, cls=cls)(wrapper)
+        return fn
+
+    return deco
 
 
-def info(msg: str) -> None:
-    """A summary line on stderr (silenced by ``-q``)."""
-    if _level >= 1:
-        print(f"{_prog}: {msg}", file=sys.stderr)
-
-
-def detail(msg: str) -> None:
-    """An explanation on stderr (only with ``-v``)."""
-    if _level >= 2:
-        print(f"{_prog}: {msg}", file=sys.stderr)
-
-
-def warn(msg: str) -> None:
-    """A warning on stderr (silenced by ``-q``)."""
-    if _level >= 1:
-        print(f"{_prog}: warning: {msg}", file=sys.stderr)
-
-
-def fail(msg: str, code: int = 2):
-    print(f"{_prog}: error: {msg}", file=sys.stderr)
-    raise typer.Exit(code)
-
-
-def verbose() -> bool:
-    return _level >= 2
-
-
-def command_line() -> str:
-    """The command line as typed, for the model's provenance."""
-    return " ".join([_prog] + [shlex.quote(a) for a in sys.argv[1:]])
-
-
-def resolve_output(output: str | None) -> str:
-    """``-o`` given, or stdout when it is a pipe; else a clear error."""
-    if output is not None:
-        return output
-    if not sys.stdout.isatty():
-        return "-"
-    fail("no output given: use -o PATH, or pipe stdout into another command")
-    raise AssertionError  # unreachable
-
-
-def guarded(fn):
-    """Turn the library's input errors into one line on stderr and exit status 2."""
-
+def _command_name(fn) -> str:
     module = fn.__module__.rsplit(".", 1)[-1]
     if module == "__main__":  # python -m cellwall.tools.NAME
         from pathlib import Path
 
         module = Path(sys.argv[0]).stem
-    prog = "cw-" + module
+    return "cw-" + module
+
+
+def guarded(fn):
+    """Turn the library's input errors into one line on stderr and exit status 2, and its
+    warnings into warning lines."""
+    prog_name = _command_name(fn)
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
+        import warnings
+
         from cellwall.formats.errors import InputError
 
-        global _prog
-        _prog = prog  # the command's own name, whatever modules it imports later
-
+        state.prog = prog_name  # the command's own name, whatever modules it imports later
         try:
-            return fn(*args, **kwargs)
+            with warnings.catch_warnings():
+                warnings.simplefilter("default")
+                warnings.showwarning = _show_warning
+                return fn(*args, **kwargs)
         except InputError as e:
             fail(str(e))
         except FileNotFoundError as e:
@@ -151,22 +256,65 @@ def guarded(fn):
             fail("out of memory (the model is too large for this machine)", 1)
         except KeyboardInterrupt:
             fail("interrupted", 130)
+        except BrokenPipeError:
+            raise
+        except OSError as e:  # disk full, read-only folder, ...
+            where = f"{e.filename}: " if getattr(e, "filename", None) else ""
+            fail(f"{where}{e.strerror or e}")
 
     return wrapper
 
 
+def _terminate(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def run(app: typer.Typer) -> None:
-    """Entry point: run ``app`` and map broken pipes to a quiet exit."""
+    """Entry point: run ``app``; SIGTERM cleans up like Ctrl-C; broken pipes exit quietly."""
+    try:
+        signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread
+        pass
     try:
         app()
     except BrokenPipeError:
         sys.exit(1)
 
 
+# -- reading and writing -------------------------------------------------------------------
+def command_line() -> str:
+    """The command line as typed, for the model's provenance."""
+    return " ".join([state.prog] + [shlex.quote(a) for a in sys.argv[1:]])
+
+
+def resolve_output(output: str | None) -> str:
+    """``-o`` given, or stdout when it is a pipe; else a clear error."""
+    if output is not None:
+        return output
+    if not sys.stdout.isatty():
+        return "-"
+    fail("no output given: use -o PATH, or pipe stdout into another command")
+    raise AssertionError  # unreachable
+
+
+def check_outputs(*paths: str | None) -> None:
+    """Refuse, before any work, outputs that cannot be written or that repeat."""
+    from cellwall.formats.errors import InputError
+    from cellwall.formats.io import check_writable
+
+    given = [p for p in paths if p and p != "-"]
+    if len(set(given)) != len(given):
+        raise InputError(f"the same output path is given twice: {' '.join(given)}")
+    for p in given:
+        check_writable(p)
+
+
 def read_input(path: str, fmt: str | None = None, **options):
     """Read the command's input model (path or ``-``)."""
     from cellwall.formats.io import read_model
 
+    if path == "-" and sys.stdin is not None and sys.stdin.isatty():
+        info("reading the model from the terminal (stdin); end with Ctrl-D")
     model = read_model(path, fmt, **options)
     detail(f"read {'<stdin>' if path == '-' else path}: {model.summary()}")
     return model
@@ -179,6 +327,24 @@ def save_workbook(wb, path: str) -> None:
     with atomic_path(path) as tmp:
         wb.save(tmp)
     info(f"wrote {path}")
+
+
+def record(model, step: str, **params) -> None:
+    """Put the effective parameters of this step into the model's meta: ``steps`` (the
+    chain of pattern steps, e.g. ``tri+hex``) and ``parameters`` (``grid.size=11.2 ...``),
+    which cw-compare reports; ``None`` values are left out."""
+    command = state.prog.removeprefix("cw-")
+    steps = [x for x in model.meta.get("steps", "").split("+") if x]
+    model.meta["steps"] = "+".join([*steps, step])
+    words = model.meta.get("parameters", "").split()
+    words += [
+        f"{command}.{k.replace('_', '-')}={v:g}"
+        if isinstance(v, float)
+        else f"{command}.{k.replace('_', '-')}={v}"
+        for k, v in params.items()
+        if v is not None
+    ]
+    model.meta["parameters"] = " ".join(words)
 
 
 def write_output(model, output: str | None, fmt: str | None = None, **options) -> None:

@@ -11,10 +11,14 @@ from . import cli
 app = cli.make_app("cw-compare")
 
 HELP = """Collect solved models into one comparison table: one row per model with its
-pattern and parameters (from the model's provenance), node and line counts, mean line
+pattern and parameters (the effective values the commands recorded in the model's meta;
+for older files, the command lines of its provenance), node and line counts, mean line
 length, glass thickness, load totals L1..L5, max |U| and |Uz| under ULS, max von Mises,
-buckling factor and steel weight. Writes CSV (-o, stdout when piped) and optionally a
-markdown table (--md). Units: m, kN, MPa, t."""
+buckling factor and steel weight. Writes the table (-o: .csv, .tsv, .md or .xlsx by the
+extension; CSV to stdout when piped) and optionally a markdown table (--md).
+Units: m, kN, MPa, t."""
+
+TABLE_FORMATS = (".csv", ".tsv", ".md", ".xlsx")
 
 SKIP = ("-o", "--output", "-q", "--quiet", "-v", "--verbose", "-")
 
@@ -47,7 +51,10 @@ def row(model, name: str, case: str = "ULS") -> dict[str, object]:
     import numpy as np
 
     steps, params = [], []
-    for cmd in model.provenance:
+    if "steps" in model.meta:
+        steps = [model.meta["steps"]]
+        params = model.meta.get("parameters", "").split()
+    for cmd in [] if steps else model.provenance:
         words = shlex.split(cmd)
         if not words or words[0] not in ("cw-grid", "cw-mesh"):
             continue
@@ -58,11 +65,7 @@ def row(model, name: str, case: str = "ULS") -> dict[str, object]:
                 nxt = rest[k + 1] if k + 1 < len(rest) else ""
                 params.append(f"{w} {nxt}" if nxt and not nxt.startswith("-") else w)
     pattern = "+".join(steps) or "-"
-    xyz = model.xyz
-    ends = model.line_nodes() if len(model.lines) else np.zeros((0, 2), int)
-    mean = (
-        float(np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1).mean()) if len(ends) else 0
-    )
+    mean = float(model.line_lengths().mean()) if len(model.lines) else 0
     s = model.tables.get("summary")
     r: dict[str, object] = {c: "" for c, _ in COLUMNS}
     r.update(
@@ -103,68 +106,114 @@ def markdown(rows: list[dict[str, object]], head: list[str] | None = None) -> st
     return "\n".join(lines) + "\n"
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def compare(
-    models: Annotated[list[str], typer.Argument(help="Solved model files (native text).")],
-    output: cli.OutputOpt = None,
-    md: Annotated[str | None, typer.Option(help="Also write a markdown table here.")] = None,
-    name: Annotated[
-        list[str] | None, typer.Option(help="Row names, one per model (default: file stems).")
+    models: Annotated[list[str], typer.Argument(metavar="MODEL...", help="Solved model files.")],
+    output: Annotated[
+        str | None,
+        typer.Option(
+            "-o",
+            "--output",
+            metavar="PATH",
+            help="The table: .csv, .tsv, .md or .xlsx by the extension; - for CSV on stdout "
+            "(the default when stdout is a pipe).",
+        ),
     ] = None,
-    case: Annotated[str, typer.Option(help="Combination the results columns report.")] = "ULS",
+    md: Annotated[
+        str | None, typer.Option(metavar="PATH", help="Also write a markdown table here.")
+    ] = None,
+    name: Annotated[
+        list[str] | None,
+        typer.Option(metavar="NAME", help="Row names, one per model (default: file stems)."),
+    ] = None,
+    case: Annotated[
+        str, typer.Option(metavar="CASE", help="Combination the results columns report.")
+    ] = "ULS",
     params: Annotated[
         str | None,
-        typer.Option(help="A sweep's parameter CSV: its columns join the rows by variant name."),
+        typer.Option(
+            metavar="PATH",
+            help="A sweep's parameter CSV: its columns join the rows by variant name.",
+        ),
     ] = None,
     png: Annotated[
         str | None,
-        typer.Option(help="Plot steel weight and max von Mises against --x (PNG)."),
+        typer.Option(metavar="PATH", help="Plot steel weight and max von Mises against --x (PNG)."),
     ] = None,
-    x: Annotated[str, typer.Option(help="Column for the plot's horizontal axis.")] = "grid.size",
-    series: Annotated[str, typer.Option(help="Column that splits the plot into series.")] = (
-        "grid.rsc"
-    ),
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    x: Annotated[
+        str, typer.Option(metavar="COLUMN", help="Column for the plot's horizontal axis.")
+    ] = "grid.size",
+    series: Annotated[
+        str, typer.Option(metavar="COLUMN", help="Column that splits the plot into series.")
+    ] = "grid.rsc",
 ) -> None:
-    cli.setup(quiet, verbose)
-    import csv
-    import io
     from pathlib import Path
 
     from cellwall.formats.errors import InputError
-    from cellwall.formats.io import atomic_path, read_model
 
     if name and len(name) != len(models):
         raise InputError(f"--name given {len(name)} times for {len(models)} models")
+    target = cli.resolve_output(output)
+    for path, allowed in ((target, TABLE_FORMATS), (md, (".md",)), (png, (".png",))):
+        if path and path != "-" and Path(path).suffix.lower() not in allowed:
+            raise InputError(f"cannot write this table here: use {', '.join(allowed)}", path)
+    cli.check_outputs(target, md, png)
     rows = []
     for k, path in enumerate(models):
-        m = read_model(path)
+        m = cli.read_input(path)
         rows.append(row(m, name[k] if name else Path(path).stem, case))
     fields = [c for c, _ in COLUMNS]
     if params:
         extra = join_params(rows, params)
         fields = fields[:1] + extra + fields[1:]
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
-    w.writeheader()
-    w.writerows(rows)
-    target = cli.resolve_output(output)
-    if target == "-":
-        print(buf.getvalue(), end="")
-    else:
-        with atomic_path(target) as tmp:
-            Path(tmp).write_text(buf.getvalue())
+    write_table(rows, fields, target)
+    if target != "-":
         cli.info(f"wrote {target} ({len(rows)} models)")
     if md:
-        with atomic_path(md) as tmp:
-            Path(tmp).write_text(markdown(rows, fields))
+        write_table(rows, fields, md)
         cli.info(f"wrote {md}")
     if png:
         plot_sweep(rows, png, x, series)
         cli.info(f"wrote {png}")
+
+
+def write_table(rows: list[dict[str, object]], fields: list[str], path: str) -> None:
+    """The rows as CSV/TSV (stdout for -), markdown or a workbook, by the extension."""
+    import csv
+    import io
+    from pathlib import Path
+
+    from cellwall.formats.io import atomic_path
+
+    suffix = Path(path).suffix.lower() if path != "-" else ".csv"
+    if suffix == ".xlsx":
+        from openpyxl import Workbook
+
+        wb = Workbook()
+        ws = wb.active
+        ws.title = "comparison"
+        ws.append(fields)
+        for r in rows:
+            ws.append([r[c] if r[c] != "" else None for c in fields])
+        ws.freeze_panes = "A2"
+        with atomic_path(path) as tmp:
+            wb.save(tmp)
+        return
+    if suffix == ".md":
+        text = markdown(rows, fields)
+    else:
+        buf = io.StringIO()
+        w = csv.DictWriter(
+            buf, fieldnames=fields, lineterminator="\n", delimiter="\t" if suffix == ".tsv" else ","
+        )
+        w.writeheader()
+        w.writerows(rows)
+        text = buf.getvalue()
+    if path == "-":
+        print(text, end="")
+        return
+    with atomic_path(path) as tmp:
+        Path(tmp).write_text(text, encoding="utf-8")
 
 
 def join_params(rows: list[dict[str, object]], path: str) -> list[str]:

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
 app = cli.make_app("cw-convert")
 
@@ -19,13 +20,12 @@ HELP = (
 )
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def convert(
-    input: cli.InputArg = "-",
-    output: cli.OutputOpt = None,
-    from_: cli.FromOpt = None,
-    to: cli.ToOpt = None,
+    input: opt.Input = "-",
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
     merge: Annotated[
         float | None,
         typer.Option(
@@ -35,11 +35,7 @@ def convert(
             "(thesis 7.1). Reading a DXF without ids always merges (default 1e-6 m).",
         ),
     ] = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     options = {"tol": merge} if merge is not None and cli_format(input, from_) == "dxf" else {}
     model = cli.read_input(input, from_, **options)
     if merge is not None:

@@ -7,47 +7,27 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
-app = cli.make_app("cw-grid")
-cli.add_group_version(app)
-app.info.help = (
+app = cli.make_app(
+    "cw-grid",
     "Grid points in the unfolded 2-D domain (x = u, y = v, metres), thesis 6.2, 6.4.1, 7.7. "
     "The domain comes from INPUT (a cw-loft surface file with a 'domain' table, or a "
-    "polygon file 'u v [edge]' per line), else the built-in SNHM domain. Boundary nodes "
-    "are tagged bottom/top/left/right (corners both), the others interior."
+    "polygon file 'u v [edge]' per line), else the built-in SNHM domain (said on stderr). "
+    "Boundary nodes are tagged bottom/top/left/right (corners both), the others interior.",
 )
+cli.add_group_version(app)
 
 DomainArg = Annotated[
     str | None,
-    typer.Argument(help="Surface model with a 'domain' table, or a polygon file; none: SNHM."),
-]
-SizeOpt = Annotated[float, typer.Option("--size", "-L", help="Grid size L (m).")]
-SeedOpt = Annotated[int, typer.Option("--seed", help="Random seed: same seed, same bytes.")]
-LocalSize = Annotated[
-    float | None, typer.Option("--size", "-L", help="Constant local point distance (m).")
-]
-SizeU = Annotated[
-    str | None,
-    typer.Option("--size-u", metavar="U:D,...", help="Distance by length u: '0:6,165:2' (m)."),
-]
-SizeV = Annotated[
-    str | None,
-    typer.Option("--size-v", metavar="V:D,...", help="Distance by height v: '0:6,33:2' (m)."),
-]
-Regions = Annotated[
-    list[str] | None,
-    typer.Option("--region", metavar="FILE:D", help="Polygon file and its distance (m); repeat."),
-]
-Image = Annotated[
-    str | None, typer.Option("--image", help="Grayscale image over the domain (black = small).")
-]
-ImageRange = Annotated[
-    str | None,
-    typer.Option("--image-range", metavar="DMIN:DMAX", help="Distances (m) for black:white."),
+    typer.Argument(
+        metavar="[DOMAIN]",
+        help="Surface model with a 'domain' table, or a polygon file; none: the SNHM domain.",
+    ),
 ]
 Results = Annotated[
     str | None,
-    typer.Option("--from-results", metavar="FILE", help="Results model for a node field."),
+    typer.Option("--from-results", metavar="PATH", help="Results model for a node field."),
 ]
 Rule = Annotated[
     str | None,
@@ -64,67 +44,48 @@ ResultsOn = Annotated[
         "--results-on", metavar="MODEL", help="Domain-space model with the results' node ids."
     ),
 ]
-Grade = Annotated[
-    float,
+Height = Annotated[
+    float | None,
     typer.Option(
-        "--grade", help="Gradient limit of the size field |grad h| (neighbours differ <= 1+g)."
+        "--height",
+        metavar="M",
+        callback=opt.positive,
+        help="Row spacing / course height (m); default: --size for rect, --size/2 for brick.",
     ),
 ]
+OldSizeU = Annotated[float | None, typer.Option("--size-u", hidden=True)]
+OldSizeV = Annotated[float | None, typer.Option("--size-v", hidden=True)]
 
 
-def progress(what: str, total: int):
-    """A step counter on stderr when it is a terminal (and not -q); the -v detail else."""
-    import sys
+def _domain(input, from_):
+    from cellwall.tools.patterns.model_io import load_input
 
-    live = sys.stderr.isatty() and not cli.verbose() and cli._level >= 1
-
-    def report(step: int, move: float) -> None:
-        if live:
-            end = "\n" if step >= total else ""
-            print(
-                f"\r{cli._prog}: {what} step {step}/{total}, largest move {move:.1e} h",
-                end=end,
-                file=sys.stderr,
-                flush=True,
-            )
-        else:
-            cli.detail(f"{what} step {step}: largest move {move:.2e} h")
-
-    return report
+    return load_input(input, lambda p: cli.read_input(p, from_))
 
 
-def _finish(model, output, to, summary: str) -> None:
-    cli.info(summary)
+def _finish(model, output, to, summary: str, input: str | None) -> None:
+    cli.info(summary + ("" if input is not None else " (no input: the built-in SNHM domain)"))
     cli.write_output(model, output, to)
 
 
-def _domain(input):
-    from cellwall.tools.patterns.model_io import load_input
-
-    return load_input(input, cli.read_input)
-
-
-def _check_positive(name: str, value: float) -> None:
-    import math
-
-    if not (math.isfinite(value) and value > 0):
-        from cellwall.formats.errors import InputError
-
-        raise InputError(f"{name} must be a number > 0, got {value:g}")
-
-
-@app.command(
-    help="Structured triangular grid (6.2.1), edge solution (6.2.3), randomness RSc (6.2.4)."
+@cli.command(
+    app, "Structured triangular grid (6.2.1), edge solution (6.2.3), randomness RSc (6.2.4)."
 )
-@cli.guarded
 def tri(
     input: DomainArg = None,
-    size: SizeOpt = 11.0,
+    size: opt.Size = 11.0,
     rsc: Annotated[
-        float, typer.Option("--rsc", help="Randomness: each interior point moves by [0, RSc*L].")
+        float,
+        typer.Option(
+            "--rsc",
+            metavar="R",
+            callback=opt._check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
+            help="Randomness: each interior point moves by [0, RSc*L].",
+        ),
     ] = 0.0,
     lean: Annotated[
-        float, typer.Option("--lean", help="Height increment of the row divisions (1/m).")
+        float,
+        typer.Option("--lean", metavar="1/M", help="Height increment of the row divisions (1/m)."),
     ] = 0.0,
     fit_height: Annotated[
         bool, typer.Option("--fit-height", help="Also divide the height into whole rows.")
@@ -132,164 +93,168 @@ def tri(
     no_edge: Annotated[
         bool, typer.Option("--no-edge-solution", help="Trim at the top edge instead.")
     ] = False,
-    seed: SeedOpt = 0,
-    output: cli.OutputOpt = None,
-    to: cli.ToOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    seed: opt.Seed = 0,
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
 ) -> None:
-    cli.setup(quiet, verbose)
-    _check_positive("--size", size)
-    if not 0 <= rsc < 0.5:
-        from cellwall.formats.errors import InputError
-
-        raise InputError(f"--rsc must be in [0, 0.5), got {rsc:g}")
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.structured import tri_grid
 
-    src, dom = _domain(input)
+    src, dom = _domain(input, from_)
     g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge)
-    m = pattern_model(
-        dom,
-        g.xy,
-        g.lines,
-        g.offsets,
-        g.cells,
-        src,
-        meta={"pattern": "tri", "grid_size": repr(g.size)},
-    )
+    m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "tri"})
+    cli.record(m, "tri", size=float(g.size), rsc=rsc, seed=seed, lean=lean or None)
     _finish(
         m,
         output,
         to,
         f"tri grid L = {g.size:.6g} m (rounded from {size:g}), {len(g.xy)} points, "
         f"{g.info['projected']} projected to / {g.info['moved_down']} moved down from the top edge",
+        input,
     )
 
 
-@app.command(help="Rectangular 'beam-column' grid (7.7): columns and rows at whole divisions.")
-@cli.guarded
+@cli.command(app, "Rectangular 'beam-column' grid (7.7): columns and rows at whole divisions.")
 def rect(
     input: DomainArg = None,
-    size_u: Annotated[float, typer.Option("--size-u", help="Column spacing (m).")] = 5.0,
-    size_v: Annotated[float, typer.Option("--size-v", help="Row spacing (m).")] = 5.0,
-    output: cli.OutputOpt = None,
-    to: cli.ToOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    size: Annotated[
+        float,
+        typer.Option(
+            "--size", "-L", metavar="M", callback=opt.positive, help="Column spacing (m)."
+        ),
+    ] = 5.0,
+    height: Height = None,
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
+    size_u: OldSizeU = None,
+    size_v: OldSizeV = None,
 ) -> None:
-    cli.setup(quiet, verbose)
-    _rectangular("rect", input, size_u, size_v, output, to)
+    u = size_u or size
+    _rectangular("rect", input, from_, u, size_v or height or u, output, to)
 
 
-@app.command(help="Brick-like grid (7.7): continuous rows, verticals offset by half a brick.")
-@cli.guarded
+@cli.command(app, "Brick-like grid (7.7): continuous rows, verticals offset by half a brick.")
 def brick(
     input: DomainArg = None,
-    size_u: Annotated[float, typer.Option("--size-u", help="Brick length (m).")] = 5.0,
-    size_v: Annotated[float, typer.Option("--size-v", help="Course height (m).")] = 2.5,
-    output: cli.OutputOpt = None,
-    to: cli.ToOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    size: Annotated[
+        float,
+        typer.Option("--size", "-L", metavar="M", callback=opt.positive, help="Brick length (m)."),
+    ] = 5.0,
+    height: Height = None,
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
+    size_u: OldSizeU = None,
+    size_v: OldSizeV = None,
 ) -> None:
-    cli.setup(quiet, verbose)
-    _rectangular("brick", input, size_u, size_v, output, to)
+    u = size_u or size
+    _rectangular("brick", input, from_, u, size_v or height or u / 2, output, to)
 
 
-def _rectangular(pattern: str, input, size_u: float, size_v: float, output, to) -> None:
+def _rectangular(pattern: str, input, from_, size_u: float, size_v: float, output, to) -> None:
     """The rect and brick grids: build, wrap as a pattern model, write."""
-    _check_positive("--size-u", size_u)
-    _check_positive("--size-v", size_v)
+    from cellwall.formats.errors import InputError
     from cellwall.tools.patterns import structured
     from cellwall.tools.patterns.model_io import pattern_model
 
-    src, dom = _domain(input)
+    for name, v in (("--size", size_u), ("--height", size_v)):
+        if not v > 0:
+            raise InputError(f"{name} must be a number > 0, got {v:g}")
+    src, dom = _domain(input, from_)
     g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": pattern})
+    cli.record(m, pattern, size=float(g.info["size_u"]), height=float(g.info["size_v"]))
     _finish(
         m,
         output,
         to,
         f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
+        input,
     )
 
 
-def _field(dom, size, size_u, size_v, region, image, image_range, results, rule, results_on, grade):
+def _field(dom, kw):
     from cellwall.tools.patterns.model_io import size_field
 
-    return size_field(
-        dom,
-        size,
-        size_u,
-        size_v,
-        region,
-        image,
-        image_range,
-        results,
-        rule,
-        results_on,
-        grade,
-        cli.read_input,
-    )
+    return size_field(dom, **kw, read_model=cli.read_input)
 
 
-@app.command(help="Attract-and-repel points (6.4.1) following a size field; count estimated.")
-@cli.guarded
+@cli.command(app, "Attract-and-repel points (6.4.1) following a size field; count estimated.")
 def springs(
     input: DomainArg = None,
-    size: LocalSize = None,
-    size_u: SizeU = None,
-    size_v: SizeV = None,
-    region: Regions = None,
-    image: Image = None,
-    image_range: ImageRange = None,
+    size: opt.LocalSize = None,
+    size_u: opt.SizeU = None,
+    size_v: opt.SizeV = None,
+    region: opt.Regions = None,
+    image: opt.Image = None,
+    image_range: opt.ImageRange = None,
     from_results: Results = None,
     rule: Rule = None,
     results_on: ResultsOn = None,
-    grade: Grade = 0.2,
-    iterations: Annotated[int, typer.Option("--iterations", help="Most spring steps.")] = 20,
+    grade: opt.Grade = 0.2,
+    iterations: Annotated[
+        int,
+        typer.Option(
+            "--iterations",
+            metavar="N",
+            callback=opt.at_least_one,
+            help="Most spring steps (each moves every interior point once).",
+        ),
+    ] = 20,
     count: Annotated[
-        int | None, typer.Option("--count", help="Interior points (default: estimated).")
+        int | None,
+        typer.Option(
+            "--count",
+            metavar="N",
+            callback=opt.at_least_one,
+            help="Interior points (default: estimated).",
+        ),
     ] = None,
     pressure: Annotated[
         float,
         typer.Option(
             "--pressure",
+            metavar="P",
+            callback=opt.non_negative,
             help="0: the thesis's attract and repel springs. P > 0: repelling springs "
             "whose rest lengths fill the area with P extra (DistMesh), better shapes.",
         ),
     ] = 0.0,
-    seed: SeedOpt = 0,
-    output: cli.OutputOpt = None,
-    to: cli.ToOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    seed: opt.Seed = 0,
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.unstructured import springs as run
 
-    src, dom = _domain(input)
+    src, dom = _domain(input, from_)
     field = _field(
-        dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade
-    )
-    xy, fixed, info = run(
         dom,
-        field,
-        seed=seed,
-        iterations=iterations,
-        count=count,
-        pressure=pressure,
-        progress=progress("springs", iterations),
+        dict(
+            size=size,
+            size_u=size_u,
+            size_v=size_v,
+            regions=region,
+            image=image,
+            image_range=image_range,
+            results=from_results,
+            rule=rule,
+            results_on=results_on,
+            grade=grade,
+        ),
     )
+    bar = cli.progress("springs", iterations)
+    xy, fixed, info = run(
+        dom, field, seed=seed, iterations=iterations, count=count, pressure=pressure, progress=bar
+    )
+    bar.done()
     m = pattern_model(
         dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "springs"}
     )
+    cli.record(m, "springs", size=size, seed=seed, pressure=pressure or None)
     _finish(
         m,
         output,
@@ -297,44 +262,55 @@ def springs(
         f"springs: {info['boundary']} boundary + {info['interior']} interior points "
         f"(estimate {info['estimate']:.0f}), {info['iterations']} steps, "
         f"{info['reinserted']} re-inserted",
+        input,
     )
 
 
-@app.command(help="Circle packing 2 (Appendix A): selection and removal from a dense grid.")
-@cli.guarded
+@cli.command(app, "Circle packing 2 (Appendix A): selection and removal from a dense grid.")
 def packing(
     input: DomainArg = None,
-    size: LocalSize = None,
-    size_u: SizeU = None,
-    size_v: SizeV = None,
-    region: Regions = None,
-    image: Image = None,
-    image_range: ImageRange = None,
+    size: opt.LocalSize = None,
+    size_u: opt.SizeU = None,
+    size_v: opt.SizeV = None,
+    region: opt.Regions = None,
+    image: opt.Image = None,
+    image_range: opt.ImageRange = None,
     from_results: Results = None,
     rule: Rule = None,
     results_on: ResultsOn = None,
-    grade: Grade = 0.2,
+    grade: opt.Grade = 0.2,
     ratio: Annotated[
-        float, typer.Option("--ratio", help="Circle diameter / local distance.")
+        float,
+        typer.Option(
+            "--ratio", metavar="R", callback=opt.positive, help="Circle diameter / local distance."
+        ),
     ] = 0.69,
-    seed: SeedOpt = 0,
-    output: cli.OutputOpt = None,
-    to: cli.ToOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    seed: opt.Seed = 0,
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
 ) -> None:
-    cli.setup(quiet, verbose)
-    _check_positive("--ratio", ratio)
     import numpy as np
 
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run
 
-    src, dom = _domain(input)
+    src, dom = _domain(input, from_)
     field = _field(
-        dom, size, size_u, size_v, region, image, image_range, from_results, rule, results_on, grade
+        dom,
+        dict(
+            size=size,
+            size_u=size_u,
+            size_v=size_v,
+            regions=region,
+            image=image,
+            image_range=image_range,
+            results=from_results,
+            rule=rule,
+            results_on=results_on,
+            grade=grade,
+        ),
     )
     b = boundary_points(dom, field)
     inner = run(dom, field, seed=seed, ratio=ratio, fixed=b)
@@ -342,12 +318,14 @@ def packing(
     m = pattern_model(
         dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "packing"}
     )
+    cli.record(m, "packing", size=size, ratio=ratio, seed=seed)
     _finish(
         m,
         output,
         to,
         f"packing: {len(b)} boundary + {len(inner)} interior points "
         f"(estimate {field.count_estimate(dom):.0f})",
+        input,
     )
 
 

@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
 app = cli.make_app("cw-loads")
 
@@ -25,13 +26,12 @@ the model's roof_span table (written by cw-loft), else the built-in SNHM law. Pr
 total force of every case (kN) on stderr. Units: m, kN, kN/m2."""
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def loads(
-    input: cli.InputArg = "-",
-    output: cli.OutputOpt = None,
-    from_: cli.FromOpt = None,
-    to: cli.ToOpt = None,
+    input: opt.Input = "-",
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
     span_law: Annotated[
         str | None,
         typer.Option(help="Roof span law file: 'length span' per line (m)."),
@@ -77,18 +77,11 @@ def loads(
             help="Extra combination NAME=1.2*L1+1.35*L3 (repeatable); SLS and ULS are built in.",
         ),
     ] = None,
-    report: Annotated[
-        str | None, typer.Option(help="Also write the totals table to this .xlsx file.")
-    ] = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    report: opt.Report = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     from cellwall.formats.errors import InputError
 
     from .design import loads as L
-    from cellwall.formats.sections import SectionSpec, resolve
 
     for name, v in (("--glass-span", glass_span), ("--glass-area", glass_area)):
         allowed = ("edge", "diameter") if name == "--glass-span" else ("cells", "hex")
@@ -110,12 +103,11 @@ def loads(
     )
     extra = dict(L.parse_combination(c) for c in (combination or []))
     settings.combinations.update(extra)
+    cli.check_outputs(cli.resolve_output(output), report)
     model = cli.read_input(input, from_)
     law, law_source = _span_law(model, span_law)
     rep = L.generate(model, law, settings, law_source)
-    specs, index = resolve(model, SectionSpec(name="RHS600x20"))
-    area = _areas(specs)[index]
-    sw = L.self_weight_total(model, area, 7850.0)
+    sw = model.steel_mass() * L.G  # t x m/s2 = kN
     totals = L.case_totals(model, sw)
     cli.info(
         f"top edge {rep.top_length:.2f} m, {rep.top_nodes} nodes, loaded roof area "
@@ -141,12 +133,6 @@ def _span_law(model, path):
     surf = load_surface(None)
     t = surf.roof_span_table()
     return span_law_from_table(t, "built-in SNHM span law"), "built-in SNHM span law"
-
-
-def _areas(specs):
-    import numpy as np
-
-    return np.array([s.to_fe().A for s in specs])
 
 
 def _totals_rows(model, totals):

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
 app = cli.make_app("cw-loft")
 
@@ -22,14 +23,13 @@ HELP = (
 )
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def loft(
     curves: Annotated[
         list[str] | None,
         typer.Argument(help="BOTTOM TOP point files, or one DXF; none = the SNHM default."),
     ] = None,
-    output: cli.OutputOpt = None,
+    output: opt.Output = None,
     degree: Annotated[int, typer.Option(help="Degree of the B-spline curves.")] = 3,
     top_law: Annotated[
         str | None,
@@ -66,24 +66,26 @@ def loft(
             "--segments",
             metavar="NU NV",
             help="Cut the surface into NU x NV fabrication pieces (thesis 6.1): a [segments] "
-            "table in the surface file, and --segments-xlsx and/or --segments-dxf.",
+            "table in the surface file, and --report (workbook) and/or --segments-dxf.",
         ),
     ] = None,
-    segments_xlsx: Annotated[
-        str | None, typer.Option(metavar="PATH", help="Pieces to xlsx, one row per piece.")
+    report: Annotated[
+        str | None,
+        typer.Option(
+            "--report", metavar="PATH", help="The pieces to a workbook (.xlsx), one row each."
+        ),
     ] = None,
     segments_dxf: Annotated[
         str | None, typer.Option(metavar="PATH", help="Pieces to DXF, one layer per piece.")
     ] = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    to: opt.To = None,
+    segments_xlsx: Annotated[str | None, typer.Option("--segments-xlsx", hidden=True)] = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     from cellwall.formats.errors import InputError
 
+    segments_xlsx = report or segments_xlsx  # --segments-xlsx: the old spelling
     if segments is None and (segments_xlsx or segments_dxf):
-        raise InputError("--segments-xlsx/--segments-dxf need --segments NU NV")
+        raise InputError("--report/--segments-xlsx/--segments-dxf need --segments NU NV")
     if segments is not None and min(segments) < 1:
         raise InputError("--segments NU NV must be positive integers")
     target = cli.resolve_output(output)
@@ -100,7 +102,7 @@ def loft(
         pieces = cut(surface, *segments)
         model.tables["segments"] = segments_table(pieces)
     model.provenance.append(cli.command_line())
-    _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf)
+    _write_all(model, surface, target, to, dxf, pieces, segments_xlsx, segments_dxf)
     _summary(model, surface, pieces)
 
 
@@ -128,13 +130,15 @@ def _summary(model, surface, pieces) -> None:
         cli.info(f"{len(pieces)} segments, total area {sum(p.area for p in pieces):.1f} m2")
 
 
-def _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf) -> None:
+def _write_all(model, surface, target, to, dxf, pieces, segments_xlsx, segments_dxf) -> None:
     """Write every output to a temporary file first; rename them all only if all worked."""
     from cellwall.formats.io import atomic_paths, write_model
+    from cellwall.formats.registry import carrier_for
 
     jobs = []
     if target != "-":
-        jobs.append((target, lambda p: write_model(model, p, "native")))
+        fmt = carrier_for(target, to, role="write").name  # by the extension, or --to
+        jobs.append((target, lambda p: write_model(model, p, fmt)))
     if dxf:
         from cellwall.tools.surface.drawing import surface_dxf
 
@@ -156,7 +160,7 @@ def _write_all(model, surface, target, dxf, pieces, segments_xlsx, segments_dxf)
         for tmp, (_, job) in zip(tmps, jobs, strict=True):
             job(tmp)
     if target == "-":
-        write_model(model, "-", "native")
+        write_model(model, "-", to)
     for p in paths:
         cli.info(f"wrote {p}")
 

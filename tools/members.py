@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
 app = cli.make_app("cw-members")
 
@@ -22,39 +23,70 @@ smallest uniform section that still passes (the design principle of thesis 7.7).
 --uniform        scale the uniform section (D/t fixed) down until a criterion fails
 
 Candidates keep the outer size D x B; the start thickness is a candidate too, so a
-passing uniform start never gets heavier. Criteria: von Mises <= --allowable and the
-first buckling factor >= --buckling-min, under --case (ULS). Writes the sized and
-re-analysed model; --report writes an xlsx with groups, weights, utilisation histogram
-and iterations; --dxf a drawing with a layer and colour per thickness group."""
+passing uniform start never gets heavier. Criteria (--criteria): von Mises <= --allowable
+(a line criterion: each line sized) and the first buckling factor >= --buckling-min (a
+global one: the thinnest candidate is raised until it passes), under --case (ULS); add
+'deflection' for span / --deflection-ratio under SLS. Writes the sized and re-analysed
+model; --report writes a workbook with groups, weights, utilisation histogram and
+iterations; --dxf a drawing with a layer and colour per thickness group."""
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def members(
-    input: cli.InputArg = "-",
-    output: cli.OutputOpt = None,
-    from_: cli.FromOpt = None,
-    to: cli.ToOpt = None,
-    method: Annotated[str, typer.Option(help="stress, region or line.")] = "stress",
+    input: opt.Input = "-",
+    output: opt.Output = None,
+    from_: opt.From = None,
+    to: opt.To = None,
+    method: Annotated[
+        str,
+        typer.Option(metavar="stress|region|line", callback=opt.choice("stress", "region", "line")),
+    ] = "stress",
     thicknesses: Annotated[
-        str, typer.Option(help="Candidate wall thicknesses in mm, comma separated.")
+        str,
+        typer.Option(metavar="MM,...", help="Candidate wall thicknesses in mm, comma separated."),
     ] = "24,18,14,8",
     uniform: Annotated[
         bool, typer.Option(help="Design principle of 7.7: reduce a uniform section (D/t fixed).")
     ] = False,
-    D: Annotated[float, typer.Option("--D", help="Start RHS depth D (m) for '-' lines.")] = 0.6,
-    t: Annotated[
-        float, typer.Option("--t", help="Start RHS thickness t (m) for '-' lines.")
-    ] = 0.02,
-    allowable: Annotated[float, typer.Option(help="Allowable von Mises stress (MPa).")] = 400.0,
-    buckling_min: Annotated[float, typer.Option(help="Minimum buckling factor.")] = 6.0,
-    case: Annotated[str, typer.Option(help="Design case or combination.")] = "ULS",
-    max_iter: Annotated[int, typer.Option(help="Iteration cap.")] = 10,
-    regions: Annotated[int, typer.Option(help="Number of regions for --method region.")] = 3,
-    region_axis: Annotated[str, typer.Option(help="Region bands along z, u, x or y.")] = "z",
-    stress: Annotated[str, typer.Option(help="Stress convention: thin-walled or gsa.")] = (
-        "thin-walled"
-    ),
+    D: opt.SectionD = 0.6,
+    B: opt.SectionB = None,
+    t: opt.SectionT = 0.02,
+    allowable: opt.Allowable = 400.0,
+    buckling_min: opt.BucklingMin = 6.0,
+    deflection_ratio: opt.DeflectionRatio = 200.0,
+    span: opt.Span = None,
+    criteria: Annotated[
+        str,
+        typer.Option(
+            metavar="KEY,...", help="Criteria sized against: stress, buckling, deflection, ..."
+        ),
+    ] = "stress,buckling",
+    case: Annotated[
+        str, typer.Option("--case", metavar="CASE", help="Design case or combination.")
+    ] = "ULS",
+    max_iter: Annotated[
+        int,
+        typer.Option(
+            metavar="N",
+            callback=opt.at_least_one,
+            help="Most sizing rounds (each re-analyses the wall) before a criterion is raised.",
+        ),
+    ] = 10,
+    regions: Annotated[
+        int,
+        typer.Option(
+            metavar="N", callback=opt.at_least_one, help="Number of regions for --method region."
+        ),
+    ] = 3,
+    region_axis: Annotated[
+        str,
+        typer.Option(
+            metavar="z|u|x|y",
+            callback=opt.choice("z", "u", "x", "y"),
+            help="Region bands along this axis.",
+        ),
+    ] = "z",
+    stress: opt.Stress = "thin-walled",
     match_weight: Annotated[
         str | None,
         typer.Option(
@@ -63,39 +95,39 @@ def members(
             "MODEL (thesis 7.5: comparisons at equal self-weight); then re-analyse.",
         ),
     ] = None,
-    report: Annotated[str | None, typer.Option(help="Write the design report (.xlsx).")] = None,
+    report: opt.Report = None,
     dxf: Annotated[
-        str | None, typer.Option(help="Write a DXF with a layer per thickness group.")
+        str | None,
+        typer.Option(
+            "--dxf", metavar="PATH", help="Also write a DXF with a layer per thickness group."
+        ),
     ] = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     import numpy as np
 
     from cellwall.formats.errors import InputError
+    from cellwall.formats.sections import rhs
 
     from .design import analysis as A
+    from .design import criteria as C
     from .design import members as M
-    from .design.report import criteria_text, summary_text
-    from cellwall.formats.sections import SectionSpec, rhs_name
+    from .design import report as R
     from .design.validity import check_model
-    from .solve import prepare_supports
 
-    try:
-        cands = tuple(float(x) / 1000 for x in thicknesses.split(",") if x.strip())
-    except ValueError:
-        raise InputError(f"--thicknesses must be numbers in mm, got {thicknesses!r}") from None
-    if not cands or min(cands) <= 0:
-        raise InputError("--thicknesses must be > 0")
+    cands = _thicknesses(thicknesses)
     if method == "line":
         lo, hi = min(cands), max(cands)
         cands = tuple(np.arange(round(lo * 1000), round(hi * 1000) + 1) / 1000)
-    if region_axis not in ("z", "u", "x", "y"):
-        raise InputError(f"--region-axis must be z, u, x or y, got {region_axis!r}")
-    if regions < 1 or max_iter < 1:
-        raise InputError("--regions and --max-iter must be >= 1")
+    keys = tuple(k.strip() for k in criteria.split(",") if k.strip())
+    chosen = C.thesis_criteria(
+        allowable,
+        deflection_ratio,
+        span,
+        buckling_min,
+        stress_case=case,
+        buckling_case=case,
+        keys=keys,
+    )
     settings = M.SizingSettings(
         method=method,
         candidates=cands,
@@ -106,43 +138,36 @@ def members(
         regions=regions,
         region_axis=region_axis,
         convention="gsa" if stress == "gsa" else "thin_walled",
+        criteria=chosen,
     )
+    cli.check_outputs(cli.resolve_output(output), report, dxf)
     model = cli.read_input(input, from_)
-    prepare_supports(model, None)
+    A.prepare_supports(model, None)
     for w in check_model(model):
         cli.warn(w)
-    default = SectionSpec(name=rhs_name(D, t), D=D, B=D, t=t)
+    default = rhs(D, t, B)
     if match_weight:
-        from cellwall.formats.io import read_model
-
-        ref = read_model(match_weight)
-        if "summary" not in ref.tables or len(ref.tables["summary"]) == 0:
-            raise InputError("not a solved model (no summary table)", match_weight)
-        target = float(ref.tables["summary"]["steel_t"][0])
-        start = _uniform_start(model, default)
-        tt = M.thickness_for_weight(model, target, start.D, start.B)
-        sp = SectionSpec(name=rhs_name(start.D, tt, start.B), D=start.D, B=start.B, t=tt)
-        m2 = model.copy()
-        m2.lines["section"] = np.full(len(m2.lines), "-")
-        m2.tables.pop("sections", None)
-        an = M._analyse(m2, [sp], np.zeros(len(m2.lines), np.int64), settings)
+        ref = cli.read_input(match_weight)
+        try:
+            sp, an = M.equal_weight(model, default, ref, settings)
+        except InputError as e:
+            raise e.located(match_weight) from None
         cli.info(
-            f"equal weight: {sp.name} (t {tt * 1000:.2f} mm) gives {A.steel_weight(an):.1f} t, "
+            f"equal weight: {sp.name} (t {sp.t * 1000:.2f} mm) gives {A.steel_weight(an):.1f} t, "
             f"the weight of {match_weight}"
         )
-        iterations, thickness = [], np.full(len(model.lines), tt)
+        iterations, thickness = [], np.full(len(model.lines), sp.t)
     elif uniform:
         red = M.uniform_reduction(
             model,
-            _uniform_start(model, default),
+            M.uniform_start(model, default),
             settings,
             log=lambda r: cli.detail(
                 f"scale {r[0]:.4f}: max vM {r[1]:.1f} MPa, buckling {r[2]:.2f} "
                 f"{'pass' if r[3] else 'fail'}"
             ),
         )
-        an = red.analysis
-        sp = red.section
+        an, sp = red.analysis, red.section
         cli.info(
             f"design principle (7.7): last passing uniform section {sp.name} "
             f"(D {sp.D * 1000:.1f} mm, t {sp.t * 1000:.2f} mm, scale {red.scale:.3f}); "
@@ -150,15 +175,9 @@ def members(
         )
         iterations, thickness = [], np.full(len(model.lines), sp.t)
     else:
-        res = M.size_members(
-            model,
-            default,
-            settings,
-            log=lambda it: cli.detail(
-                f"iteration {it.number}: {it.weight:.1f} t, max vM {it.max_von_mises:.1f} MPa, "
-                f"buckling {it.buckling:.2f}, {it.changed} lines changed"
-            ),
-        )
+        bar = cli.progress("sizing", max_iter)
+        res = M.size_members(model, default, settings, log=lambda it: _log(it, bar))
+        bar.done()
         an, iterations, thickness = res.analysis, res.iterations, res.thickness
         state = "converged" if res.converged else "stopped at the iteration cap"
         if res.oscillation:
@@ -168,136 +187,41 @@ def members(
             f"steel {A.steel_weight(an):.1f} t (uniform start {res.start_weight:.1f} t)"
             + (f"; {res.note}" if res.note else "")
         )
-    crit = A.check_criteria(
-        an,
-        A.Criteria(
-            allowable=allowable, buckling_min=buckling_min, stress_case=case, buckling_case=case
-        ),
-    )
+    crit = C.check(an, chosen)
     out = A.write_results(an, crit)
-    groups = group_table(an, thickness)
+    groups = M.group_table(an, thickness, case)
     out.tables["member_groups"] = groups
-    cli.info("groups:\n" + groups_text(groups))
-    cli.info("summary:\n" + summary_text(out.tables["summary"]))
-    cli.info("criteria:\n" + criteria_text(crit))
+    out.meta["sections"] = " ".join(sorted(set(out.lines["section"].astype(str).tolist())))
+    cli.info("groups:\n" + R.groups_text(groups))
+    cli.info("summary:\n" + R.summary_text(out.tables["summary"]))
+    cli.info("criteria:\n" + R.criteria_text(crit))
     if report:
-        write_report(report, groups, iterations, an, case, allowable)
+        cli.save_workbook(R.members_workbook(groups, iterations, an, case, allowable), report)
     if dxf:
-        write_group_dxf(out, thickness, dxf)
+        R.write_group_dxf(out, thickness, dxf)
+        cli.info(f"wrote {dxf}")
     cli.write_output(out, output, to)
 
 
-def _uniform_start(model, default):
-    from cellwall.formats.sections import resolve
-
-    specs, _ = resolve(model, default)
-    return specs[0] if len(specs) == 1 else default
-
-
-def group_table(an, thickness):
-    import numpy as np
-
-    from cellwall.formats.model import Table
-
-    x = an.frame.nodes
-    e = an.frame.elements
-    length = np.linalg.norm(x[e[:, 1]] - x[e[:, 0]], axis=1)
-    A_ = an.frame.section_properties()["A"]
-    mass = A_ * length * an.frame.material.density / 1000
-    vm = an.stresses[next(iter(an.stresses))].max
-    uniq = np.unique(thickness)[::-1]
-    rows = {"t_mm": [], "lines": [], "length_m": [], "steel_t": [], "max_von_mises": []}
-    for t in uniq:
-        sel = thickness == t
-        rows["t_mm"].append(t * 1000)
-        rows["lines"].append(int(sel.sum()))
-        rows["length_m"].append(float(length[sel].sum()))
-        rows["steel_t"].append(float(mass[sel].sum()))
-        rows["max_von_mises"].append(float(np.nanmax(vm[sel])))
-    t = Table({k: np.asarray(v) for k, v in rows.items()})
-    t["lines"] = t["lines"].astype(np.int64)
-    return t
-
-
-def groups_text(t) -> str:
-    rows = [f"  {'t [mm]':>7} {'lines':>6} {'length [m]':>11} {'steel [t]':>10}"]
-    for k in range(len(t)):
-        rows.append(
-            f"  {t['t_mm'][k]:7.1f} {t['lines'][k]:6d} {t['length_m'][k]:11.1f} "
-            f"{t['steel_t'][k]:10.2f}"
-        )
-    rows.append(
-        f"  {'total':>7} {int(t['lines'].sum()):6d} {t['length_m'].sum():11.1f} "
-        f"{t['steel_t'].sum():10.2f}"
+def _log(it, bar) -> None:
+    bar(it.number)
+    cli.detail(
+        f"iteration {it.number}: {it.weight:.1f} t, max vM {it.max_von_mises:.1f} MPa, "
+        f"buckling {it.buckling:.2f}, {it.changed} lines changed"
     )
-    return "\n".join(rows)
 
 
-def write_report(path, groups, iterations, an, case, allowable) -> None:
-    import numpy as np
-    from openpyxl import Workbook
+def _thicknesses(text: str) -> tuple[float, ...]:
+    """Candidate thicknesses (m) from 'mm,mm,...'."""
+    from cellwall.formats.errors import InputError
 
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "groups"
-    ws.append(["t [mm]", "lines", "length [m]", "steel [t]", "max von Mises [MPa]"])
-    for k in range(len(groups)):
-        ws.append([float(groups[c][k]) for c in groups.names])
-    ws.append(
-        [
-            "total",
-            int(groups["lines"].sum()),
-            float(groups["length_m"].sum()),
-            float(groups["steel_t"].sum()),
-        ]
-    )
-    ws.freeze_panes = "A2"
-    wi = wb.create_sheet("iterations")
-    wi.append(["iteration", "steel [t]", "max von Mises [MPa]", "buckling factor", "changed"])
-    for it in iterations:
-        wi.append(
-            [
-                it.number,
-                it.weight,
-                it.max_von_mises,
-                it.buckling if np.isfinite(it.buckling) else None,
-                it.changed,
-            ]
-        )
-    wu = wb.create_sheet("utilisation")
-    wu.append(["utilisation from", "to", "lines"])
-    u = an.stresses[case].max / allowable
-    edges = np.append(np.arange(0, 1.01, 0.1), np.inf)
-    hist, _ = np.histogram(np.nan_to_num(u), bins=edges)
-    for lo, hi, n in zip(edges[:-1], edges[1:], hist, strict=True):
-        wu.append([float(lo), float(hi) if np.isfinite(hi) else "above", int(n)])
-    cli.save_workbook(wb, path)
-
-
-def write_group_dxf(model, thickness, path) -> None:
-    import ezdxf
-    import numpy as np
-
-    from cellwall.formats.io import atomic_path
-
-    doc = ezdxf.new("R2010")
-    doc.header["$INSUNITS"] = 6
-    msp = doc.modelspace()
-    ends = model.line_nodes()
-    xyz = model.xyz
-    uniq = np.unique(thickness)[::-1]
-    for k, t in enumerate(uniq):
-        layer = doc.layers.add(f"T{t * 1000:g}MM")
-        layer.color = [1, 2, 3, 4, 5, 6, 30, 140, 200][k % 9]
-    for k in range(len(ends)):
-        msp.add_line(
-            tuple(xyz[ends[k, 0]]),
-            tuple(xyz[ends[k, 1]]),
-            dxfattribs={"layer": f"T{thickness[k] * 1000:g}MM"},
-        )
-    with atomic_path(path) as tmp:
-        doc.saveas(tmp)
-    cli.info(f"wrote {path}")
+    try:
+        cands = tuple(float(x) / 1000 for x in text.split(",") if x.strip())
+    except ValueError:
+        raise InputError(f"--thicknesses must be numbers in mm, got {text!r}") from None
+    if not cands or min(cands) <= 0:
+        raise InputError("--thicknesses must be > 0")
+    return cands
 
 
 def main() -> None:

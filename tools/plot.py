@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
 app = cli.make_app("cw-plot")
 
@@ -23,10 +24,9 @@ segments  the fabrication segments of a surface file (cw-loft --segments)
 The title names the model (--name, default the input file name) and the load case."""
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def plot(
-    input: cli.InputArg = "-",
+    input: opt.Input = "-",
     output: Annotated[str, typer.Option("-o", "--output", help="PNG file to write.")] = "",
     kind: Annotated[
         str, typer.Option(help="pattern, stress, deformed, buckling, groups, segments.")
@@ -36,12 +36,8 @@ def plot(
     mode: Annotated[int, typer.Option(help="Buckling mode number.")] = 1,
     allowable: Annotated[float, typer.Option(help="Top of the stress colour scale (MPa).")] = 400.0,
     name: Annotated[str | None, typer.Option(help="Model name for the title.")] = None,
-    from_: cli.FromOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    from_: opt.From = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     from pathlib import Path
 
     from cellwall.formats.errors import InputError

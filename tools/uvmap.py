@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from . import cli
+from . import options as opt
 
 app = cli.make_app("cw-uvmap")
 
@@ -21,11 +22,10 @@ HELP = (
 )
 
 
-@app.command(help=HELP)
-@cli.guarded
+@cli.command(app, HELP)
 def uvmap(
-    input: cli.InputArg = "-",
-    output: cli.OutputOpt = None,
+    input: opt.Input = "-",
+    output: opt.Output = None,
     surface: Annotated[
         str | None,
         typer.Option(
@@ -42,13 +42,9 @@ def uvmap(
     inverse: Annotated[
         bool, typer.Option("--inverse", help="Unfold a 3D model back to the domain.")
     ] = False,
-    from_: cli.FromOpt = None,
-    to: cli.ToOpt = None,
-    quiet: cli.QuietOpt = False,
-    verbose: cli.VerboseOpt = False,
-    version: cli.VersionOpt = None,
+    from_: opt.From = None,
+    to: opt.To = None,
 ) -> None:
-    cli.setup(quiet, verbose)
     from cellwall.formats.errors import InputError
 
     if method not in ("thesis", "exact"):

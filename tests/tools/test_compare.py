@@ -9,7 +9,7 @@ import numpy as np
 
 from cellwall.formats.native import dumps
 from cellwall.tools.design import loads as L
-from cellwall.tools.solve import prepare_supports
+from cellwall.tools.design.analysis import prepare_supports
 
 from .walls import flat_wall
 

@@ -11,7 +11,7 @@ from cellwall.formats.native import dumps, loads
 from cellwall.tools.design import loads as L
 from cellwall.tools.design import members as M
 from cellwall.formats.sections import SectionSpec
-from cellwall.tools.solve import prepare_supports
+from cellwall.tools.design.analysis import prepare_supports
 
 from .walls import flat_wall
 

@@ -14,7 +14,6 @@ import numpy as np
 
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
-
 from cellwall.formats.sections import SectionSpec, resolve, sections_table
 
 DOFS = "ux uy uz rx ry rz".split()
@@ -58,6 +57,24 @@ def supports_from_tags(model: Model, rules: dict[str, str]) -> Table:
     rows = np.flatnonzero(fixed.any(axis=1))
     codes = np.array(["".join("1" if b else "0" for b in r) for r in fixed[rows]], dtype=str)
     return Table({"node": model.nodes["id"][rows], "dofs": codes})
+
+
+def prepare_supports(model: Model, rules: list[str] | None = None) -> None:
+    """Apply the tag rules (defaults of thesis 7.3, overridden by ``TAG=DOFS`` rules)
+    unless the model keeps its own supports table and no rule is given (in place)."""
+    if not rules and "supports" in model.tables and len(model.tables["supports"]):
+        return
+    chosen = {k: v for k, v in DEFAULT_SUPPORTS.items() if k in set(model.tag_names())}
+    for r in rules or []:
+        tag, dofs = parse_support_rule(r)
+        chosen[tag] = dofs
+    table = supports_from_tags(model, chosen)
+    if len(table) == 0:
+        raise InputError(
+            "the model has no supports: no node carries the tags of the support rules "
+            f"({', '.join(DEFAULT_SUPPORTS)}); tag the boundary or give --support TAG=DOFS"
+        )
+    model.tables["supports"] = table
 
 
 def support_arrays(model: Model) -> tuple[np.ndarray, np.ndarray | None]:
@@ -273,8 +290,6 @@ def _buckle(an: Analysis, name: str, n_modes: int, subdivide: int, backend: str)
     from cellwall.fe import LinearStatic, RepeatedFactorWarning, linear_buckling
     from cellwall.fe import subdivide as sub
 
-    from .. import cli
-
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RepeatedFactorWarning)
         if subdivide > 1:
@@ -285,7 +300,7 @@ def _buckle(an: Analysis, name: str, n_modes: int, subdivide: int, backend: str)
         else:
             b = linear_buckling(an.frame, name, n_modes, static=an.static)
     for w in caught:
-        cli.warn(f"{name}: {w.message}")
+        warnings.warn(f"{name}: {w.message}", stacklevel=2)
     return b
 
 
@@ -396,13 +411,15 @@ def _six(parts, key: str, cols: list[str]) -> Table:
     )
 
 
+def line_masses(an: Analysis) -> np.ndarray:
+    """Steel mass of every line in tonnes (A x length x the material's density)."""
+    area = an.frame.section_properties()["A"]
+    return area * an.model.line_lengths() * an.frame.material.density / 1000.0
+
+
 def steel_weight(an: Analysis) -> float:
-    """Steel mass of the lines in tonnes (A x L x density)."""
-    p = an.frame.section_properties()
-    x = an.frame.nodes
-    e = an.frame.elements
-    length = np.linalg.norm(x[e[:, 1]] - x[e[:, 0]], axis=1)
-    return float(np.sum(p["A"] * length) * an.frame.material.density / 1000.0)
+    """Steel mass of the lines in tonnes."""
+    return float(line_masses(an).sum())
 
 
 def summary_table(an: Analysis) -> Table:
@@ -453,75 +470,6 @@ SUMMARY_COLUMNS = [
     "buckling_factor",
     "steel_t",
 ]
-
-
-@dataclass
-class Criteria:
-    """Thesis 7.5: allowable stress (MPa) under ULS, deformation span/200 under SLS,
-    buckling factor, all overridable."""
-
-    allowable: float = 400.0
-    stress_case: str = "ULS"
-    deflection_ratio: float = 200.0
-    deflection_case: str = "SLS"
-    span: float | None = None  # m; None = the wall height
-    buckling_min: float = 6.0
-    buckling_case: str = "ULS"
-
-
-def check_criteria(an: Analysis, c: Criteria) -> Table:
-    """The pass/fail table: criterion, case, value, limit, utilisation, pass."""
-    rows = []
-    names = an.results.names()
-    z = an.frame.nodes[:, 2]
-    span = c.span if c.span is not None else float(z.max() - z.min())
-    if c.stress_case in names:
-        s = an.stresses[c.stress_case].max
-        v = float(np.nanmax(s))
-        rows.append(("von Mises stress [MPa]", c.stress_case, v, c.allowable, v / c.allowable))
-    if c.deflection_case in names:
-        u = an.results[c.deflection_case].displacements[:, :3]
-        v = float(np.linalg.norm(u, axis=1).max())
-        lim = span / c.deflection_ratio
-        rows.append(
-            (
-                f"deformation [m] (span {span:.2f} m / {c.deflection_ratio:g})",
-                c.deflection_case,
-                v,
-                lim,
-                v / lim,
-            )
-        )
-    if c.buckling_case in an.buckling:
-        f = an.buckling[c.buckling_case].factors
-        v = float(f[0]) if len(f) else np.inf
-        rows.append(
-            (
-                "buckling factor",
-                c.buckling_case,
-                v,
-                c.buckling_min,
-                c.buckling_min / v if v > 0 else np.inf,
-            )
-        )
-    top = an.model.has_tag("top") & an.frame.fixed.any(axis=1)
-    if top.any() and c.stress_case in names:
-        r = an.results[c.stress_case].reactions[top]
-        h = float(np.linalg.norm(r[:, :2], axis=1).max())
-        rows.append(("roof reaction, horizontal [kN] (report)", c.stress_case, h, np.nan, np.nan))
-    return Table(
-        {
-            "criterion": np.array([r[0] for r in rows], str),
-            "case": np.array([r[1] for r in rows], str),
-            "value": np.array([r[2] for r in rows], float),
-            "limit": np.array([r[3] for r in rows], float),
-            "utilisation": np.array([r[4] for r in rows], float),
-            "pass": np.array(
-                ["-" if not np.isfinite(r[4]) else ("yes" if r[4] <= 1.0 else "no") for r in rows],
-                str,
-            ),
-        }
-    )
 
 
 def write_results(an: Analysis, criteria: Table) -> Model:

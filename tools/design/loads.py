@@ -299,14 +299,6 @@ def parse_combination(text: str) -> tuple[str, dict[str, float]]:
     return name, terms
 
 
-def self_weight_total(model: Model, line_area: np.ndarray, density: np.ndarray) -> float:
-    """Total self-weight (kN) of the lines: sum of A x L x density x g (kg/m3 -> kN)."""
-    ends = model.line_nodes()
-    xyz = model.xyz
-    length = np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1)
-    return float(np.sum(line_area * length * density) * G / 1000.0)
-
-
 def case_totals(model: Model, self_weight: float | None = None) -> dict[str, np.ndarray]:
     """Total applied force (fx, fy, fz) in kN of every case and combination.
 

@@ -21,9 +21,10 @@ import numpy as np
 
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model
+from cellwall.formats.sections import SectionSpec, rhs, with_thickness
 
 from . import analysis as A
-from cellwall.formats.sections import SectionSpec, rhs_name
+from . import criteria as C
 
 THESIS_THICKNESSES = (0.024, 0.018, 0.014, 0.008)  # m, thesis 7.6.3
 
@@ -41,6 +42,21 @@ class SizingSettings:
     n_modes: int = 2
     stations: int = 5
     convention: str = "thin_walled"
+    criteria: list[C.Criterion] | None = None  # default: stress and buckling (thesis 7.6)
+
+    def resolved(self) -> list[C.Criterion]:
+        """The criteria sized against: ``criteria``, else von Mises <= ``allowable`` and
+        buckling >= ``buckling_min`` (when > 0) under ``case``."""
+        if self.criteria is not None:
+            return list(self.criteria)
+        keys = ("stress", "buckling") if self.buckling_min > 0 else ("stress",)
+        return C.thesis_criteria(
+            self.allowable,
+            buckling_min=self.buckling_min,
+            stress_case=self.case,
+            buckling_case=self.case,
+            keys=keys,
+        )
 
 
 @dataclass
@@ -64,7 +80,7 @@ class SizingResult:
     start_passes: bool = False
 
 
-def _stress_for(an: A.Analysis, t: float, case: str, settings: SizingSettings) -> np.ndarray:
+def stress_for(an: A.Analysis, t: float, case: str, settings: SizingSettings) -> np.ndarray:
     """Max von Mises (m,) in MPa of every line if it had wall thickness ``t``,
     under the current internal forces of ``case``."""
     from cellwall.fe import internal_forces, rhs
@@ -90,7 +106,8 @@ def _groups(D, B):
         yield (float(d), float(b)), np.flatnonzero(inv.ravel() == k)
 
 
-def _analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
+def analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
+    """The model with line k of section ``specs[index[k]]``, solved for the criteria."""
     from cellwall.formats.sections import assign
 
     m = model.copy()
@@ -98,7 +115,7 @@ def _analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis
     an = A.build_frame(m, specs[0])
     A.solve(
         an,
-        [settings.case] if settings.buckling_min > 0 else [],
+        C.buckling_cases(settings.resolved()),
         n_modes=settings.n_modes,
         stations=settings.stations,
         convention=settings.convention,
@@ -111,7 +128,7 @@ def _specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.nda
     B = np.array([an.specs[k].B for k in an.section_index])
     key = np.column_stack([D, B, t])
     uniq, inv = np.unique(key, axis=0, return_inverse=True)
-    specs = [SectionSpec(name=rhs_name(d, tt, b), D=d, B=b, t=tt) for d, b, tt in uniq]
+    specs = [rhs(d, tt, b) for d, b, tt in uniq]
     return specs, inv.ravel().astype(np.int64)
 
 
@@ -122,6 +139,15 @@ def _weight(an: A.Analysis) -> float:
 def _buckling(an: A.Analysis, case: str) -> float:
     b = an.buckling.get(case)
     return float(b.factors[0]) if b is not None and len(b.factors) else np.inf
+
+
+def _global_ok(an: A.Analysis, s: SizingSettings) -> bool:
+    """Whether every global criterion (buckling, deformation, ...) passes."""
+    return all(c.passes(an) for c in s.resolved() if not c.line and c.applies(an))
+
+
+def _failing(an: A.Analysis, s: SizingSettings) -> str:
+    return ", ".join(c.key for c in s.resolved() if c.applies(an) and not c.passes(an))
 
 
 def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None) -> SizingResult:
@@ -139,7 +165,7 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
     dmin = min(min(sp.D, sp.B) for sp in start.specs)
     if max(cands) >= dmin / 2:
         raise InputError(f"candidate thickness {max(cands)} m does not fit the RHS ({dmin} m)")
-    an = _analyse(model, start.specs, start.section_index, s)
+    an = analyse(model, start.specs, start.section_index, s)
     t_start = np.array([an.specs[k].t for k in an.section_index])
     start_weight = _weight(an)
     start_passes = _passes(an, s)
@@ -169,7 +195,7 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
                 t_new = cycle.max(axis=0)
                 res.oscillation = True
             specs, index = _specs_for(an, t_new)
-            an = _analyse(model, specs, index, s)
+            an = analyse(model, specs, index, s)
             history.append(t_new)
             t = t_new
             res.iterations.append(
@@ -186,15 +212,16 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
             if res.oscillation:
                 res.converged = _choose_is_stable(an, cands[lowest:], s, t)
                 break
-        if _buckling(an, s.case) >= s.buckling_min or lowest >= len(cands) - 1:
+        if _global_ok(an, s) or lowest >= len(cands) - 1:
             break
-        lowest += 1  # buckling governs: drop the thinnest remaining candidate
+        governs = _failing(an, s)
+        lowest += 1  # a global criterion governs: drop the thinnest remaining candidate
         history = [t]
-        res.note = f"buckling governs: thinnest candidate raised to {cands[lowest] * 1000:g} mm"
+        res.note = f"{governs} governs: thinnest candidate raised to {cands[lowest] * 1000:g} mm"
     res.analysis, res.thickness = an, history[-1]
     if start_passes and _weight(an) > start_weight:
         res.note = "the uniform start passes and is lighter: kept"
-        res.analysis = _analyse(model, start.specs, start.section_index, s)
+        res.analysis = analyse(model, start.specs, start.section_index, s)
         res.thickness = t_start
     return res
 
@@ -206,8 +233,11 @@ def _choose_is_stable(an, cands, s, t) -> bool:
 def _choose(an: A.Analysis, cands: list[float], s: SizingSettings) -> np.ndarray:
     """The lightest sufficient candidate for every line (or every region)."""
     m = len(an.section_index)
-    vm = np.stack([_stress_for(an, t, s.case, s) for t in cands])  # (c, m)
-    ok = vm <= s.allowable
+    util = np.zeros((len(cands), m))
+    for c in s.resolved():
+        if c.line:
+            util = np.maximum(util, np.stack([c.line_utilisation(an, t, s) for t in cands]))
+    ok = util <= 1.0
     if s.method == "region":
         label = region_labels(an, s.regions, s.region_axis)
         ok_region = np.ones((len(cands), s.regions), bool)
@@ -232,8 +262,7 @@ def region_labels(an: A.Analysis, n: int, axis: str) -> np.ndarray:
 
 
 def _passes(an: A.Analysis, s: SizingSettings) -> bool:
-    vm = float(np.nanmax(an.stresses[s.case].max))
-    return vm <= s.allowable and _buckling(an, s.case) >= s.buckling_min
+    return all(c.passes(an) for c in s.resolved() if c.applies(an))
 
 
 @dataclass
@@ -257,20 +286,15 @@ def uniform_reduction(
     cache: dict[float, A.Analysis] = {}
 
     def run(scale: float) -> bool:
-        sp = SectionSpec(
-            name=rhs_name(start.D * scale, start.t * scale, start.B * scale),
-            D=start.D * scale,
-            B=start.B * scale,
-            t=start.t * scale,
-        )
+        sp = rhs(start.D * scale, start.t * scale, start.B * scale)
         m = model.copy()
         m.lines["section"] = np.full(len(m.lines), "-")
         m.tables.pop("sections", None)
-        an = _analyse(m, [sp], np.zeros(len(m.lines), np.int64), s)
+        an = analyse(m, [sp], np.zeros(len(m.lines), np.int64), s)
         cache[scale] = an
         vm = float(np.nanmax(an.stresses[s.case].max))
         bf = _buckling(an, s.case)
-        ok = vm <= s.allowable and bf >= s.buckling_min
+        ok = _passes(an, s)
         trials.append((scale, vm, bf, ok))
         if log:
             log(trials[-1])
@@ -302,26 +326,32 @@ def uniform_reduction(
     vm = float(np.nanmax(an_bad.stresses[s.case].max))
     bf = _buckling(an_bad, s.case)
     fails = []
-    if vm > s.allowable:
-        fails.append(f"von Mises {vm:.0f} MPa > {s.allowable:g}")
-    if bf < s.buckling_min:
-        fails.append(f"buckling factor {bf:.2f} < {s.buckling_min:g}")
+    for c in s.resolved():
+        if not c.applies(an_bad) or c.passes(an_bad):
+            continue
+        if c.key == "stress":
+            fails.append(f"von Mises {vm:.0f} MPa > {c.limit:g}")
+        elif c.key == "buckling":
+            fails.append(f"buckling factor {bf:.2f} < {c.limit:g}")
+        else:
+            fails.append(f"{c.key} utilisation {c.utilisation(an_bad):.2f} > 1")
     sp = cache[good].specs[0]
     return ReductionResult(good, sp, " and ".join(fails) or "-", cache[good], trials)
 
 
 def thickness_for_weight(
-    model: Model, weight_t: float, D: float, B: float | None = None, density: float = 7850.0
+    model: Model, weight_t: float, D: float, B: float | None = None, density: float | None = None
 ) -> float:
     """Uniform RHS wall thickness (m) that gives the lines a steel mass of ``weight_t``.
 
     With A = 2 t (B + D) - 4 t^2 (sharp-cornered RHS) and mass = A x total length x
     density: t = ((B + D) - sqrt((B + D)^2 - 4 A)) / 4.
     """
+    from cellwall.formats.sections import STEEL_DENSITY
+
     B = D if B is None else B
-    ends = model.line_nodes()
-    xyz = model.xyz
-    total = float(np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1).sum())
+    density = STEEL_DENSITY if density is None else density
+    total = float(model.line_lengths().sum())
     area = weight_t * 1000.0 / (density * total)
     disc = (B + D) ** 2 - 4 * area
     if not (weight_t > 0 and disc >= 0):
@@ -330,3 +360,48 @@ def thickness_for_weight(
             f"{total:.1f} m of lines"
         )
     return ((B + D) - np.sqrt(disc)) / 4
+
+
+def uniform_start(model: Model, default: SectionSpec) -> SectionSpec:
+    """The model's one section if all lines share it, else ``default``."""
+    from cellwall.formats.sections import resolve
+
+    specs, _ = resolve(model, default)
+    return specs[0] if len(specs) == 1 else default
+
+
+def equal_weight(model: Model, default: SectionSpec, reference: Model, s: SizingSettings):
+    """Thesis 7.5 comparisons at equal self-weight: the uniform section of the model's
+    D whose steel weight equals that of the solved ``reference``; returns (section,
+    analysis)."""
+    if "summary" not in reference.tables or len(reference.tables["summary"]) == 0:
+        raise InputError("not a solved model (no summary table)")
+    target = float(reference.tables["summary"]["steel_t"][0])
+    start = uniform_start(model, default)
+    sp = with_thickness(start, thickness_for_weight(model, target, start.D, start.B))
+    m2 = model.copy()
+    m2.lines["section"] = np.full(len(m2.lines), "-")
+    m2.tables.pop("sections", None)
+    return sp, analyse(m2, [sp], np.zeros(len(m2.lines), np.int64), s)
+
+
+def group_table(an: A.Analysis, thickness: np.ndarray, case: str = "ULS"):
+    """One row per wall thickness: t [mm], lines, length [m], steel [t] and the largest
+    von Mises stress of the group under ``case`` (MPa)."""
+    from cellwall.formats.model import Table
+
+    length = an.model.line_lengths()
+    mass = A.line_masses(an)
+    vm = an.stresses[case if case in an.stresses else next(iter(an.stresses))].max
+    uniq = np.unique(thickness)[::-1]
+    rows = {"t_mm": [], "lines": [], "length_m": [], "steel_t": [], "max_von_mises": []}
+    for t in uniq:
+        sel = thickness == t
+        rows["t_mm"].append(t * 1000)
+        rows["lines"].append(int(sel.sum()))
+        rows["length_m"].append(float(length[sel].sum()))
+        rows["steel_t"].append(float(mass[sel].sum()))
+        rows["max_von_mises"].append(float(np.nanmax(vm[sel])))
+    t = Table({k: np.asarray(v) for k, v in rows.items()})
+    t["lines"] = t["lines"].astype(np.int64)
+    return t

@@ -1,4 +1,5 @@
-"""Text tables for stderr and the DXF of lines coloured by von Mises stress."""
+"""The design reports: text tables for stderr, the members workbook, and the DXFs of
+lines coloured by von Mises stress or by thickness group. Units: m, t, MPa."""
 
 from __future__ import annotations
 
@@ -99,5 +100,86 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
         txt = msp.add_text(names[b][3:], height=0.8, dxfattribs={"layer": "LEGEND"})
         txt.set_placement((x0, y0, z0 + b * 1.5))
         txt.rgb = tuple(int(c) for c in stress_colour(np.array([(b + 0.5) * width]), allowable)[0])
+    with atomic_path(path) as tmp:
+        doc.saveas(tmp)
+
+
+def groups_text(t: Table) -> str:
+    """The member groups table as text (t [mm], lines, length [m], steel [t])."""
+    rows = [f"  {'t [mm]':>7} {'lines':>6} {'length [m]':>11} {'steel [t]':>10}"]
+    for k in range(len(t)):
+        rows.append(
+            f"  {t['t_mm'][k]:7.1f} {t['lines'][k]:6d} {t['length_m'][k]:11.1f} "
+            f"{t['steel_t'][k]:10.2f}"
+        )
+    rows.append(
+        f"  {'total':>7} {int(t['lines'].sum()):6d} {t['length_m'].sum():11.1f} "
+        f"{t['steel_t'].sum():10.2f}"
+    )
+    return "\n".join(rows)
+
+
+def members_workbook(groups: Table, iterations, an, case: str, allowable: float):
+    """The member-design workbook: groups, iterations and the utilisation histogram."""
+    from openpyxl import Workbook
+
+    wb = Workbook()
+    ws = wb.active
+    ws.title = "groups"
+    ws.append(["t [mm]", "lines", "length [m]", "steel [t]", "max von Mises [MPa]"])
+    for k in range(len(groups)):
+        ws.append([float(groups[c][k]) for c in groups.names])
+    ws.append(
+        [
+            "total",
+            int(groups["lines"].sum()),
+            float(groups["length_m"].sum()),
+            float(groups["steel_t"].sum()),
+        ]
+    )
+    ws.freeze_panes = "A2"
+    wi = wb.create_sheet("iterations")
+    wi.append(["iteration", "steel [t]", "max von Mises [MPa]", "buckling factor", "changed"])
+    for it in iterations:
+        wi.append(
+            [
+                it.number,
+                it.weight,
+                it.max_von_mises,
+                it.buckling if np.isfinite(it.buckling) else None,
+                it.changed,
+            ]
+        )
+    wu = wb.create_sheet("utilisation")
+    wu.append(["utilisation from", "to", "lines"])
+    u = an.stresses[case].max / allowable
+    edges = np.append(np.arange(0, 1.01, 0.1), np.inf)
+    hist, _ = np.histogram(np.nan_to_num(u), bins=edges)
+    for lo, hi, n in zip(edges[:-1], edges[1:], hist, strict=True):
+        wu.append([float(lo), float(hi) if np.isfinite(hi) else "above", int(n)])
+    return wb
+
+
+def write_group_dxf(model: Model, thickness: np.ndarray, path: str) -> None:
+    """A DXF of the lines with a layer (``T<t>MM``) and colour per wall thickness."""
+    import ezdxf
+
+    from cellwall.formats.io import atomic_path
+
+    doc = ezdxf.new("R2010")
+    doc.header["$INSUNITS"] = 6
+    msp = doc.modelspace()
+    ends = model.line_nodes()
+    xyz = model.xyz
+    uniq = np.unique(thickness)[::-1]
+    for k, t in enumerate(uniq):
+        layer = doc.layers.add(f"T{t * 1000:g}MM")
+        layer.color = [1, 2, 3, 4, 5, 6, 30, 140, 200][k % 9]
+    for k in range(len(ends)):
+        msp.add_line(
+            tuple(xyz[ends[k, 0]]),
+            tuple(xyz[ends[k, 1]]),
+            dxfattribs={"layer": f"T{thickness[k] * 1000:g}MM"},
+        )
     with atomic_path(path) as tmp:
         doc.saveas(tmp)

@@ -106,3 +106,56 @@ def hexagons(xy: np.ndarray, tris: np.ndarray) -> HexMesh:
     kind = np.array(["tri"] * t + ["vertex"] * (len(off) - 1), dtype=str)
     # drop nodes no line uses (none in a proper triangulation)
     return HexMesh(nodes, parent, lines, offsets, cells, kind)
+
+
+def carried_node_columns(model, parent: np.ndarray) -> dict[str, np.ndarray]:
+    """The domain coordinates u v and the surface normals nx ny nz of a mapped model,
+    carried to the hexagon nodes: rows of ``parent`` (a, b) in the first two thirds of the
+    rows lie at 1/3 and 2/3 of the way from a to b, the rest (a, -1) at grid point a."""
+    cols = [c for c in ("u", "v", "nx", "ny", "nz") if c in model.nodes]
+    if not cols:
+        return {}
+    n_edge = int((parent[:, 1] >= 0).sum()) // 2
+    f = np.zeros(len(parent))
+    f[:n_edge] = 1 / 3
+    f[n_edge : 2 * n_edge] = 2 / 3
+    a = parent[:, 0]
+    b = np.where(parent[:, 1] >= 0, parent[:, 1], parent[:, 0])
+    out = {}
+    for c in cols:
+        col = np.asarray(model.nodes[c], float)
+        out[c] = col[a] + f * (col[b] - col[a])
+    if "nx" in out:
+        n = np.column_stack([out["nx"], out["ny"], out["nz"]])
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        out["nx"], out["ny"], out["nz"] = n[:, 0], n[:, 1], n[:, 2]
+    return out
+
+
+def plan_coordinates(model, xyz: np.ndarray) -> np.ndarray:
+    """Plan coordinates to orient the triangles of a 3-D model: the domain coordinates
+    u v that cw-uvmap keeps, else the principal plane of the nodes."""
+    if "u" in model.nodes and "v" in model.nodes:
+        return np.column_stack([model.nodes["u"], model.nodes["v"]]).astype(float)
+    c = xyz - xyz.mean(axis=0)
+    _, _, vt = np.linalg.svd(c, full_matrices=False)
+    return c @ vt[:2].T
+
+
+def inherit_tags(tags: np.ndarray, parent: np.ndarray) -> np.ndarray:
+    """Tags of the hex nodes: a grid point keeps its own; a third of an edge gets the
+    tags both edge ends share (interior if none)."""
+    a, b = parent[:, 0], parent[:, 1]
+    out = np.empty(len(parent), dtype=object)
+    own = b < 0
+    out[own] = tags[a[own]]
+    pa, pb = tags[a[~own]], tags[b[~own]]
+    pairs, inv = np.unique(np.char.add(np.char.add(pa, "|"), pb), return_inverse=True)
+    lab = []
+    for pr in pairs.tolist():
+        x, y = pr.split("|")
+        sx, sy = x.split(","), set(y.split(","))
+        common = [t for t in sx if t in sy and t not in ("", "interior")]
+        lab.append(",".join(common) or "interior")
+    out[~own] = np.asarray(lab, dtype=object)[inv.ravel()]
+    return out.astype(str)

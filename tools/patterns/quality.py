@@ -160,3 +160,104 @@ def fidelity(xyz, lines, offsets, cells, boundary, node_size=None, cell_size=Non
         spacing = np.sqrt(2.0 * area / np.sqrt(3.0))
         return (spacing / cell_size - 1.0)[~on_b]
     return None
+
+
+def parse_rules(text: str) -> list[tuple[str, str, float]]:
+    """[('min_angle_interior', '<', 30.0), ...] from 'min_angle_interior<30,...'."""
+    import re
+
+    from cellwall.formats.errors import InputError
+
+    out = []
+    for part in text.split(","):
+        m = re.fullmatch(r"\s*([a-z0-9_]+)\s*([<>])\s*([-+0-9.eE]+)\s*", part)
+        if not m:
+            raise InputError(f"--fail-on: expected NAME<VALUE or NAME>VALUE, got {part.strip()!r}")
+        out.append((m.group(1), m.group(2), float(m.group(3))))
+    return out
+
+
+def failed_rules(r: dict[str, float], rules) -> list[str]:
+    """The rules the report breaks, as 'name = value (< limit)'."""
+    from cellwall.formats.errors import InputError
+
+    failed = []
+    for name, op, val in rules:
+        if name not in r:
+            raise InputError(f"--fail-on: no measure {name!r} for this model (see the table)")
+        if (op == "<" and r[name] < val) or (op == ">" and r[name] > val):
+            failed.append(f"{name} = {r[name]:.6g} ({op} {val:g})")
+    return failed
+
+
+def model_report(model, size: float | None = None) -> tuple[dict[str, float], dict | None]:
+    """The quality measures of a pattern model and its per-cell table (id, sides,
+    smallest corner angle in degrees, planarity in m for a 3-D model, kind)."""
+    from .steps import arrays
+
+    xy, lines, off, cells, boundary = arrays(model)
+    counts = np.diff(off)
+    node_size = cell_size = None
+    tri_mesh = len(counts) > 0 and (counts == 3).all()
+    if size is not None:
+        node_size = np.full(len(xy), size) if tri_mesh else None
+        cell_size = None if tri_mesh else np.full(len(counts), size)
+    elif tri_mesh and "h" in model.nodes:
+        node_size = np.asarray(model.nodes["h"], float)
+    elif "h" in model.cells:
+        cell_size = np.asarray(model.cells["h"], float)
+    elif "h" in model.nodes:
+        node_size = np.asarray(model.nodes["h"], float)
+    r = report(xy, lines, off, cells, boundary, node_size, cell_size)
+    if "kind" in model.cells and "planarity_max" in r:
+        pl = planarity(model.xyz, off, cells)
+        on_tri = np.asarray(model.cells["kind"]) == "tri"
+        if on_tri.any():
+            r["planarity_max_tri"] = float(pl[on_tri].max())
+    n = len(off) - 1
+    if n == 0:
+        return r, None
+    row = np.repeat(np.arange(n), counts)
+    ang = np.full(n, 360.0)
+    np.minimum.at(ang, row, cell_angles(xy, off, cells))
+    per_cell = {"cell": np.asarray(model.cells["id"]), "sides": counts, "min_angle": ang}
+    if xy.shape[1] == 3:
+        per_cell["planarity"] = planarity(xy, off, cells)
+    if "kind" in model.cells:
+        per_cell["kind"] = np.asarray(model.cells["kind"])
+    return r, per_cell
+
+
+def write_report(r: dict[str, float], path: str, per_cell: dict | None = None) -> None:
+    """The quality table to .xlsx (sheets quality and cells), .csv, .tsv or .txt."""
+    from pathlib import Path
+
+    from cellwall.formats.errors import InputError
+    from cellwall.formats.io import atomic_path
+
+    suffix = Path(path).suffix.lower()
+    if suffix == ".xlsx":
+        from openpyxl import Workbook
+
+        wb = Workbook()
+        ws = wb.active
+        ws.title = "quality"
+        ws.append(["measure", "value"])
+        for k, v in r.items():
+            ws.append([k, float(v)])
+        if per_cell is not None:
+            wc = wb.create_sheet("cells")
+            names = list(per_cell)
+            wc.append(names)
+            cols = [per_cell[k].tolist() for k in names]
+            for vals in zip(*cols, strict=True):
+                wc.append(list(vals))
+        with atomic_path(path) as tmp:
+            wb.save(tmp)
+    elif suffix in (".txt", ".tsv", ".csv"):
+        sep = "," if suffix == ".csv" else "\t"
+        text = f"measure{sep}value\n" + "".join(f"{k}{sep}{float(v)!r}\n" for k, v in r.items())
+        with atomic_path(path) as tmp:
+            Path(tmp).write_text(text, encoding="utf-8")
+    else:
+        raise InputError("the report goes to .xlsx, .csv, .tsv or .txt", path)

@@ -129,13 +129,6 @@ def from_model(model: Model, source: str = "<surface>") -> Surface:
     return surface
 
 
-def write_surface(surface: Surface, path: str) -> None:
-    """Write the surface file (``-`` = stdout), atomically."""
-    from cellwall.formats.io import write_model
-
-    write_model(to_model(surface), path, "native")
-
-
 def read_surface(path: str) -> Surface:
     """Read a surface file (a native model with a [curves] table)."""
     from cellwall.formats.io import read_model
