@@ -49,17 +49,17 @@ def layer_name(section: str) -> str:
 
 def _esc(values) -> list[str]:
     """Native-format escapes of ``values``, each distinct string escaped once."""
-    from .native import _escape
+    from .native import escape
 
     uniq, inv = np.unique(np.asarray(values, dtype=str), return_inverse=True)
-    esc = _escape(uniq.tolist())
+    esc = escape(uniq.tolist())
     return [esc[k] for k in inv.ravel().tolist()]
 
 
 def _unesc(s: str) -> str:
-    from .native import _unescape
+    from .native import unescape
 
-    return str(_unescape([s])[0])
+    return str(unescape([s])[0])
 
 
 # -- writing -------------------------------------------------------------------------------

@@ -37,15 +37,15 @@ def _fmt(path: str) -> str:
 
 
 def _esc(name: str) -> str:
-    from .native import _escape
+    from .native import escape
 
-    return _escape([str(name)])[0]
+    return escape([str(name)])[0]
 
 
 def _unesc(name: str) -> str:
-    from .native import _unescape
+    from .native import unescape
 
-    return str(_unescape([name])[0])
+    return str(unescape([name])[0])
 
 
 # -- writing -------------------------------------------------------------------------------

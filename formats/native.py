@@ -26,7 +26,7 @@ _HAS_GAPS = re.compile(r"^[ \t]*(#|\r?$)", re.M)
 
 
 # -- string escaping -----------------------------------------------------------------------
-def _escape(values: list[str]) -> list[str]:
+def escape(values: list[str]) -> list[str]:
     out = []
     for s in values:
         if s == "":
@@ -41,7 +41,7 @@ def _escape(values: list[str]) -> list[str]:
     return out
 
 
-def _unescape(col) -> np.ndarray:
+def unescape(col) -> np.ndarray:
     """Tokens -> strings: ``-`` is empty, ``%XX`` escapes decoded."""
     col = list(col)
     special = {u for u in set(col) if u == "-" or "%" in u}
@@ -92,7 +92,7 @@ def _dump_table(name: str, table: Table) -> str:
             continue
         if kind in ("str", "tags"):
             uniq, inv = np.unique(np.asarray(v, dtype=str), return_inverse=True)
-            esc = _escape(uniq.tolist())
+            esc = escape(uniq.tolist())
             cols.append([esc[k] for k in inv.ravel().tolist()])
         elif kind == "int":
             cols.append(np.asarray(v, dtype=np.int64).tolist())
@@ -293,7 +293,7 @@ def _parse_fixed(name, names, kinds, text, n, row_line, source) -> Table:
 def _convert(col: list[str], kind: str, table: str, cname: str, row_line, source):
     """Convert one column of tokens; locate the first bad token on failure."""
     if kind in ("str", "tags"):
-        return _unescape(col)
+        return unescape(col)
     dt = np.int64 if kind == "int" else np.float64
     if not col:
         return np.zeros(0, dtype=dt)

@@ -89,7 +89,7 @@ def _rows(text: str) -> tuple[np.ndarray, list[list[str]]]:
 
 
 def _read_nodes(text: str, source: str) -> tuple[Table, np.ndarray]:
-    from .native import _unescape
+    from .native import unescape
 
     numbers, rows = _rows(text)
     if not rows and not text.strip():
@@ -112,13 +112,13 @@ def _read_nodes(text: str, source: str) -> tuple[Table, np.ndarray]:
     cols = list(itertools.zip_longest(*rows, fillvalue="-")) if rows else [()] * 5
     ids = to_int(cols[0], "node id", source, at)
     xyz = [to_float(cols[c], f"coordinate {'xyz'[c - 1]}", source, at) for c in (1, 2, 3)]
-    tags = _unescape(cols[4]) if len(cols) > 4 else np.full(len(rows), "", dtype="<U1")
+    tags = unescape(cols[4]) if len(cols) > 4 else np.full(len(rows), "", dtype="<U1")
     table = Table({"id": ids, "x": xyz[0], "y": xyz[1], "z": xyz[2], "tags": tags})
     return table, numbers
 
 
 def _read_conn(text: str, source: str):
-    from .native import _unescape
+    from .native import unescape
 
     numbers, rows = _rows(text)
     bad = [k for k, r in enumerate(rows) if len(r) < 4 or r[0].lower() != "element"]
@@ -156,7 +156,7 @@ def _read_conn(text: str, source: str):
     ends = to_int([v for k in li for v in verts[k]], "node id", source, lambda k: place(li)(k // 2))
     ends = ends.reshape(-1, 2)
     sec = [section[k] for k in li]
-    sec_col = _unescape([NO_SECTION if s is None else s for s in sec])
+    sec_col = unescape([NO_SECTION if s is None else s for s in sec])
     sec_col[np.array([s is None for s in sec], dtype=bool)] = NO_SECTION
     lines = Table({"id": line_ids, "i": ends[:, 0], "j": ends[:, 1], "section": sec_col})
 
@@ -196,11 +196,11 @@ def write_pair(model: Model, path: str, conn: str | None = None) -> list[str]:
 
 def dumps_pair(model: Model) -> tuple[str, str]:
     """The texts of the nodal coordinate list and the connectivity list."""
-    from .native import _escape
+    from .native import escape
 
     def strings(col) -> list[str]:
         uniq, inv = np.unique(np.asarray(col, dtype=str), return_inverse=True)
-        esc = _escape(uniq.tolist())
+        esc = escape(uniq.tolist())
         return [esc[k] for k in inv.ravel().tolist()]
 
     nd = model.nodes

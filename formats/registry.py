@@ -144,7 +144,7 @@ def carrier_for(path: str | None, explicit: str | None = None, role: str | None 
     elif path in (None, STDIO):
         c = get("native")
     else:
-        c = _by_extension(path)
+        c = _by_extension(path, role or "read")
     if role == "read" and not c.can_read:
         raise InputError(
             f"cannot read {c.name} ({' '.join(c.extensions)}): known readers are "
@@ -160,7 +160,7 @@ def carrier_for(path: str | None, explicit: str | None = None, role: str | None 
     return c
 
 
-def _by_extension(path: str) -> Carrier:
+def _by_extension(path: str, role: str) -> Carrier:
     _ensure_loaded()
     name = Path(path).name.lower()
     best: Carrier | None = None
@@ -173,7 +173,7 @@ def _by_extension(path: str) -> Carrier:
         suffix = Path(path).suffix.lower()
         raise InputError(
             f"cannot tell the format from the extension {suffix or '(none)'!r}; use a "
-            f"known extension or --from/--to: {_listing('read')}",
+            f"known extension or --from/--to: {_listing(role)}",
             path,
         )
     return best

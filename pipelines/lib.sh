@@ -1,7 +1,21 @@
 # Shared by the pipelines: build the results in a side folder, name the failing step,
-# and rename the folder into place only when every step succeeded.
+# and swap the folder into place only when every step succeeded.
 #   . "$(dirname "$0")/lib.sh"; begin OUTDIR; step NAME command...; finish
+# Interrupted (Ctrl-C, SIGTERM), the running step is stopped and the side folder removed;
+# an earlier complete OUTDIR stays as it was until the new one replaces it in one rename.
 set -euo pipefail
+
+child=""
+
+_stop() {  # on SIGINT/SIGTERM: stop the running step, clean up, exit 128+signal
+    trap - INT TERM
+    if [ -n "$child" ]; then
+        kill -TERM "$child" 2>/dev/null || true
+        wait "$child" 2>/dev/null || true
+    fi
+    echo "$prog: interrupted; $out left as it was" >&2
+    exit "$1"
+}
 
 begin() {
     local parent
@@ -10,8 +24,10 @@ begin() {
     parent=$(cd "$parent" && pwd)
     out="$parent/$(basename "${1%/}")"
     work=$(mktemp -d "$parent/.$(basename "$out").partial.XXXXXX")
-    trap 'rm -rf "$work"' EXIT
     prog=$(basename "$0")
+    trap 'rm -rf "$work"' EXIT
+    trap '_stop 130' INT
+    trap '_stop 143' TERM
     cd "$work"
 }
 
@@ -19,19 +35,42 @@ step() {
     local name=$1
     shift
     printf '%s: %-14s %s\n' "$prog" "$name" "$*" >&2
-    if ! "$@" 2>"$work/$name.log"; then
+    # in the background, so that a signal reaches the traps at once, not after the step
+    "$@" 2>"$work/$name.log" &
+    child=$!
+    local rc=0
+    wait "$child" || rc=$?
+    child=""
+    if [ "$rc" -ne 0 ]; then
         echo "$prog: step '$name' failed:" >&2
         sed 's/^/  /' "$work/$name.log" >&2
         exit 1
     fi
 }
 
+# Put $1 at the name $2 in one step: exchange the two folders (renameat2
+# RENAME_EXCHANGE) when $2 exists, so that $2 is complete, old or new, at every instant.
+_swap() {
+    python3 - "$1" "$2" <<'PY'
+import ctypes, os, sys
+src, dst = sys.argv[1], sys.argv[2]
+if not os.path.lexists(dst):
+    os.rename(src, dst)
+    sys.exit(0)
+libc = ctypes.CDLL(None, use_errno=True)
+if libc.renameat2(-100, src.encode(), -100, dst.encode(), 2) != 0:  # AT_FDCWD, EXCHANGE
+    # a file system without the exchange: two renames, the old folder kept until the end
+    old = src + ".old"
+    os.rename(dst, old)
+    os.rename(src, dst)
+    os.rename(old, src)
+PY
+}
+
 finish() {
     rm -f "$work"/*.log
     cd - >/dev/null
-    trap - EXIT
-    rm -rf "$out"
-    mv "$work" "$out"
+    _swap "$work" "$out"   # $work now holds the previous results, removed on exit
     echo "$prog: done in $SECONDS s; results in $out" >&2
     if [ -f "$out/summary.csv" ]; then
         column -s, -t < "$out/summary.csv" >&2 || cat "$out/summary.csv" >&2

@@ -75,3 +75,51 @@ def test_a_failure_keeps_an_earlier_complete_result(tmp_path):
     r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env)
     assert r.returncode != 0
     assert (out / "summary.md").read_text() == "earlier run"
+
+
+def _cw_processes(folder: str) -> list[str]:
+    """Command lines of running processes working in ``folder`` (orphans of a run)."""
+    out = []
+    for p in Path("/proc").iterdir():
+        if not p.name.isdigit():
+            continue
+        try:
+            cwd = os.readlink(p / "cwd")
+            cmd = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if cwd.startswith(folder):
+            out.append(cmd)
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay", [0.3, 1.5, 4.0, 8.0])
+def test_a_killed_run_keeps_the_earlier_result_and_leaves_no_debris(tmp_path, delay):
+    """SIGTERM at several instants of a run (during the loft, the grid, the analysis...):
+    the earlier complete result stays whole at its name, no side folder, no orphan step."""
+    import signal
+    import time
+
+    out = tmp_path / "res"
+    out.mkdir()
+    (out / "summary.md").write_text("earlier run")
+    env = dict(os.environ, L="22")
+    p = subprocess.Popen(
+        ["bash", str(SNHM), str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env
+    )
+    time.sleep(delay)
+    p.send_signal(signal.SIGTERM)
+    try:
+        p.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        raise
+    done = p.returncode == 0  # finished before the signal: the new result is in place
+    assert (out / "summary.md").exists()
+    if not done:
+        assert p.returncode == 143, p.stderr.read()
+        assert (out / "summary.md").read_text() == "earlier run"
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["res"]
+    time.sleep(0.5)
+    assert _cw_processes(str(tmp_path)) == []

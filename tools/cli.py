@@ -166,7 +166,7 @@ def _one_line_main(base, prog_name: str | None = None):
                 where = self.program or (name.split()[0] if name else state.prog)
                 print(f"{where}: error: {e.format_message()} (see --help)", file=sys.stderr)
                 sys.exit(2)
-            except click.exceptions.Abort:
+            except typer.Abort:
                 print(f"{state.prog}: error: interrupted", file=sys.stderr)
                 sys.exit(130)
             sys.exit(rv if isinstance(rv, int) else 0)
@@ -189,25 +189,57 @@ def make_app(name: str, help: str | None = None) -> typer.Typer:
     )
 
 
+# the options that name files a command writes: checked before the command starts
+OUTPUT_OPTIONS = ("output", "report", "dxf", "vtu", "md", "png", "segments_dxf", "xlsx")
+
+
+class Group:
+    """Options declared once and shared by several commands: a command parameter whose
+    default is a Group receives the group's values as one dict (name -> value)."""
+
+    def __init__(self, *params: tuple[str, object, object]):
+        self.params = params  # (name, Annotated type, default)
+
+    def names(self) -> list[str]:
+        return [n for n, _, _ in self.params]
+
+
 def command(app: typer.Typer, help: str, name: str | None = None):
-    """Declare ``fn`` as a command of ``app``: shared -q/-v/--version, guarded errors.
+    """Declare ``fn`` as a command of ``app``: shared -q/-v/--version, guarded errors,
+    option groups (:class:`Group` defaults) expanded in place.
 
     The function receives its own parameters only; the verbosity is set before it runs.
     """
 
     def deco(fn):
         guarded_fn = guarded(fn)
-
-        @functools.wraps(fn)
-        def wrapper(*args, quiet: bool = False, verbose: bool = False, version=None, **kw):
-            setup(quiet, verbose)
-            return guarded_fn(*args, **kw)
-
         sig = inspect.signature(fn, eval_str=True)
-        params = list(sig.parameters.values()) + [
+        groups: dict[str, list[str]] = {}
+        params: list[inspect.Parameter] = []
+        for p in sig.parameters.values():
+            if isinstance(p.default, Group):
+                groups[p.name] = p.default.names()
+                params += [
+                    inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d, annotation=a)
+                    for n, a, d in p.default.params
+                ]
+            else:
+                params.append(p.replace(kind=inspect.Parameter.KEYWORD_ONLY))
+        params += [
             inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d, annotation=a)
             for n, a, d in _COMMON
         ]
+
+        @functools.wraps(fn)
+        def wrapper(**kw):
+            setup(kw.pop("quiet", False), kw.pop("verbose", False))
+            kw.pop("version", None)
+            outputs = [kw.get(n) for n in OUTPUT_OPTIONS if isinstance(kw.get(n), str)]
+            guarded(check_outputs, fn)(*outputs)  # before any work: no half a command
+            for g, members in groups.items():
+                kw[g] = {n: kw.pop(n) for n in members}
+            return guarded_fn(**kw)
+
         wrapper.__signature__ = sig.replace(parameters=params)
         wrapper.__annotations__ = {p.name: p.annotation for p in params}
         del wrapper.__wrapped__  # typer reads the signature above, not fn's
@@ -227,10 +259,10 @@ def _command_name(fn) -> str:
     return "cw-" + module
 
 
-def guarded(fn):
+def guarded(fn, command=None):
     """Turn the library's input errors into one line on stderr and exit status 2, and its
-    warnings into warning lines."""
-    prog_name = _command_name(fn)
+    warnings into warning lines (``command``: the function whose name the lines carry)."""
+    prog_name = _command_name(command or fn)
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):

@@ -3,10 +3,6 @@ DXF, xlsx, VTU/VTK), optionally merging coincident nodes."""
 
 from __future__ import annotations
 
-from typing import Annotated
-
-import typer
-
 from . import cli
 from . import options as opt
 
@@ -23,19 +19,16 @@ HELP = (
 @cli.command(app, HELP)
 def convert(
     input: opt.Input = "-",
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
-    merge: Annotated[
+    io: dict = opt.IO,
+    merge: opt.option(
+        "--merge",
+        "TOL",
+        "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
+        "DXF without ids always merges (default 1e-6 m).",
         float | None,
-        typer.Option(
-            "--merge",
-            metavar="TOL",
-            help="Merge nodes closer than TOL metres and drop duplicate lines/cells "
-            "(thesis 7.1). Reading a DXF without ids always merges (default 1e-6 m).",
-        ),
-    ] = None,
+    ) = None,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     options = {"tol": merge} if merge is not None and cli_format(input, from_) == "dxf" else {}
     model = cli.read_input(input, from_, **options)
     if merge is not None:

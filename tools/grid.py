@@ -21,27 +21,8 @@ cli.add_group_version(app)
 DomainArg = Annotated[
     str | None,
     typer.Argument(
-        metavar="[DOMAIN]",
+        metavar="DOMAIN",
         help="Surface model with a 'domain' table, or a polygon file; none: the SNHM domain.",
-    ),
-]
-Results = Annotated[
-    str | None,
-    typer.Option("--from-results", metavar="PATH", help="Results model for a node field."),
-]
-Rule = Annotated[
-    str | None,
-    typer.Option(
-        "--rule",
-        metavar="F:x:d,...",
-        help="Field to distance: 'vm:100:8,400:4' = 8 m at 100 MPa to 4 m at 400 MPa, "
-        "linear between, clamped.",
-    ),
-]
-ResultsOn = Annotated[
-    str | None,
-    typer.Option(
-        "--results-on", metavar="MODEL", help="Domain-space model with the results' node ids."
     ),
 ]
 Height = Annotated[
@@ -74,30 +55,22 @@ def _finish(model, output, to, summary: str, input: str | None) -> None:
 def tri(
     input: DomainArg = None,
     size: opt.Size = 11.0,
-    rsc: Annotated[
+    rsc: opt.option(
+        "--rsc",
+        "R",
+        "Randomness: each interior point moves by [0, RSc*L].",
         float,
-        typer.Option(
-            "--rsc",
-            metavar="R",
-            callback=opt._check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
-            help="Randomness: each interior point moves by [0, RSc*L].",
-        ),
-    ] = 0.0,
-    lean: Annotated[
-        float,
-        typer.Option("--lean", metavar="1/M", help="Height increment of the row divisions (1/m)."),
-    ] = 0.0,
-    fit_height: Annotated[
-        bool, typer.Option("--fit-height", help="Also divide the height into whole rows.")
-    ] = False,
-    no_edge: Annotated[
-        bool, typer.Option("--no-edge-solution", help="Trim at the top edge instead.")
-    ] = False,
+        opt.check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
+    ) = 0.0,
+    lean: opt.option("--lean", "1/M", "Height increment of the row divisions (1/m).", float) = 0.0,
+    fit_height: opt.option(
+        "--fit-height", None, "Also divide the height into whole rows.", bool
+    ) = False,
+    no_edge: opt.option("--no-edge-solution", None, "Trim at the top edge instead.", bool) = False,
     seed: opt.Seed = 0,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    io: dict = opt.IO,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.structured import tri_grid
 
@@ -115,45 +88,40 @@ def tri(
     )
 
 
-@cli.command(app, "Rectangular 'beam-column' grid (7.7): columns and rows at whole divisions.")
-def rect(
-    input: DomainArg = None,
-    size: Annotated[
-        float,
-        typer.Option(
-            "--size", "-L", metavar="M", callback=opt.positive, help="Column spacing (m)."
-        ),
-    ] = 5.0,
-    height: Height = None,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
-    size_u: OldSizeU = None,
-    size_v: OldSizeV = None,
-) -> None:
-    u = size_u or size
-    _rectangular("rect", input, from_, u, size_v or height or u, output, to)
+def _rectangular_command(pattern: str, help: str, size_help: str, height_of) -> None:
+    """Declare cw-grid rect/brick: ``height_of(size)`` is the default row spacing."""
+
+    def command(
+        input: DomainArg = None,
+        size: float = 5.0,
+        height: Height = None,
+        io: dict = opt.IO,
+        size_u: OldSizeU = None,
+        size_v: OldSizeV = None,
+    ) -> None:
+        u = size_u or size
+        _rectangular(pattern, input, io, u, size_v or height or height_of(u))
+
+    # the size's help differs by pattern: an annotation object, not a string to evaluate
+    command.__annotations__["size"] = opt.option("--size -L", "M", size_help, float, opt.positive)
+    cli.command(app, help, name=pattern)(command)
 
 
-@cli.command(app, "Brick-like grid (7.7): continuous rows, verticals offset by half a brick.")
-def brick(
-    input: DomainArg = None,
-    size: Annotated[
-        float,
-        typer.Option("--size", "-L", metavar="M", callback=opt.positive, help="Brick length (m)."),
-    ] = 5.0,
-    height: Height = None,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
-    size_u: OldSizeU = None,
-    size_v: OldSizeV = None,
-) -> None:
-    u = size_u or size
-    _rectangular("brick", input, from_, u, size_v or height or u / 2, output, to)
+_rectangular_command(
+    "rect",
+    "Rectangular 'beam-column' grid (7.7): columns and rows at whole divisions.",
+    "Column spacing (m).",
+    lambda u: u,
+)
+_rectangular_command(
+    "brick",
+    "Brick-like grid (7.7): continuous rows, verticals offset by half a brick.",
+    "Brick length (m).",
+    lambda u: u / 2,
+)
 
 
-def _rectangular(pattern: str, input, from_, size_u: float, size_v: float, output, to) -> None:
+def _rectangular(pattern: str, input, io, size_u: float, size_v: float) -> None:
     """The rect and brick grids: build, wrap as a pattern model, write."""
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns import structured
@@ -162,99 +130,60 @@ def _rectangular(pattern: str, input, from_, size_u: float, size_v: float, outpu
     for name, v in (("--size", size_u), ("--height", size_v)):
         if not v > 0:
             raise InputError(f"{name} must be a number > 0, got {v:g}")
-    src, dom = _domain(input, from_)
+    src, dom = _domain(input, io["from_"])
     g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": pattern})
     cli.record(m, pattern, size=float(g.info["size_u"]), height=float(g.info["size_v"]))
     _finish(
         m,
-        output,
-        to,
+        io["output"],
+        io["to"],
         f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
         input,
     )
 
 
-def _field(dom, kw):
-    from cellwall.tools.patterns.model_io import size_field
-
-    return size_field(dom, **kw, read_model=cli.read_input)
-
-
 @cli.command(app, "Attract-and-repel points (6.4.1) following a size field; count estimated.")
 def springs(
     input: DomainArg = None,
-    size: opt.LocalSize = None,
-    size_u: opt.SizeU = None,
-    size_v: opt.SizeV = None,
-    region: opt.Regions = None,
-    image: opt.Image = None,
-    image_range: opt.ImageRange = None,
-    from_results: Results = None,
-    rule: Rule = None,
-    results_on: ResultsOn = None,
-    grade: opt.Grade = 0.2,
-    iterations: Annotated[
+    field: dict = opt.SIZE_FIELD,
+    results: dict = opt.RESULTS_FIELD,
+    iterations: opt.option(
+        "--iterations",
+        "N",
+        "Most spring steps (each moves every interior point once).",
         int,
-        typer.Option(
-            "--iterations",
-            metavar="N",
-            callback=opt.at_least_one,
-            help="Most spring steps (each moves every interior point once).",
-        ),
-    ] = 20,
-    count: Annotated[
-        int | None,
-        typer.Option(
-            "--count",
-            metavar="N",
-            callback=opt.at_least_one,
-            help="Interior points (default: estimated).",
-        ),
-    ] = None,
-    pressure: Annotated[
+        opt.at_least_one,
+    ) = 20,
+    count: opt.option(
+        "--count", "N", "Interior points (default: estimated).", int | None, opt.at_least_one
+    ) = None,
+    pressure: opt.option(
+        "--pressure",
+        "P",
+        "0: the thesis's attract and repel springs. P > 0: repelling springs whose rest lengths "
+        "fill the area with P extra (DistMesh), better shapes.",
         float,
-        typer.Option(
-            "--pressure",
-            metavar="P",
-            callback=opt.non_negative,
-            help="0: the thesis's attract and repel springs. P > 0: repelling springs "
-            "whose rest lengths fill the area with P extra (DistMesh), better shapes.",
-        ),
-    ] = 0.0,
+        opt.non_negative,
+    ) = 0.0,
     seed: opt.Seed = 0,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    io: dict = opt.IO,
 ) -> None:
-    from cellwall.tools.patterns.model_io import pattern_model
+    output, from_, to = io["output"], io["from_"], io["to"]
+    from cellwall.tools.patterns.model_io import pattern_model, size_field
     from cellwall.tools.patterns.unstructured import springs as run
 
     src, dom = _domain(input, from_)
-    field = _field(
-        dom,
-        dict(
-            size=size,
-            size_u=size_u,
-            size_v=size_v,
-            regions=region,
-            image=image,
-            image_range=image_range,
-            results=from_results,
-            rule=rule,
-            results_on=results_on,
-            grade=grade,
-        ),
-    )
+    sizes = size_field(dom, **field, **results, read_model=cli.read_input)
     bar = cli.progress("springs", iterations)
     xy, fixed, info = run(
-        dom, field, seed=seed, iterations=iterations, count=count, pressure=pressure, progress=bar
+        dom, sizes, seed=seed, iterations=iterations, count=count, pressure=pressure, progress=bar
     )
     bar.done()
     m = pattern_model(
-        dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "springs"}
+        dom, xy, source_model=src, node_cols={"h": sizes(xy)}, meta={"pattern": "springs"}
     )
-    cli.record(m, "springs", size=size, seed=seed, pressure=pressure or None)
+    cli.record(m, "springs", size=field["size"], seed=seed, pressure=pressure or None)
     _finish(
         m,
         output,
@@ -269,62 +198,36 @@ def springs(
 @cli.command(app, "Circle packing 2 (Appendix A): selection and removal from a dense grid.")
 def packing(
     input: DomainArg = None,
-    size: opt.LocalSize = None,
-    size_u: opt.SizeU = None,
-    size_v: opt.SizeV = None,
-    region: opt.Regions = None,
-    image: opt.Image = None,
-    image_range: opt.ImageRange = None,
-    from_results: Results = None,
-    rule: Rule = None,
-    results_on: ResultsOn = None,
-    grade: opt.Grade = 0.2,
-    ratio: Annotated[
-        float,
-        typer.Option(
-            "--ratio", metavar="R", callback=opt.positive, help="Circle diameter / local distance."
-        ),
-    ] = 0.69,
+    field: dict = opt.SIZE_FIELD,
+    results: dict = opt.RESULTS_FIELD,
+    ratio: opt.option(
+        "--ratio", "R", "Circle diameter / local distance.", float, opt.positive
+    ) = 0.69,
     seed: opt.Seed = 0,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    io: dict = opt.IO,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     import numpy as np
 
-    from cellwall.tools.patterns.model_io import pattern_model
+    from cellwall.tools.patterns.model_io import pattern_model, size_field
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run
 
     src, dom = _domain(input, from_)
-    field = _field(
-        dom,
-        dict(
-            size=size,
-            size_u=size_u,
-            size_v=size_v,
-            regions=region,
-            image=image,
-            image_range=image_range,
-            results=from_results,
-            rule=rule,
-            results_on=results_on,
-            grade=grade,
-        ),
-    )
-    b = boundary_points(dom, field)
-    inner = run(dom, field, seed=seed, ratio=ratio, fixed=b)
+    sizes = size_field(dom, **field, **results, read_model=cli.read_input)
+    b = boundary_points(dom, sizes)
+    inner = run(dom, sizes, seed=seed, ratio=ratio, fixed=b)
     xy = np.vstack([b, inner])
     m = pattern_model(
-        dom, xy, source_model=src, node_cols={"h": field(xy)}, meta={"pattern": "packing"}
+        dom, xy, source_model=src, node_cols={"h": sizes(xy)}, meta={"pattern": "packing"}
     )
-    cli.record(m, "packing", size=size, ratio=ratio, seed=seed)
+    cli.record(m, "packing", size=field["size"], ratio=ratio, seed=seed)
     _finish(
         m,
         output,
         to,
         f"packing: {len(b)} boundary + {len(inner)} interior points "
-        f"(estimate {field.count_estimate(dom):.0f})",
+        f"(estimate {sizes.count_estimate(dom):.0f})",
         input,
     )
 

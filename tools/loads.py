@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Annotated
-
-import typer
-
 from . import cli
 from . import options as opt
 
@@ -29,56 +25,57 @@ total force of every case (kN) on stderr. Units: m, kN, kN/m2."""
 @cli.command(app, HELP)
 def loads(
     input: opt.Input = "-",
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
-    span_law: Annotated[
-        str | None,
-        typer.Option(help="Roof span law file: 'length span' per line (m)."),
-    ] = None,
-    span_fit: Annotated[
-        bool, typer.Option(help="Stretch the span law's lengths to the top edge length.")
-    ] = False,
-    roof_dead: Annotated[
-        float, typer.Option(help="Roof dead load Qd (kN/m2): 15 concrete + 1 light + 8 soil.")
-    ] = 24.0,
-    roof_live: Annotated[float, typer.Option(help="Roof live load Ql (kN/m2).")] = 3.0,
-    roof_share: Annotated[
-        float, typer.Option(help="Share of the roof span carried by this wall.")
-    ] = 0.5,
-    glass_density: Annotated[float, typer.Option(help="Glass unit weight (kN/m3).")] = 25.0,
-    glass_ratio: Annotated[
-        float, typer.Option(help="Largest unsupported glass span / thickness.")
-    ] = 150.0,
-    glass_span: Annotated[
+    io: dict = opt.IO,
+    span_law: opt.option(
+        "--span-law", "PATH", "Roof span law file: 'length span' per line (m).", str | None
+    ) = None,
+    span_fit: opt.option(
+        "--span-fit", None, "Stretch the span law's lengths to the top edge length.", bool
+    ) = False,
+    roof_dead: opt.option(
+        "--roof-dead", "KN/M2", "Roof dead load Qd (kN/m2): 15 concrete + 1 light + 8 soil.", float
+    ) = 24.0,
+    roof_live: opt.option("--roof-live", "KN/M2", "Roof live load Ql (kN/m2).", float) = 3.0,
+    roof_share: opt.option(
+        "--roof-share", "F", "Share of the roof span carried by this wall.", float
+    ) = 0.5,
+    glass_density: opt.option(
+        "--glass-density", "KN/M3", "Glass unit weight (kN/m3).", float
+    ) = 25.0,
+    glass_ratio: opt.option(
+        "--glass-ratio", "N", "Largest unsupported glass span / thickness.", float
+    ) = 150.0,
+    glass_span: opt.option(
+        "--glass-span", "edge|diameter", "Cell span: 'edge' (longest cell edge) or 'diameter'.", str
+    ) = "edge",
+    glass_area: opt.option(
+        "--glass-area",
+        "cells|hex",
+        "Facade area per node: 'cells' (actual cells) or 'hex' (1.3 L^2).",
         str,
-        typer.Option(help="Cell span: 'edge' (longest cell edge) or 'diameter'."),
-    ] = "edge",
-    glass_area: Annotated[
-        str,
-        typer.Option(help="Facade area per node: 'cells' (actual cells) or 'hex' (1.3 L^2)."),
-    ] = "cells",
-    glass_thickness: Annotated[
-        float | None, typer.Option(help="Impose the glass thickness (m).")
-    ] = None,
-    wind_pressure: Annotated[float, typer.Option(help="Wind pressure (kN/m2).")] = 1.0,
-    wind_direction: Annotated[
+    ) = "cells",
+    glass_thickness: opt.option(
+        "--glass-thickness", "M", "Impose the glass thickness (m).", float | None
+    ) = None,
+    wind_pressure: opt.option("--wind-pressure", "KN/M2", "Wind pressure (kN/m2).", float) = 1.0,
+    wind_direction: opt.option(
+        "--wind-direction",
+        "DEG",
+        "Direction the wind blows towards, in plan, degrees from +x.",
         float,
-        typer.Option(help="Direction the wind blows towards, in plan, degrees from +x."),
-    ] = 90.0,
-    wind_all: Annotated[
-        bool, typer.Option(help="Load every node, not only those facing the wind.")
-    ] = False,
-    combination: Annotated[
+    ) = 90.0,
+    wind_all: opt.option(
+        "--wind-all", None, "Load every node, not only those facing the wind.", bool
+    ) = False,
+    combination: opt.option(
+        "--combination -c",
+        "NAME=EXPR",
+        "Extra combination NAME=1.2*L1+1.35*L3 (repeatable); SLS and ULS are built in.",
         list[str] | None,
-        typer.Option(
-            "--combination",
-            "-c",
-            help="Extra combination NAME=1.2*L1+1.35*L3 (repeatable); SLS and ULS are built in.",
-        ),
-    ] = None,
+    ) = None,
     report: opt.Report = None,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     from cellwall.formats.errors import InputError
 
     from .design import loads as L

@@ -27,57 +27,50 @@ HELP = (
 def loft(
     curves: Annotated[
         list[str] | None,
-        typer.Argument(help="BOTTOM TOP point files, or one DXF; none = the SNHM default."),
+        typer.Argument(
+            metavar="CURVE", help="BOTTOM TOP point files, or one DXF; none = the SNHM default."
+        ),
     ] = None,
     output: opt.Output = None,
-    degree: Annotated[int, typer.Option(help="Degree of the B-spline curves.")] = 3,
-    top_law: Annotated[
+    degree: opt.option("--degree", "N", "Degree of the B-spline curves.", int) = 3,
+    top_law: opt.option(
+        "--top-law",
+        "FILE|thesis",
+        "Impose the top heights by a law of plan length along the top curve: a 'length height' "
+        "table file (m, piecewise linear) or 'thesis' for Z = 15 + 18 L/118 (L <= 118 m), else 33 "
+        "m.",
         str | None,
-        typer.Option(
-            "--top-law",
-            metavar="FILE|thesis",
-            help="Impose the top heights by a law of plan length along the top curve: a "
-            "'length height' table file (m, piecewise linear) or 'thesis' for "
-            "Z = 15 + 18 L/118 (L <= 118 m), else 33 m.",
-        ),
-    ] = None,
-    roof_span: Annotated[
+    ) = None,
+    roof_span: opt.option(
+        "--roof-span",
+        "FILE",
+        "Roof span law: 'length span' table (m) against plan length along the top edge, for the "
+        "roof loads (thesis 7.4).",
         str | None,
-        typer.Option(
-            "--roof-span",
-            metavar="FILE",
-            help="Roof span law: 'length span' table (m) against plan length along the top "
-            "edge, for the roof loads (thesis 7.4).",
-        ),
-    ] = None,
-    bottom_layer: Annotated[str, typer.Option(help="DXF layer of the bottom curve.")] = "BOTTOM",
-    top_layer: Annotated[str, typer.Option(help="DXF layer of the top curve.")] = "TOP",
-    dxf: Annotated[
+    ) = None,
+    bottom_layer: opt.option(
+        "--bottom-layer", "LAYER", "DXF layer of the bottom curve.", str
+    ) = "BOTTOM",
+    top_layer: opt.option("--top-layer", "LAYER", "DXF layer of the top curve.", str) = "TOP",
+    dxf: opt.option(
+        "--dxf",
+        "PATH",
+        "Also write a DXF of the curves, rulings and the domain outline (in u, v).",
         str | None,
-        typer.Option(
-            "--dxf",
-            metavar="PATH",
-            help="Also write a DXF of the curves, rulings and the domain outline (in u, v).",
-        ),
-    ] = None,
-    segments: Annotated[
+    ) = None,
+    segments: opt.option(
+        "--segments",
+        "NU NV",
+        "Cut the surface into NU x NV fabrication pieces (thesis 6.1): a [segments] table in the "
+        "surface file, and --report (workbook) and/or --segments-dxf.",
         tuple[int, int] | None,
-        typer.Option(
-            "--segments",
-            metavar="NU NV",
-            help="Cut the surface into NU x NV fabrication pieces (thesis 6.1): a [segments] "
-            "table in the surface file, and --report (workbook) and/or --segments-dxf.",
-        ),
-    ] = None,
-    report: Annotated[
-        str | None,
-        typer.Option(
-            "--report", metavar="PATH", help="The pieces to a workbook (.xlsx), one row each."
-        ),
-    ] = None,
-    segments_dxf: Annotated[
-        str | None, typer.Option(metavar="PATH", help="Pieces to DXF, one layer per piece.")
-    ] = None,
+    ) = None,
+    report: opt.option(
+        "--report", "PATH", "The pieces to a workbook (.xlsx), one row each.", str | None
+    ) = None,
+    segments_dxf: opt.option(
+        "--segments-dxf", "PATH", "Pieces to DXF, one layer per piece.", str | None
+    ) = None,
     to: opt.To = None,
     segments_xlsx: Annotated[str | None, typer.Option("--segments-xlsx", hidden=True)] = None,
 ) -> None:

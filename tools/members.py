@@ -34,75 +34,54 @@ iterations; --dxf a drawing with a layer and colour per thickness group."""
 @cli.command(app, HELP)
 def members(
     input: opt.Input = "-",
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    io: dict = opt.IO,
     method: Annotated[
         str,
         typer.Option(metavar="stress|region|line", callback=opt.choice("stress", "region", "line")),
     ] = "stress",
-    thicknesses: Annotated[
-        str,
-        typer.Option(metavar="MM,...", help="Candidate wall thicknesses in mm, comma separated."),
-    ] = "24,18,14,8",
-    uniform: Annotated[
-        bool, typer.Option(help="Design principle of 7.7: reduce a uniform section (D/t fixed).")
-    ] = False,
-    D: opt.SectionD = 0.6,
-    B: opt.SectionB = None,
-    t: opt.SectionT = 0.02,
-    allowable: opt.Allowable = 400.0,
-    buckling_min: opt.BucklingMin = 6.0,
-    deflection_ratio: opt.DeflectionRatio = 200.0,
-    span: opt.Span = None,
-    criteria: Annotated[
-        str,
-        typer.Option(
-            metavar="KEY,...", help="Criteria sized against: stress, buckling, deflection, ..."
-        ),
-    ] = "stress,buckling",
-    case: Annotated[
-        str, typer.Option("--case", metavar="CASE", help="Design case or combination.")
-    ] = "ULS",
-    max_iter: Annotated[
+    thicknesses: opt.option(
+        "--thicknesses", "MM,...", "Candidate wall thicknesses in mm, comma separated.", str
+    ) = "24,18,14,8",
+    uniform: opt.option(
+        "--uniform", None, "Design principle of 7.7: reduce a uniform section (D/t fixed).", bool
+    ) = False,
+    section: dict = opt.SECTION,
+    limits: dict = opt.CRITERIA,
+    criteria: opt.option(
+        "--criteria", "KEY,...", "Criteria sized against: stress, buckling, deflection, ...", str
+    ) = "stress,buckling",
+    case: opt.option("--case", "CASE", "Design case or combination.", str) = "ULS",
+    max_iter: opt.option(
+        "--max-iter",
+        "N",
+        "Most sizing rounds (each re-analyses the wall) before a criterion is raised.",
         int,
-        typer.Option(
-            metavar="N",
-            callback=opt.at_least_one,
-            help="Most sizing rounds (each re-analyses the wall) before a criterion is raised.",
-        ),
-    ] = 10,
-    regions: Annotated[
-        int,
-        typer.Option(
-            metavar="N", callback=opt.at_least_one, help="Number of regions for --method region."
-        ),
-    ] = 3,
-    region_axis: Annotated[
+        opt.at_least_one,
+    ) = 10,
+    regions: opt.option(
+        "--regions", "N", "Number of regions for --method region.", int, opt.at_least_one
+    ) = 3,
+    region_axis: opt.option(
+        "--region-axis",
+        "z|u|x|y",
+        "Region bands along this axis.",
         str,
-        typer.Option(
-            metavar="z|u|x|y",
-            callback=opt.choice("z", "u", "x", "y"),
-            help="Region bands along this axis.",
-        ),
-    ] = "z",
+        opt.choice("z", "u", "x", "y"),
+    ) = "z",
     stress: opt.Stress = "thin-walled",
-    match_weight: Annotated[
+    match_weight: opt.option(
+        "--match-weight",
+        "MODEL",
+        "Uniform section of the same D whose steel weight equals that of a solved MODEL (thesis "
+        "7.5: comparisons at equal self-weight); then re-analyse.",
         str | None,
-        typer.Option(
-            metavar="MODEL",
-            help="Uniform section of the same D whose steel weight equals that of a solved "
-            "MODEL (thesis 7.5: comparisons at equal self-weight); then re-analyse.",
-        ),
-    ] = None,
+    ) = None,
     report: opt.Report = None,
-    dxf: Annotated[
-        str | None,
-        typer.Option(
-            "--dxf", metavar="PATH", help="Also write a DXF with a layer per thickness group."
-        ),
-    ] = None,
+    dxf: opt.option(
+        "--dxf", "PATH", "Also write a DXF with a layer per thickness group.", str | None
+    ) = None,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     import numpy as np
 
     from cellwall.formats.errors import InputError
@@ -119,20 +98,13 @@ def members(
         lo, hi = min(cands), max(cands)
         cands = tuple(np.arange(round(lo * 1000), round(hi * 1000) + 1) / 1000)
     keys = tuple(k.strip() for k in criteria.split(",") if k.strip())
-    chosen = C.thesis_criteria(
-        allowable,
-        deflection_ratio,
-        span,
-        buckling_min,
-        stress_case=case,
-        buckling_case=case,
-        keys=keys,
-    )
+    chosen = C.thesis_criteria(**limits, stress_case=case, buckling_case=case, keys=keys)
+    allowable = limits["allowable"]
     settings = M.SizingSettings(
         method=method,
         candidates=cands,
         allowable=allowable,
-        buckling_min=buckling_min,
+        buckling_min=limits["buckling_min"],
         case=case,
         max_iter=max_iter,
         regions=regions,
@@ -145,7 +117,7 @@ def members(
     A.prepare_supports(model, None)
     for w in check_model(model):
         cli.warn(w)
-    default = rhs(D, t, B)
+    default = rhs(section["D"], section["t"], section["B"])
     if match_weight:
         ref = cli.read_input(match_weight)
         try:

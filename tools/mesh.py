@@ -36,26 +36,25 @@ def _write(model, output, to, summary: str) -> None:
     cli.write_output(model, output, to)
 
 
-@cli.command(app, "Delaunay triangulation (Qhull) of the points, clipped to the domain.")
-def delaunay(
-    input: opt.Input = "-", output: opt.Output = None, from_: opt.From = None, to: opt.To = None
-) -> None:
-    from cellwall.tools.patterns.steps import delaunay_step
+def _step_command(step: str, help: str) -> None:
+    """Declare the cw-mesh step ``step`` (model -> model) of tools/patterns/steps.py."""
 
-    m, summary = delaunay_step(*_read(input, from_))
-    cli.record(m, "delaunay")
-    _write(m, output, to, summary)
+    @cli.command(app, help, name=step)
+    def command(input: opt.Input = "-", io: dict = opt.IO) -> None:
+        from cellwall.tools.patterns import steps
+
+        m, summary = getattr(steps, f"{step}_step")(*_read(input, io["from_"]))
+        cli.record(m, step)
+        _write(m, io["output"], io["to"], summary)
 
 
-@cli.command(app, "Voronoi diagram of the points clipped to the domain (boundary cells closed).")
-def voronoi(
-    input: opt.Input = "-", output: opt.Output = None, from_: opt.From = None, to: opt.To = None
-) -> None:
-    from cellwall.tools.patterns.steps import voronoi_step
-
-    m, summary = voronoi_step(*_read(input, from_))
-    cli.record(m, "voronoi")
-    _write(m, output, to, summary)
+_step_command("delaunay", "Delaunay triangulation (Qhull) of the points, clipped to the domain.")
+_step_command(
+    "voronoi", "Voronoi diagram of the points clipped to the domain (boundary cells closed)."
+)
+_step_command(
+    "hex", "Hexagons at the thirds of the triangle cells (6.2.2); 2-D or mapped 3-D input."
+)
 
 
 @cli.command(
@@ -65,44 +64,32 @@ def voronoi(
 )
 def cvt(
     input: opt.Input = "-",
-    size: LocalSize = None,
-    size_u: opt.SizeU = None,
-    size_v: opt.SizeV = None,
-    region: opt.Regions = None,
-    image: opt.Image = None,
-    image_range: opt.ImageRange = None,
-    grade: opt.Grade = 0.2,
-    iterations: Annotated[
+    field: dict = opt.SIZE_FIELD,
+    iterations: opt.option(
+        "--iterations",
+        "N",
+        "Most Lloyd steps of the main phase (each moves every site once); up to 25 more follow to "
+        "clear 4- and 8-sided interior cells (the summary counts all).",
         int,
-        typer.Option(
-            "--iterations",
-            metavar="N",
-            callback=opt.at_least_one,
-            help="Most Lloyd steps (each moves every site once).",
-        ),
-    ] = 30,
-    relax: Annotated[
+        opt.at_least_one,
+    ) = 30,
+    relax: opt.option(
+        "--relax",
+        "W",
+        "Over-relaxation (1 = Lloyd, < 2).",
         float,
-        typer.Option(
-            "--relax",
-            metavar="W",
-            callback=opt._check(lambda v: 0 < v < 2, "must be in (0, 2)"),
-            help="Over-relaxation (1 = Lloyd, < 2).",
-        ),
-    ] = 1.7,
-    emit: Annotated[
+        opt.check(lambda v: 0 < v < 2, "must be in (0, 2)"),
+    ) = 1.7,
+    emit: opt.option(
+        "--emit",
+        "voronoi|delaunay|points",
+        "Cells, triangles or points.",
         str,
-        typer.Option(
-            "--emit",
-            metavar="voronoi|delaunay|points",
-            callback=opt.choice("voronoi", "delaunay", "points"),
-            help="Cells, triangles or points.",
-        ),
-    ] = "voronoi",
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+        opt.choice("voronoi", "delaunay", "points"),
+    ) = "voronoi",
+    io: dict = opt.IO,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     from cellwall.tools.patterns.steps import cvt_step
 
     bar = cli.progress("cvt", iterations)
@@ -112,39 +99,24 @@ def cvt(
         relax=relax,
         emit=emit,
         progress=bar,
-        grade=grade,
-        size=size,
-        size_u=size_u,
-        size_v=size_v,
-        regions=region,
-        image=image,
-        image_range=image_range,
+        **field,
     )
     bar.done()
-    cli.record(m, "cvt", size=size, iterations=iterations, relax=relax)
+    cli.record(m, "cvt", size=field["size"], iterations=iterations, relax=relax)
     _write(m, output, to, summary)
 
 
-@cli.command(app, "Hexagons at the thirds of the triangle cells (6.2.2); 2-D or mapped 3-D input.")
-def hex(
-    input: opt.Input = "-", output: opt.Output = None, from_: opt.From = None, to: opt.To = None
-) -> None:
-    from cellwall.tools.patterns.steps import hex_step
-
-    m, summary = hex_step(*_read(input, from_))
-    cli.record(m, "hex")
-    _write(m, output, to, summary)
-
-
-def _modify(step, what, input, from_, output, to, region, ids, field, results, **kw) -> None:
+def _modify(step, what, input, io, selection, **kw) -> None:
     from cellwall.tools.patterns import selection as S
 
-    model, source = _read(input, from_)
+    model, source = _read(input, io["from_"])
+    results = selection["results"]
     res = cli.read_input(results) if results is not None else None
-    mask = S.select(model, source, what, region, ids, field, res, results)
+    sel = {k: selection[k] for k in ("region", "ids", "field")}
+    mask = S.select(model, source, what, **sel, results=res, results_source=results)
     m, summary = getattr(S, step)(model, source, mask, **kw)
     cli.record(m, step.removesuffix("_step").replace("_", "-"))
-    _write(m, output, to, summary)
+    _write(m, io["output"], io["to"], summary)
 
 
 @cli.command(
@@ -152,36 +124,17 @@ def _modify(step, what, input, from_, output, to, region, ids, field, results, *
 )
 def insert_triangles(
     input: opt.Input = "-",
-    select_region: opt.SelRegion = None,
-    select_ids: opt.SelIds = None,
-    select_field: opt.SelField = None,
-    results: opt.SelResults = None,
-    cut: Annotated[
+    selection: dict = opt.SELECTION,
+    cut: opt.option(
+        "--cut",
+        "F",
+        "Fraction of each line cut off (0..0.5).",
         float,
-        typer.Option(
-            "--cut",
-            metavar="F",
-            callback=opt._check(lambda v: 0 < v <= 0.5, "must be in (0, 0.5]"),
-            help="Fraction of each line cut off (0..0.5).",
-        ),
-    ] = 1 / 3,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+        opt.check(lambda v: 0 < v <= 0.5, "must be in (0, 0.5]"),
+    ) = 1 / 3,
+    io: dict = opt.IO,
 ) -> None:
-    _modify(
-        "insert_triangles_step",
-        "nodes",
-        input,
-        from_,
-        output,
-        to,
-        select_region,
-        select_ids,
-        select_field,
-        results,
-        cut=cut,
-    )
+    _modify("insert_triangles_step", "nodes", input, io, selection, cut=cut)
 
 
 @cli.command(
@@ -189,26 +142,10 @@ def insert_triangles(
 )
 def double_up(
     input: opt.Input = "-",
-    select_region: opt.SelRegion = None,
-    select_ids: opt.SelIds = None,
-    select_field: opt.SelField = None,
-    results: opt.SelResults = None,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    selection: dict = opt.SELECTION,
+    io: dict = opt.IO,
 ) -> None:
-    _modify(
-        "double_up_step",
-        "cells",
-        input,
-        from_,
-        output,
-        to,
-        select_region,
-        select_ids,
-        select_field,
-        results,
-    )
+    _modify("double_up_step", "cells", input, io, selection)
 
 
 @cli.command(
@@ -216,54 +153,25 @@ def double_up(
 )
 def combine(
     input: opt.Input = "-",
-    select_region: opt.SelRegion = None,
-    select_ids: opt.SelIds = None,
-    select_field: opt.SelField = None,
-    results: opt.SelResults = None,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    selection: dict = opt.SELECTION,
+    io: dict = opt.IO,
 ) -> None:
-    _modify(
-        "combine_step",
-        "cells",
-        input,
-        from_,
-        output,
-        to,
-        select_region,
-        select_ids,
-        select_field,
-        results,
-    )
+    _modify("combine_step", "cells", input, io, selection)
 
 
 @cli.command(app, "Merge coincident nodes, drop repeated/zero-length lines, collapse short lines.")
 def clean(
     input: opt.Input = "-",
-    merge: Annotated[
-        float,
-        typer.Option(
-            "--merge",
-            metavar="M",
-            callback=opt.non_negative,
-            help="Merge nodes closer than this (m).",
-        ),
-    ] = 1e-6,
-    collapse: Annotated[
-        float,
-        typer.Option(
-            "--collapse",
-            metavar="F",
-            callback=opt.non_negative,
-            help="Collapse lines shorter than this x local size.",
-        ),
-    ] = 0.25,
+    merge: opt.option(
+        "--merge", "M", "Merge nodes closer than this (m).", float, opt.non_negative
+    ) = 1e-6,
+    collapse: opt.option(
+        "--collapse", "F", "Collapse lines shorter than this x local size.", float, opt.non_negative
+    ) = 0.25,
     size: LocalSize = None,
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
+    io: dict = opt.IO,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     from cellwall.tools.patterns.steps import clean_step
 
     model, _ = _read(input, from_)
@@ -281,18 +189,12 @@ def clean(
 def check(
     input: opt.Input = "-",
     size: LocalSize = None,
-    fail_on: Annotated[
-        str | None,
-        typer.Option(
-            "--fail-on", metavar="RULES", help="'min_angle_interior<30,hex_fraction<0.7'."
-        ),
-    ] = None,
-    output: Annotated[
-        str | None,
-        typer.Option(
-            "-o", "--output", metavar="PATH", help="The report: .xlsx, .csv, .tsv or .txt."
-        ),
-    ] = None,
+    fail_on: opt.option(
+        "--fail-on", "RULES", "'min_angle_interior<30,hex_fraction<0.7'.", str | None
+    ) = None,
+    output: opt.option(
+        "-o --output", "PATH", "The report: .xlsx, .csv, .tsv or .txt.", str | None
+    ) = None,
     from_: opt.From = None,
 ) -> None:
     import sys

@@ -1,7 +1,9 @@
 """The options the commands share: one definition each, the same name meaning the same
 thing in every command, its value checked where it is parsed.
 
-Use them as parameter annotations: ``output: opt.Output = None``. Conventions:
+Use them as parameter annotations (``output: opt.Output = None``) or, for a group of
+options several commands take together, as the default of one parameter, which then
+receives a dict (``field: dict = opt.SIZE_FIELD``). Conventions:
 
 - Units in help texts are written ``(m)``, ``(MPa)``, ``(kN/m2)``; placeholders name the
   kind of value: ``PATH``, ``FORMAT``, ``M``, ``MPA``, ``N``, ``CASE``.
@@ -17,9 +19,13 @@ from typing import Annotated
 
 import typer
 
+from .cli import Group
+
 
 # -- value checks (callbacks) ----------------------------------------------------------------
-def _check(test, what: str):
+def check(test, what: str):
+    """A callback refusing values for which ``test`` is false: '<value> <what>'."""
+
     def cb(ctx: typer.Context, param: typer.CallbackParam, value):
         if value is None:
             return value
@@ -34,215 +40,181 @@ def _check(test, what: str):
 
 def choice(*allowed: str):
     """A callback accepting one of ``allowed``."""
-    return _check(lambda v: v in allowed, f"is not one of {', '.join(allowed)}")
+    return check(lambda v: v in allowed, f"is not one of {', '.join(allowed)}")
 
 
-positive = _check(lambda v: math.isfinite(v) and v > 0, "must be a number > 0")
-non_negative = _check(lambda v: math.isfinite(v) and v >= 0, "must be a number >= 0")
-at_least_one = _check(lambda v: v >= 1, "must be >= 1")
-wall_thickness = _check(
+positive = check(lambda v: math.isfinite(v) and v > 0, "must be a number > 0")
+non_negative = check(lambda v: math.isfinite(v) and v >= 0, "must be a number >= 0")
+at_least_one = check(lambda v: v >= 1, "must be >= 1")
+wall_thickness = check(
     lambda v: math.isfinite(v) and v > 0, "must be > 0 (an RHS needs 0 < t < min(D, B)/2)"
 )
 
 
+def option(names: str, metavar: str, help: str, kind=float, callback=None, **kw):
+    """``Annotated[kind, typer.Option(...)]`` for the space-separated option ``names``."""
+    return Annotated[
+        kind, typer.Option(*names.split(), metavar=metavar, help=help, callback=callback, **kw)
+    ]
+
+
 def carriers_help(role: str) -> str:
-    """'native (.txt .cw .cwm), dxf (.dxf), ...' from the carrier registry."""
+    """'native, pair, dxf, ...' from the carrier registry."""
     from cellwall.formats.registry import names
 
     return ", ".join(names(role))
 
 
+Str = str | None
+Num = float | None
+
 # -- input and output ------------------------------------------------------------------------
-Input = Annotated[
-    str,
-    typer.Argument(metavar="INPUT", help="Input model: a path, or - for stdin."),
-]
-Output = Annotated[
-    str | None,
-    typer.Option(
-        "-o",
-        "--output",
-        metavar="PATH",
-        help="Output path, or - for stdout (the default when stdout is a pipe). "
-        "The format follows the extension unless --to is given.",
-        show_default=False,
-    ),
-]
-From = Annotated[
-    str | None,
-    typer.Option(
-        "--from",
-        metavar="FORMAT",
-        help=f"Input format: {carriers_help('read')} (default: by extension).",
-    ),
-]
-To = Annotated[
-    str | None,
-    typer.Option(
-        "--to",
-        metavar="FORMAT",
-        help=f"Output format: {carriers_help('write')} (default: by extension).",
-    ),
-]
-Report = Annotated[
-    str | None,
-    typer.Option(
-        "--report",
-        metavar="PATH",
-        help="Also write this command's report workbook (.xlsx).",
-    ),
-]
-Dxf = Annotated[
-    str | None,
-    typer.Option("--dxf", metavar="PATH", help="Also write a DXF drawing of the result."),
-]
-Vtu = Annotated[
-    str | None,
-    typer.Option("--vtu", metavar="PATH", help="Also write a ParaView file (.vtu)."),
-]
-Seed = Annotated[
-    int,
-    typer.Option(
-        "--seed", metavar="N", help="Seed of the random generator: same seed, same bytes."
-    ),
-]
+Input = Annotated[str, typer.Argument(metavar="INPUT", help="Input model: a path, or - for stdin.")]
+Output = option(
+    "-o --output",
+    "PATH",
+    "Output path, or - for stdout (the default when stdout is a pipe). "
+    "The format follows the extension unless --to is given.",
+    Str,
+    show_default=False,
+)
+From = option(
+    "--from", "FORMAT", f"Input format: {carriers_help('read')} (default: by extension).", Str
+)
+To = option(
+    "--to", "FORMAT", f"Output format: {carriers_help('write')} (default: by extension).", Str
+)
+IO = Group(("output", Output, None), ("from_", From, None), ("to", To, None))
+Report = option("--report", "PATH", "Also write this command's report workbook (.xlsx).", Str)
+Dxf = option("--dxf", "PATH", "Also write a DXF drawing of the result.", Str)
+Vtu = option("--vtu", "PATH", "Also write a ParaView file (.vtu).", Str)
+Seed = option("--seed", "N", "Seed of the random generator: same seed, same bytes.", int)
 
 # -- grid and size fields --------------------------------------------------------------------
-Size = Annotated[
-    float, typer.Option("--size", "-L", metavar="M", callback=positive, help="Grid size L (m).")
-]
-LocalSize = Annotated[
-    float | None,
-    typer.Option(
-        "--size", "-L", metavar="M", callback=positive, help="Constant local point distance (m)."
-    ),
-]
-SizeU = Annotated[
-    str | None,
-    typer.Option("--size-u", metavar="U:D,...", help="Distance by length u: '0:6,165:2' (m)."),
-]
-SizeV = Annotated[
-    str | None,
-    typer.Option("--size-v", metavar="V:D,...", help="Distance by height v: '0:6,33:2' (m)."),
-]
-Regions = Annotated[
-    list[str] | None,
-    typer.Option("--region", metavar="FILE:D", help="Polygon file and its distance (m); repeat."),
-]
-Image = Annotated[
-    str | None,
-    typer.Option(
-        "--image", metavar="PATH", help="Grayscale image over the domain (black = small)."
-    ),
-]
-ImageRange = Annotated[
-    str | None,
-    typer.Option("--image-range", metavar="DMIN:DMAX", help="Distances (m) for black:white."),
-]
-Grade = Annotated[
+Size = option("--size -L", "M", "Grid size L (m).", float, positive)
+LocalSize = option("--size -L", "M", "Constant local point distance (m).", Num, positive)
+SizeU = option("--size-u", "U:D,...", "Distance by length u: '0:6,165:2' (m).", Str)
+SizeV = option("--size-v", "V:D,...", "Distance by height v: '0:6,33:2' (m).", Str)
+Regions = option(
+    "--region", "FILE:D", "Polygon file and its distance (m); repeat.", list[str] | None
+)
+Image = option("--image", "PATH", "Grayscale image over the domain (black = small).", Str)
+ImageRange = option("--image-range", "DMIN:DMAX", "Distances (m) for black:white.", Str)
+Grade = option(
+    "--grade",
+    "G",
+    "Gradient limit of the size field |grad h| (neighbours differ <= 1+g).",
     float,
-    typer.Option(
-        "--grade",
-        metavar="G",
-        callback=non_negative,
-        help="Gradient limit of the size field |grad h| (neighbours differ <= 1+g).",
+    non_negative,
+)
+SIZE_FIELD = Group(
+    ("size", LocalSize, None),
+    ("size_u", SizeU, None),
+    ("size_v", SizeV, None),
+    ("regions", Regions, None),
+    ("image", Image, None),
+    ("image_range", ImageRange, None),
+    ("grade", Grade, 0.2),
+)
+RESULTS_FIELD = Group(
+    ("results", option("--from-results", "PATH", "Results model for a node field.", Str), None),
+    (
+        "rule",
+        option(
+            "--rule",
+            "F:x:d,...",
+            "Field to distance: 'vm:100:8,400:4' = 8 m at 100 MPa to 4 m at 400 MPa, "
+            "linear between, clamped.",
+            Str,
+        ),
+        None,
     ),
-]
+    (
+        "results_on",
+        option("--results-on", "MODEL", "Domain-space model with the results' node ids.", Str),
+        None,
+    ),
+)
 
 # -- selections (cw-mesh modifications) ------------------------------------------------------
-SelRegion = Annotated[
-    str | None, typer.Option("--select-region", metavar="PATH", help="Select inside this polygon.")
-]
-SelIds = Annotated[
-    str | None,
-    typer.Option("--select-ids", metavar="IDS", help="Select ids: '3,7,12' or @file (one a line)."),
-]
-SelField = Annotated[
-    str | None,
-    typer.Option(
-        "--select-field", metavar="EXPR", help="Select by a results field: 'vm>300' (MPa)."
+SELECTION = Group(
+    ("region", option("--select-region", "PATH", "Select inside this polygon.", Str), None),
+    (
+        "ids",
+        option("--select-ids", "IDS", "Select ids: '3,7,12' or @file (one a line).", Str),
+        None,
     ),
-]
-SelResults = Annotated[
-    str | None,
-    typer.Option(
-        "--results", metavar="PATH", help="Results model (same node ids) for --select-field."
+    (
+        "field",
+        option("--select-field", "EXPR", "Select by a results field: 'vm>300' (MPa).", Str),
+        None,
     ),
-]
+    (
+        "results",
+        option("--results", "PATH", "Results model (same node ids) for --select-field.", Str),
+        None,
+    ),
+)
 
-# -- loads, cases, sections, criteria --------------------------------------------------------
-Case = Annotated[str, typer.Option("--case", metavar="CASE", help="Load case or combination.")]
-SectionD = Annotated[
-    float,
-    typer.Option(
-        "--D", metavar="M", callback=positive, help="RHS depth D (m) of lines with section '-'."
+# -- cases, sections, criteria ---------------------------------------------------------------
+Case = option("--case", "CASE", "Load case or combination.", str)
+SECTION = Group(
+    ("D", option("--D", "M", "RHS depth D (m) of lines with section '-'.", float, positive), 0.6),
+    (
+        "B",
+        option("--B", "M", "RHS width B (m) of lines with section '-'; default D.", Num, positive),
+        None,
     ),
-]
-SectionB = Annotated[
-    float | None,
-    typer.Option(
-        "--B",
-        metavar="M",
-        callback=positive,
-        help="RHS width B (m) of lines with section '-'; default D.",
+    (
+        "t",
+        option(
+            "--t", "M", "RHS wall thickness t (m) of lines with section '-'.", float, wall_thickness
+        ),
+        0.02,
     ),
-]
-SectionT = Annotated[
-    float,
-    typer.Option(
-        "--t",
-        metavar="M",
-        callback=wall_thickness,
-        help="RHS wall thickness t (m) of lines with section '-'.",
+)
+CRITERIA = Group(
+    (
+        "allowable",
+        option(
+            "--allowable", "MPA", "Allowable von Mises stress under ULS (MPa).", float, positive
+        ),
+        400.0,
     ),
-]
-Allowable = Annotated[
-    float,
-    typer.Option(
-        "--allowable",
-        metavar="MPA",
-        callback=positive,
-        help="Allowable von Mises stress under ULS (MPa).",
+    (
+        "deflection_ratio",
+        option("--deflection-ratio", "N", "Deformation limit span / N under SLS.", float, positive),
+        200.0,
     ),
-]
-BucklingMin = Annotated[
-    float,
-    typer.Option("--buckling-min", metavar="F", callback=positive, help="Minimum buckling factor."),
-]
-DeflectionRatio = Annotated[
-    float,
-    typer.Option(
-        "--deflection-ratio",
-        metavar="N",
-        callback=positive,
-        help="Deformation limit span / N under SLS.",
+    (
+        "span",
+        option(
+            "--span",
+            "M",
+            "Span for the deformation limit (m); default the wall height.",
+            Num,
+            positive,
+        ),
+        None,
     ),
-]
-Span = Annotated[
-    float | None,
-    typer.Option(
-        "--span",
-        metavar="M",
-        callback=positive,
-        help="Span for the deformation limit (m); default the wall height.",
+    (
+        "buckling_min",
+        option("--buckling-min", "F", "Minimum buckling factor.", float, positive),
+        6.0,
     ),
-]
-Stress = Annotated[
+)
+Stress = option(
+    "--stress",
+    "thin-walled|gsa",
+    "Stress convention: 'thin-walled' (shear flow + Bredt torsion) or 'gsa' "
+    "(V/As, torsion ignored, as GSA's simplified von Mises).",
     str,
-    typer.Option(
-        "--stress",
-        metavar="thin-walled|gsa",
-        callback=choice("thin-walled", "gsa"),
-        help="Stress convention: 'thin-walled' (shear flow + Bredt torsion) or 'gsa' "
-        "(V/As, torsion ignored, as GSA's simplified von Mises).",
-    ),
-]
-Backend = Annotated[
+    choice("thin-walled", "gsa"),
+)
+Backend = option(
+    "--backend",
+    "auto|superlu|cholmod|pardiso",
+    "Sparse factorisation.",
     str,
-    typer.Option(
-        "--backend",
-        metavar="auto|superlu|cholmod|pardiso",
-        callback=choice("auto", "superlu", "cholmod", "pardiso"),
-        help="Sparse factorisation.",
-    ),
-]
+    choice("auto", "superlu", "cholmod", "pardiso"),
+)

@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Annotated
-
-import typer
-
 from . import cli
 from . import options as opt
 
@@ -27,22 +23,24 @@ The title names the model (--name, default the input file name) and the load cas
 @cli.command(app, HELP)
 def plot(
     input: opt.Input = "-",
-    output: Annotated[str, typer.Option("-o", "--output", help="PNG file to write.")] = "",
-    kind: Annotated[
-        str, typer.Option(help="pattern, stress, deformed, buckling, groups, segments.")
-    ] = "pattern",
-    case: Annotated[str, typer.Option(help="Load case or combination.")] = "ULS",
-    scale: Annotated[float, typer.Option(help="Displacement magnification (deformed).")] = 100.0,
-    mode: Annotated[int, typer.Option(help="Buckling mode number.")] = 1,
-    allowable: Annotated[float, typer.Option(help="Top of the stress colour scale (MPa).")] = 400.0,
-    name: Annotated[str | None, typer.Option(help="Model name for the title.")] = None,
+    output: opt.option("-o --output", "PATH", "PNG file to write.", str) = "",
+    kind: opt.option(
+        "--kind", "KIND", "pattern, stress, deformed, buckling, groups, segments.", str
+    ) = "pattern",
+    case: opt.option("--case", "CASE", "Load case or combination.", str) = "ULS",
+    scale: opt.option("--scale", "F", "Displacement magnification (deformed).", float) = 100.0,
+    mode: opt.option("--mode", "N", "Buckling mode number.", int) = 1,
+    allowable: opt.option(
+        "--allowable", "MPA", "Top of the stress colour scale (MPa).", float
+    ) = 400.0,
+    name: opt.option("--name", "NAME", "Model name for the title.", str | None) = None,
     from_: opt.From = None,
 ) -> None:
     from pathlib import Path
 
     from cellwall.formats.errors import InputError
 
-    from . import pictures as P
+    from .design import pictures as P
 
     if kind not in P.KINDS:
         raise InputError(f"--kind must be one of {', '.join(P.KINDS)}, got {kind!r}")

@@ -31,52 +31,34 @@ Units: m, kN, kNm; stresses MPa. Exit status 1 with --strict when a criterion fa
 @cli.command(app, HELP)
 def solve(
     input: opt.Input = "-",
-    output: opt.Output = None,
-    from_: opt.From = None,
-    to: opt.To = None,
-    support: Annotated[
+    io: dict = opt.IO,
+    support: opt.option(
+        "--support -s", "TAG=DOFS", "Support rule, e.g. top=ux,uy (repeatable).", list[str] | None
+    ) = None,
+    section: dict = opt.SECTION,
+    timoshenko: opt.option(
+        "--timoshenko", None, "Include shear deformation (Timoshenko beams).", bool
+    ) = False,
+    case: opt.option(
+        "--case",
+        "CASE",
+        "Case or combination for linear buckling (repeatable; 'none'; default ULS).",
         list[str] | None,
-        typer.Option(
-            "--support", "-s", metavar="TAG=DOFS", help="Support rule, e.g. top=ux,uy (repeatable)."
-        ),
-    ] = None,
-    D: opt.SectionD = 0.6,
-    B: opt.SectionB = None,
-    t: opt.SectionT = 0.02,
-    timoshenko: Annotated[
-        bool, typer.Option(help="Include shear deformation (Timoshenko beams).")
-    ] = False,
-    case: Annotated[
-        list[str] | None,
-        typer.Option(
-            "--case",
-            metavar="CASE",
-            help="Case or combination for linear buckling (repeatable; 'none'; default ULS).",
-        ),
-    ] = None,
-    modes: Annotated[
-        int, typer.Option(metavar="N", callback=opt.at_least_one, help="Number of buckling modes.")
-    ] = 6,
-    subdivide: Annotated[
+    ) = None,
+    modes: opt.option("--modes", "N", "Number of buckling modes.", int, opt.at_least_one) = 6,
+    subdivide: opt.option(
+        "--subdivide",
+        "K",
+        "Split every line into K elements for member buckling.",
         int,
-        typer.Option(
-            metavar="K",
-            callback=opt.at_least_one,
-            help="Split every line into K elements for member buckling.",
-        ),
-    ] = 1,
-    stations: Annotated[
-        int,
-        typer.Option(
-            metavar="N", callback=opt.at_least_one, help="Stress stations along each line."
-        ),
-    ] = 5,
+        opt.at_least_one,
+    ) = 1,
+    stations: opt.option(
+        "--stations", "N", "Stress stations along each line.", int, opt.at_least_one
+    ) = 5,
     stress: opt.Stress = "thin-walled",
-    allowable: opt.Allowable = 400.0,
-    deflection_ratio: opt.DeflectionRatio = 200.0,
-    span: opt.Span = None,
-    buckling_min: opt.BucklingMin = 6.0,
-    strict: Annotated[bool, typer.Option(help="Exit with status 1 if a criterion fails.")] = False,
+    limits: dict = opt.CRITERIA,
+    strict: opt.option("--strict", None, "Exit with status 1 if a criterion fails.", bool) = False,
     report: opt.Report = None,
     vtu: opt.Vtu = None,
     dxf: opt.Dxf = None,
@@ -84,6 +66,7 @@ def solve(
     xlsx: Annotated[str | None, typer.Option("--xlsx", hidden=True)] = None,
     buckling: Annotated[list[str] | None, typer.Option("--buckling", hidden=True)] = None,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     import time
 
     from cellwall.formats.sections import rhs
@@ -101,7 +84,7 @@ def solve(
     A.prepare_supports(model, support)
     for w in check_model(model):
         cli.warn(w)
-    default = rhs(D, t, B)
+    default = rhs(section["D"], section["t"], section["B"])
     model.meta["default_section"] = default.name
     an = A.build_frame(model, default, timoshenko=timoshenko)
     names = set(an.frame.load_cases) | set(an.frame.combinations)
@@ -117,7 +100,7 @@ def solve(
         convention="gsa" if stress == "gsa" else "thin_walled",
         backend=backend,
     )
-    criteria = C.thesis_criteria(allowable, deflection_ratio, span, buckling_min)
+    criteria = C.thesis_criteria(**limits)
     crit = C.check(an, criteria)
     A.write_results(an, crit)
     cli.detail(
@@ -126,7 +109,7 @@ def solve(
     )
     cli.info("summary:\n" + summary_text(model.tables["summary"]))
     cli.info("criteria (thesis 7.5):\n" + criteria_text(crit))
-    write_extras(model, report, vtu, dxf, allowable)
+    write_extras(model, report, vtu, dxf, limits["allowable"])
     cli.write_output(model, output, to)
     if strict and (crit["pass"] == "no").any():
         raise typer.Exit(1)

@@ -3,10 +3,6 @@ or back with --inverse; node ids, order and connectivity are kept unchanged."""
 
 from __future__ import annotations
 
-from typing import Annotated
-
-import typer
-
 from . import cli
 from . import options as opt
 
@@ -25,26 +21,20 @@ HELP = (
 @cli.command(app, HELP)
 def uvmap(
     input: opt.Input = "-",
-    output: opt.Output = None,
-    surface: Annotated[
-        str | None,
-        typer.Option(
-            "--surface", metavar="FILE", help="Surface file from cw-loft (default: SNHM)."
-        ),
-    ] = None,
-    method: Annotated[
+    io: dict = opt.IO,
+    surface: opt.option(
+        "--surface", "FILE", "Surface file from cw-loft (default: SNHM).", str | None
+    ) = None,
+    method: opt.option(
+        "--method",
+        "thesis|exact",
+        "thesis: the cut-length increment of 6.4.3; exact: unroll the ruled strips isometrically "
+        "(domain = the development; see docs/surface.md).",
         str,
-        typer.Option(
-            help="thesis: the cut-length increment of 6.4.3; exact: unroll the ruled "
-            "strips isometrically (domain = the development; see docs/surface.md)."
-        ),
-    ] = "thesis",
-    inverse: Annotated[
-        bool, typer.Option("--inverse", help="Unfold a 3D model back to the domain.")
-    ] = False,
-    from_: opt.From = None,
-    to: opt.To = None,
+    ) = "thesis",
+    inverse: opt.option("--inverse", None, "Unfold a 3D model back to the domain.", bool) = False,
 ) -> None:
+    output, from_, to = io["output"], io["from_"], io["to"]
     from cellwall.formats.errors import InputError
 
     if method not in ("thesis", "exact"):

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import re
-import subprocess
-import sys
-from pathlib import Path
 
 import ezdxf
 import numpy as np
@@ -17,6 +14,8 @@ from cellwall.formats.dxf import APPID, layer_name, read_dxf
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model
+
+from . import cli_round_trip
 
 GEOMETRY = ("nodes", "lines", "cells")
 
@@ -148,16 +147,9 @@ def test_no_entities(tmp_path):
 
 
 def test_cli_round_trip(tmp_path):
-    from cellwall.formats.native import dumps
-
     m = tagged_model()
-    (tmp_path / "m.txt").write_text(dumps(m))
-    exe = str(Path(sys.executable).with_name("cw-convert"))
-    for a, b in (("m.txt", "m.dxf"), ("m.dxf", "back.txt")):
-        r = subprocess.run([exe, a, "-o", b], cwd=tmp_path, capture_output=True, text=True)
-        assert r.returncode == 0, r.stderr
+    back = cli_round_trip(tmp_path, m, "m.dxf")
     assert audit_errors(str(tmp_path / "m.dxf")) == []
-    back = read_model(str(tmp_path / "back.txt"))
     assert model_differences(m, back, GEOMETRY) == []
 
 

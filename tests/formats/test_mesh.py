@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-from pathlib import Path
 from urllib.parse import unquote
 
 import meshio
@@ -21,6 +18,8 @@ from cellwall.formats._samples import (
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model, Table
+
+from . import cli_round_trip
 
 GEOMETRY = ("nodes", "lines", "cells")
 RESULTS = ("displacements", "reactions", "modes")
@@ -182,14 +181,7 @@ def test_broken_mesh_files(tmp_path, ext, data):
 
 
 def test_cli_round_trip(tmp_path):
-    from cellwall.formats.native import dumps
-
     m = results_model()
-    (tmp_path / "m.txt").write_text(dumps(m))
-    exe = str(Path(sys.executable).with_name("cw-convert"))
-    for a, b in (("m.txt", "m.vtu"), ("m.vtu", "back.txt")):
-        r = subprocess.run([exe, a, "-o", b], cwd=tmp_path, capture_output=True, text=True)
-        assert r.returncode == 0, r.stderr
+    back = cli_round_trip(tmp_path, m, "m.vtu")
     assert meshio.read(tmp_path / "m.vtu").points.shape == (9, 3)
-    back = read_model(str(tmp_path / "back.txt"))
     assert model_differences(m, back, [*GEOMETRY, *RESULTS]) == []

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +12,8 @@ from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model
 from cellwall.formats.pair import read_pair, write_pair
+
+from . import cli_round_trip
 
 GEOMETRY = ("nodes", "lines", "cells")
 
@@ -120,15 +120,8 @@ def test_broken_pair_names_file_and_line(tmp_path, nodes, conn, where):
 
 
 def test_cli_round_trip(tmp_path):
-    from cellwall.formats.native import dumps
-
     m = tagged_model()
-    (tmp_path / "m.txt").write_text(dumps(m))
-    exe = str(Path(sys.executable).with_name("cw-convert"))
-    for a, b in (("m.txt", "w.nodes"), ("w.conn", "back.txt")):
-        r = subprocess.run([exe, a, "-o", b], cwd=tmp_path, capture_output=True, text=True)
-        assert r.returncode == 0, r.stderr
-    back = read_model(str(tmp_path / "back.txt"))
+    back = cli_round_trip(tmp_path, m, "w.nodes", "w.conn")
     assert model_differences(m, back, GEOMETRY) == []
 
 

@@ -5,8 +5,6 @@ from __future__ import annotations
 import csv
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import openpyxl
@@ -16,6 +14,8 @@ from cellwall.formats._samples import grid_model, model_differences, results_mod
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model
+
+from . import cli_round_trip
 
 
 @pytest.mark.parametrize(
@@ -178,15 +178,8 @@ def test_libreoffice_opens_the_workbook(tmp_path):
 
 
 def test_cli_round_trip(tmp_path):
-    from cellwall.formats.native import dumps
-
     m = tagged_model()
-    (tmp_path / "m.txt").write_text(dumps(m))
-    exe = str(Path(sys.executable).with_name("cw-convert"))
-    for a, b in (("m.txt", "m.xlsx"), ("m.xlsx", "back.txt")):
-        r = subprocess.run([exe, a, "-o", b], cwd=tmp_path, capture_output=True, text=True)
-        assert r.returncode == 0, r.stderr
-    back = read_model(str(tmp_path / "back.txt"))
+    back = cli_round_trip(tmp_path, m, "m.xlsx")
     assert model_differences(m, back) == []
     assert back.provenance[: len(m.provenance)] == m.provenance
     assert back.provenance[-2].startswith("cw-convert m.txt -o m.xlsx")

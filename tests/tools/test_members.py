@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from cellwall.formats.native import dumps, loads
+from cellwall.formats.sections import SectionSpec
 from cellwall.tools.design import loads as L
 from cellwall.tools.design import members as M
-from cellwall.formats.sections import SectionSpec
 from cellwall.tools.design.analysis import prepare_supports
 
 from .walls import flat_wall
@@ -48,7 +48,7 @@ def test_sizing_converges_and_every_group_meets_the_criteria(method):
             if k == 0:
                 continue
             sel = res.thickness == tt
-            thinner = M._stress_for(an, cands[k - 1], "ULS", s)[sel]
+            thinner = M.stress_for(an, cands[k - 1], "ULS", s)[sel]
             assert (thinner > 60.0).any()
 
 

@@ -58,10 +58,9 @@ def node_facade_areas(model: Model) -> np.ndarray:
 def node_mean_line_length(model: Model) -> np.ndarray:
     """Mean length (m) of the lines meeting at each node (0 for a node with none)."""
     ends = model.line_nodes()
-    xyz = model.xyz
-    length = np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1)
-    tot = np.bincount(ends.ravel(), np.repeat(length, 2), minlength=len(xyz))
-    cnt = np.bincount(ends.ravel(), minlength=len(xyz))
+    n = len(model.nodes)
+    tot = np.bincount(ends.ravel(), np.repeat(model.line_lengths(), 2), minlength=n)
+    cnt = np.bincount(ends.ravel(), minlength=n)
     return np.divide(tot, cnt, out=np.zeros_like(tot), where=cnt > 0)
 
 

@@ -46,7 +46,7 @@ def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float
             f"{len(lone)} nodes have no line (e.g. {', '.join(map(str, lone[:5]))}); "
             f"remove them (cw-mesh clean) before the analysis"
         )
-    length = np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1)
+    length = model.line_lengths()
     med = float(np.median(length))
     for what, mask in (("shorter", length < short * med), ("longer", length > long * med)):
         if mask.any():

@@ -173,7 +173,7 @@ def parse_rule(rule: str) -> tuple[str, np.ndarray, np.ndarray]:
     if not key or not rest:
         raise InputError(f"--rule: expected FIELD:x:d,x:d,..., got {rule!r}")
     x, d = sf.parse_pairs(rest, "--rule")
-    sf._checked(d)
+    sf.checked(d)
     return key, x, d
 
 

@@ -75,20 +75,20 @@ def build(domain: Domain, raw: RAW, grade: float = GRADE, cells: int = 400_000) 
     probe_u = np.linspace(u0, u1, 200)
     probe_v = np.linspace(v0, v1, 60)
     pu, pv = np.meshgrid(probe_u, probe_v)
-    hp = _checked(raw(np.column_stack([pu.ravel(), pv.ravel()])))
+    hp = checked(raw(np.column_stack([pu.ravel(), pv.ravel()])))
     step = max(hp.min() / 2.0, np.sqrt((u1 - u0) * (v1 - v0) / cells))
     nu = int(np.ceil((u1 - u0) / step)) + 1
     nv = int(np.ceil((v1 - v0) / step)) + 1
     u = np.linspace(u0, u1, max(nu, 2))
     v = np.linspace(v0, v1, max(nv, 2))
     uu, vv = np.meshgrid(u, v)
-    h = _checked(raw(np.column_stack([uu.ravel(), vv.ravel()]))).reshape(uu.shape)
+    h = checked(raw(np.column_stack([uu.ravel(), vv.ravel()]))).reshape(uu.shape)
     if grade > 0:
         h = limit_gradient(h, u[1] - u[0], v[1] - v[0], grade)
     return SizeField(u, v, h, grade)
 
 
-def _checked(h: np.ndarray) -> np.ndarray:
+def checked(h: np.ndarray) -> np.ndarray:
     h = np.asarray(h, float)
     if not np.isfinite(h).all():
         raise InputError("the size field is not a finite number everywhere (NaN or inf)")
@@ -146,7 +146,7 @@ def piecewise(axis: str, text: str) -> RAW:
     """Piecewise-linear size along ``u`` (length) or ``v`` (height), clamped at the ends:
     '0:8,15:5,33:4' = 8 m at v = 0, 5 m at 15 m, 4 m at 33 m."""
     x, d = parse_pairs(text, f"--size-{axis}")
-    _checked(d)
+    checked(d)
     k = 0 if axis == "u" else 1
     return lambda xy: np.interp(xy[:, k], x, d)
 
@@ -182,7 +182,7 @@ def image(path: str, domain: Domain, dmin: float, dmax: float) -> RAW:
         raise InputError(f"cannot read the image ({e.__class__.__name__})", path) from None
     if g.size == 0:
         raise InputError("the image is empty", path)
-    _checked(np.array([dmin, dmax]))
+    checked(np.array([dmin, dmax]))
     u0, v0, u1, v1 = domain.bounds
     ny, nx = g.shape
     from scipy.interpolate import RegularGridInterpolator
