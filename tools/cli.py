@@ -136,6 +136,7 @@ def guarded(fn):
 
         global _prog
         _prog = prog  # the command's own name, whatever modules it imports later
+        _warnings_as_lines()
 
         try:
             return fn(*args, **kwargs)
@@ -153,6 +154,16 @@ def guarded(fn):
             fail("interrupted", 130)
 
     return wrapper
+
+
+def _warnings_as_lines() -> None:
+    """Show the libraries' ``warnings.warn`` as one line ``cw-x: warning: ...`` each."""
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        warn(" ".join(str(message).split()))
+
+    warnings.showwarning = show
 
 
 def run(app: typer.Typer) -> None:
