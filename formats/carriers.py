@@ -66,3 +66,14 @@ register(
         write="cellwall.formats.mesh:write_mesh",
     )
 )
+register(
+    Carrier(
+        "gwa",
+        (".gwa",),
+        "Oasys GSA 10 text: nodes, restraints, springs, beam elements with orientation and "
+        "releases, RHS sections, steel, load cases, nodal/beam/gravity loads, combinations, "
+        "static and buckling tasks",
+        read="cellwall.formats.gwa:read_gwa",
+        write="cellwall.formats.gwa:write_gwa",
+    )
+)
