@@ -77,3 +77,13 @@ register(
         write="cellwall.formats.gwa:write_gwa",
     )
 )
+register(
+    Carrier(
+        "saf",
+        (".saf.xlsx",),
+        "Structural Analysis Format 2.2.0 (Excel): materials, RHS sections, nodes, members "
+        "with local axes, supports, load groups, cases, combinations, point and line loads",
+        read="cellwall.formats.saf:read_saf",
+        write="cellwall.formats.saf:write_saf",
+    )
+)
