@@ -87,3 +87,14 @@ register(
         write="cellwall.formats.saf:write_saf",
     )
 )
+register(
+    Carrier(
+        "ifc",
+        (".ifc",),
+        "IFC4 structural analysis view (ifcopenshell): point connections with supports, "
+        "curve members with RHS profiles and axes, releases, load cases, point and line "
+        "actions, combinations",
+        read="cellwall.formats.ifc:read_ifc",
+        write="cellwall.formats.ifc:write_ifc",
+    )
+)
