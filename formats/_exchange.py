@@ -220,9 +220,10 @@ def releases(model: Model, carrier: str) -> np.ndarray | None:
     if not ok.all():
         raise InputError(f"releases names unknown line {np.asarray(t['line'])[~ok][0]}")
     out = np.zeros((len(model.lines), 2, 6), bool)
-    for k, (e, d) in enumerate(
-        zip(t["end"].astype(str).tolist(), t["dofs"].astype(str).tolist(), strict=True)
-    ):
+    dofs = np.asarray(t["dofs"])
+    # a table the schema does not know has its column kinds inferred: 000011 reads as 11
+    codes = [f"{v:06d}" for v in dofs.tolist()] if dofs.dtype.kind in "iu" else dofs.astype(str)
+    for k, (e, d) in enumerate(zip(t["end"].astype(str).tolist(), list(codes), strict=True)):
         end = {"i": 0, "1": 0, "j": 1, "2": 1}.get(e.lower())
         if end is None or len(d) != 6 or set(d) - {"0", "1"}:
             raise InputError(
