@@ -245,8 +245,9 @@ def saf_sheets(model: Model) -> dict[str, tuple[list[str], list[list]]]:
             "materials": {"name", "E", "G", "density", "fy"},
             "supports": None,
             "cases": None,
-            "loads": {"case", "node", "fx", "fy", "fz"},
+            "loads": None,  # nodal moments: said below when there are any
             "line_loads": None,
+            "releases": None,  # said below
             "gravity": None,
             "combinations": None,
         },
