@@ -84,7 +84,7 @@ def ifc_file(model: Model):
             "nodes": {"id", "x", "y", "z"},
             "lines": {"id", "i", "j", "section", "vx", "vy", "vz"},
             "sections": None,
-            "materials": {"name", "E", "G", "density"},
+            "materials": {"name", "E", "G", "density", "fy"},
             "supports": None,
             "releases": None,
             "cases": None,
@@ -107,6 +107,7 @@ def ifc_file(model: Model):
     m = new("IfcSIUnit", UnitType="LENGTHUNIT", Name="METRE")
     kg = new("IfcSIUnit", UnitType="MASSUNIT", Prefix="KILO", Name="GRAM")
     rad = new("IfcSIUnit", UnitType="PLANEANGLEUNIT", Name="RADIAN")
+    mpa = new("IfcSIUnit", UnitType="PRESSUREUNIT", Prefix="MEGA", Name="PASCAL")
 
     def derived(kind, *powers):
         els = [new("IfcDerivedUnitElement", Unit=u, Exponent=e) for u, e in powers]
@@ -119,6 +120,7 @@ def ifc_file(model: Model):
             m,
             kg,
             rad,
+            mpa,
             derived("LINEARFORCEUNIT", (kn, 1), (m, -1)),
             derived("TORQUEUNIT", (kn, 1), (m, 1)),
             derived("LINEARMOMENTUNIT", (kn, 1), (m, 1), (m, -1)),
@@ -269,6 +271,19 @@ def _nodes_and_members(model, f, new, guid, ctx, placement, specs, sec_index, ma
             ],
             Material=mat,
         )
+        if np.isfinite(mats.fy[j]):
+            new(
+                "IfcMaterialProperties",
+                Name="Pset_MaterialSteel",
+                Properties=[
+                    new(
+                        "IfcPropertySingleValue",
+                        Name="YieldStress",
+                        NominalValue=new("IfcPressureMeasure", float(mats.fy[j])),
+                    )
+                ],
+                Material=mat,
+            )
         materials[name] = mat
     usage_ents = []
     for k, (prof, mname) in enumerate(usages):
@@ -600,6 +615,7 @@ def read_ifc(path: str) -> Model:
                 "E": np.array([prop(m, "YoungModulus") for m in mats]),
                 "G": np.array([prop(m, "ShearModulus") for m in mats]),
                 "density": np.array([prop(m, "MassDensity") for m in mats]),
+                "fy": np.array([prop(m, "YieldStress") for m in mats]),
             }
         )
     rel_rows = []
