@@ -96,6 +96,7 @@ def ifc_file(model: Model):
     )
     f = ifcopenshell.file(schema="IFC4")
     f.header.file_name.name = "cellwall wall"
+    f.header.file_description.description = ("ViewDefinition [StructuralAnalysisView]",)
 
     def guid(*p):
         return _guid(ifcopenshell, *p)
