@@ -44,11 +44,11 @@ OutputOpt = Annotated[
 ]
 FromOpt = Annotated[
     str | None,
-    typer.Option("--from", help="Input format: native, pair, dxf, xlsx, vtu, vtk."),
+    typer.Option("--from", help="Input format: native, pair, dxf, xlsx, vtu, vtk, gwa, saf, ifc."),
 ]
 ToOpt = Annotated[
     str | None,
-    typer.Option("--to", help="Output format: native, pair, dxf, xlsx, vtu, vtk."),
+    typer.Option("--to", help="Output format: native, pair, dxf, xlsx, vtu, vtk, gwa, saf, ifc."),
 ]
 QuietOpt = Annotated[bool, typer.Option("-q", "--quiet", help="Print nothing on stderr.")]
 VerboseOpt = Annotated[bool, typer.Option("-v", "--verbose", help="Explain more on stderr.")]
