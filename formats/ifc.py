@@ -621,14 +621,14 @@ def read_ifc(path: str) -> Model:
         )
     rel_rows = []
     lid_of = {m.id(): ent_id(m, "B") for m in members}
+    start_of = {r[0]: r[1] for r in lrows}
     for r in f.by_type("IfcRelConnectsStructuralMember"):
         cond = r.AppliedCondition
         if cond is None:
             continue
         mem = r.RelatingStructuralMember
         node = ent_id(r.RelatedStructuralConnection, "N")
-        line_row = [k for k, x in enumerate(lrows) if x[0] == lid_of[mem.id()]][0]
-        end = "i" if lrows[line_row][1] == node else "j"
+        end = "i" if start_of[lid_of[mem.id()]] == node else "j"
         flags = "".join(
             "1"
             if (cond[k] is not None and cond[k].is_a("IfcBoolean") and not cond[k].wrappedValue)

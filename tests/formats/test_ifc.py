@@ -42,6 +42,7 @@ def validation_issues(f) -> list:
     return log.statements
 
 
+@pytest.mark.slow
 def test_schema_valid_by_ifcopenshell(portal_ifc):
     assert portal_ifc.schema == "IFC4"
     assert validation_issues(portal_ifc) == []
