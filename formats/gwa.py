@@ -8,7 +8,7 @@ and what they carry:
 - ``UNIT_DATA.1 | option | name | factor``: SI throughout (N, m, Pa, kg), factor 1;
 - ``MAT_STEEL.3 | num | <MAT.10 ...> | fy | fu | eps_p | Eh``: one per material;
 - ``SECTION.7 | ref | colour | name | ... | SECTION_COMP.4 ... STD RHS D B tw tf ...``:
-  one per section, RHS dimensions in mm;
+  one per section, ``STD%RHS(mm)%D%B%t%t`` (mm);
 - ``PROP_SPR.4 | num | name | colour | GENERAL | curve_x | stiff_x | ... | damping``:
   one per distinct spring support (N/m, Nm/rad);
 - ``NODE.3 | num | name | colour | x | y | z | restraint | axis | mesh_size | spring``:
@@ -246,12 +246,13 @@ def _mat_steel(num: int, name: str, mats: ex.Materials, k: int) -> str:
 
 
 def rhs_description(s: SectionSpec) -> str:
-    """GSA's catalogue text of an RHS: ``STD RHS D B tw tf`` in mm."""
+    """GSA's catalogue text of an RHS, ``STD RHS D B tw tf`` in mm, as GSA writes it:
+    ``%`` between the fields and the unit named, ``STD%RHS(mm)%600%600%20%20``."""
 
     def mm(v: float) -> str:
         return _num(round(v * 1000, 9))
 
-    return f"STD RHS {mm(s.D)} {mm(s.B)} {mm(s.t)} {mm(s.t)}"
+    return f"STD%RHS(mm)%{mm(s.D)}%{mm(s.B)}%{mm(s.t)}%{mm(s.t)}"
 
 
 def _section(num: int, s: SectionSpec, mat: int) -> str:

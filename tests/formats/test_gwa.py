@@ -5,7 +5,8 @@ The field orders quoted below are those of the Speckle GSA connector's GWA schem
 the main branch in commit ddce516e), e.g. ``NODE.3 | num | name | colour | x | y | z |
 restraint | axis | mesh_size | springProperty | massProperty``; the SECTION.7, MAT_STEEL.3,
 PROP_SPR.4, LOAD_TITLE.2, ANAL.1 and COMBINATION.1 layouts follow the complete records in
-its ConnectorGSATests (e.g. ``STD RHS 100 50 5 10`` for a hollow rectangle D B tw tf, mm).
+its ConnectorGSATests (e.g. ``STD RHS 100 50 5 10`` for a hollow rectangle D B tw tf, mm;
+the connector itself writes ``STD%RHS(m)%D%B%tw%tf``, GSA's ``%`` form with the unit named).
 """
 
 from __future__ import annotations
@@ -125,7 +126,7 @@ def test_section_is_an_rhs_catalogue_string_in_mm(portal_text):
     assert s[3] == "RHS600x400x20" and s[4] == "1D_GENERIC"
     comp = s[s.index("SECTION_COMP.4") :]
     # SECTION_COMP | ref | name | matAnal | matType | matRef | desc
-    assert comp[3:6] == ["STEEL", "1", "STD RHS 600 400 20 20"]
+    assert comp[3:6] == ["STEEL", "1", "STD%RHS(mm)%600%400%20%20"]
     assert gwa.parse_rhs_description("STD RHS 600 400 20 20") == (0.6, 0.4, 0.02)
     assert gwa.parse_rhs_description("STD%RHS(m)%0.6%0.4%0.02%0.02") == (0.6, 0.4, 0.02)
 
