@@ -24,7 +24,8 @@ and what they carry:
   buckling analysis per combination;
 - ``COMBINATION.1 | case | name | desc``: ``1.2A1 + 1.35A3 ...``.
 
-Model units are m, kN, kNm, kN/m2, MPa; the file is SI.
+Model units are m, kN, kNm, kN/m2, MPa; the file written is SI; a file read may be in the
+units of :data:`READ_UNITS` (by name).
 """
 
 from __future__ import annotations
@@ -56,8 +57,25 @@ VERSIONS = {
     "ANAL": 1,
     "COMBINATION": 1,
 }
-# the units written; a file in other units is refused (option -> name)
+# the units written (option -> name)
 UNITS = {"FORCE": "N", "LENGTH": "m", "DISP": "m", "SECTION": "m", "MASS": "kg", "STRESS": "Pa"}
+# the units read, by name, as multiples of the model's units (m, kN, kN/m2, kg); a file in
+# a unit not listed is refused; DISP and SECTION carry nothing read here
+READ_UNITS = {
+    "LENGTH": {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "ft": 0.3048, "in": 0.0254},
+    "FORCE": {"N": 1e-3, "kN": 1.0, "MN": 1e3, "lbf": 4.4482216152605e-3, "kip": 4.4482216152605},
+    "STRESS": {
+        "Pa": 1e-3,
+        "kPa": 1.0,
+        "MPa": 1e3,
+        "N/mm²": 1e3,
+        "N/mm2": 1e3,
+        "GPa": 1e6,
+        "psi": 6.894757293168,
+        "ksi": 6894.757293168,
+    },
+    "MASS": {"kg": 1.0, "t": 1e3, "g": 1e-3, "lb": 0.45359237},
+}
 KN = 1000.0  # N per kN
 KIND_TO_TYPE = {
     "dead": "LC_PERM_SELF",
@@ -541,23 +559,26 @@ def loads_gwa(text: str, source: str = "<gwa>") -> Model:
         keys = ", ".join(f"{k} ({n})" for k, n in sorted(skipped.items()))
         ex.warn(CARRIER, f"{sum(skipped.values())} records not read: {keys}")
 
+    u = {k: v[UNITS[k]] for k, v in READ_UNITS.items()}  # GSA's default: SI
     for r in by.get("UNIT_DATA", []):
         opt, name = r.f[0].strip().upper(), r.f[1].strip()
-        if opt in UNITS and (name != UNITS[opt] or _float(r.f[2], "factor", r, source) != 1):
-            raise InputError(
-                f"UNIT_DATA {opt} is {name!r} (factor {r.f[2]}); this reader reads SI only "
-                f"({opt} {UNITS[opt]}): set GSA's units to SI before saving",
-                source,
-                r.line,
-            )
+        if opt in READ_UNITS:
+            if name not in READ_UNITS[opt]:
+                raise InputError(
+                    f"UNIT_DATA {opt} is {name!r}, which this reader does not know "
+                    f"(it knows {', '.join(READ_UNITS[opt])})",
+                    source,
+                    r.line,
+                )
+            u[opt] = READ_UNITS[opt][name]
 
     tables: dict[str, Table] = {}
-    mats = _read_materials(by.get("MAT_STEEL", []), source)
+    mats = _read_materials(by.get("MAT_STEEL", []), source, u)
     if mats is not None:
         tables["materials"] = mats
     sec_names, sec_tab = _read_sections(by.get("SECTION", []), mats, source)
-    springs = _read_springs(by.get("PROP_SPR", []), source)
-    nodes, supports = _read_nodes(by.get("NODE", []), springs, source)
+    springs = _read_springs(by.get("PROP_SPR", []), source, u)
+    nodes, supports = _read_nodes(by.get("NODE", []), springs, source, u)
     tables["nodes"] = nodes
     if by.get("EL"):
         tables["lines"] = _read_elements(by["EL"], nodes, sec_names, source, tables)
@@ -565,14 +586,14 @@ def loads_gwa(text: str, source: str = "<gwa>") -> Model:
         tables["sections"] = sec_tab
     if supports is not None:
         tables["supports"] = supports
-    _read_loads(by, tables, source)
+    _read_loads(by, tables, source, u)
     model = Model(tables)
     from ._convert import require_consistent
 
     return require_consistent(model, lambda table, row: (source, None))
 
 
-def _read_materials(recs: list[_Rec], source: str) -> Table | None:
+def _read_materials(recs: list[_Rec], source: str, u: dict[str, float]) -> Table | None:
     if not recs:
         return None
     names, E, G, rho, fy = [], [], [], [], []
@@ -583,10 +604,11 @@ def _read_materials(recs: list[_Rec], source: str) -> Table | None:
                 f"MAT_STEEL.3 embeds {f[1]!r}; this reader knows MAT.10", source, r.line
             )
         names.append(f[2])
-        E.append(_float(f[3], "E", r, source) / KN)
-        G.append(_float(f[6], "G", r, source) / KN)
-        rho.append(_float(f[7], "rho", r, source))
-        fy.append(_float(f[-4], "fy", r, source) / 1e6 if len(f) > 12 else np.nan)
+        S = u["STRESS"]
+        E.append(_float(f[3], "E", r, source) * S)
+        G.append(_float(f[6], "G", r, source) * S)
+        rho.append(_float(f[7], "rho", r, source) * u["MASS"] / u["LENGTH"] ** 3)
+        fy.append(_float(f[-4], "fy", r, source) * S / 1e3 if len(f) > 12 else np.nan)
     return Table(
         {
             "name": np.array(names, str),
@@ -666,7 +688,7 @@ def _read_sections(
     return num_to_name, t
 
 
-def _read_springs(recs: list[_Rec], source: str) -> dict[int, np.ndarray]:
+def _read_springs(recs: list[_Rec], source: str, u: dict[str, float]) -> dict[int, np.ndarray]:
     out = {}
     for r in recs:
         if r.f[3].upper() != "GENERAL":
@@ -677,13 +699,15 @@ def _read_springs(recs: list[_Rec], source: str) -> dict[int, np.ndarray]:
             )
         if len(r.f) < 16:
             raise InputError("PROP_SPR.4 GENERAL record is truncated", source, r.line)
-        k = [_float(r.f[5 + 2 * d], "stiffness", r, source) / KN for d in range(6)]
+        F, L = u["FORCE"], u["LENGTH"]
+        scale = [F / L] * 3 + [F * L] * 3  # kN/m, kNm/rad
+        k = [_float(r.f[5 + 2 * d], "stiffness", r, source) * scale[d] for d in range(6)]
         out[_int(r.f[0], "num", r, source)] = np.array(k)
     return out
 
 
 def _read_nodes(
-    recs: list[_Rec], springs: dict[int, np.ndarray], source: str
+    recs: list[_Rec], springs: dict[int, np.ndarray], source: str, u: dict[str, float]
 ) -> tuple[Table, Table | None]:
     n = len(recs)
     ids = np.zeros(n, np.int64)
@@ -694,7 +718,7 @@ def _read_nodes(
     for k, r in enumerate(recs):
         ids[k] = _int(r.f[0], "num", r, source)
         tags.append(r.f[1])
-        xyz[k] = [_float(r.f[3 + a], "xyz"[a], r, source) for a in range(3)]
+        xyz[k] = [_float(r.f[3 + a], "xyz"[a], r, source) * u["LENGTH"] for a in range(3)]
         if len(r.f) > 6:
             f = parse_restraint(r.f[6])
             if f is None:
@@ -810,7 +834,10 @@ def _read_elements(
     return lines
 
 
-def _read_loads(by: dict[str, list[_Rec]], tables: dict[str, Table], source: str) -> None:
+def _read_loads(
+    by: dict[str, list[_Rec]], tables: dict[str, Table], source: str, u: dict[str, float]
+) -> None:
+    F, L = u["FORCE"], u["LENGTH"]
     titles = by.get("LOAD_TITLE", [])
     case_of: dict[int, str] = {}
     names, kinds, ttl = [], [], []
@@ -855,7 +882,7 @@ def _read_loads(by: dict[str, list[_Rec]], tables: dict[str, Table], source: str
         d = r.f[4].strip().upper()
         if d not in DIRS:
             raise InputError(f"LOAD_NODE.2 direction {d!r} is not one of {DIRS}", source, r.line)
-        v = _float(r.f[5], "value", r, source) / KN
+        v = _float(r.f[5], "value", r, source) * (F if d in DIRS[:3] else F * L)
         c = case(r, r.f[2])
         if r.f[1].strip().lower() == "all":
             raise InputError("LOAD_NODE.2 on 'all' nodes is not read", source, r.line)
@@ -882,7 +909,7 @@ def _read_loads(by: dict[str, list[_Rec]], tables: dict[str, Table], source: str
         d = r.f[5].strip().upper()
         if d not in DIRS[:3]:
             raise InputError(f"LOAD_BEAM_UDL.2 direction {d!r}: X, Y or Z", source, r.line)
-        v = _float(r.f[6], "value", r, source) / KN
+        v = _float(r.f[6], "value", r, source) * F / L
         c = case(r, r.f[2])
         for line in _id_list(r.f[1], r, source):
             a = lacc.setdefault((c, line, axis.lower()), np.zeros(3))

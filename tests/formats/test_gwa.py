@@ -219,6 +219,40 @@ def test_case_names_that_gsa_numbers_are_kept_in_titles():
     assert_same_analysis(m, back)
 
 
+def test_a_file_in_kn_mm_mpa_reads_in_model_units():
+    # GSA's engineering units: kN, mm, N/mm2, t; the values by hand
+    text = "\n".join(
+        [
+            "UNIT_DATA.1\tFORCE\tkN\t0.001",
+            "UNIT_DATA.1\tLENGTH\tmm\t1000",
+            "UNIT_DATA.1\tSTRESS\tN/mm²\t1e-06",
+            "UNIT_DATA.1\tMASS\tt\t0.001",
+            "MAT_STEEL.3\t1\tMAT.10\tS355\t210000\t355\t0.3\t81000\t7.85e-09\t1.2e-05"
+            "\tMAT_ANAL.1\tS355\tNO_RGB\tMAT_ELAS_ISO\t6\t210000\t0.3\t7.85e-09\t1.2e-05"
+            "\t81000\t0\t0\t0\t0\t0\t0\t0\t0.05\t0\tSteel\t355\t0\t0\t0",
+            "PROP_SPR.4\t1\ts\tNO_RGB\tGENERAL\t0\t0\t0\t0\t0\t5\t0\t0\t0\t0\t0\t1e6\t0",
+            "NODE.3\t1\t\tNO_RGB\t0\t0\t0\tfix",
+            "NODE.3\t2\t\tNO_RGB\t4000\t0\t0\tfree\tGLOBAL\t0\t1",
+            "EL.4\t1\t\tNO_RGB\tBEAM\t1\t1\t1\t2\t0\t0\tNO_RLS\t0\t0\t0\t0",
+            "LOAD_TITLE.2\t1\tlive\tLC_VAR_IMP\t1\t~\tNONE\tINC_BOTH\t",
+            "LOAD_NODE.2\t\t2\t1\tGLOBAL\tZ\t-10",
+            "LOAD_NODE.2\t\t2\t1\tGLOBAL\tYY\t2000",
+            "LOAD_BEAM_UDL.2\t\t1\t1\tGLOBAL\tNO\tZ\t-0.0025",
+        ]
+    )
+    m = gwa.loads_gwa(text, "kn_mm.gwa")
+    assert m.nodes["x"].tolist() == [0.0, 4.0]
+    mat = m.tables["materials"]
+    assert mat["E"][0] == pytest.approx(210e6) and mat["G"][0] == pytest.approx(81e6)
+    assert mat["density"][0] == pytest.approx(7850) and mat["fy"][0] == pytest.approx(355)
+    sup = m.tables["supports"]
+    assert sup["kz"][1] == pytest.approx(5000)  # 5 kN/mm
+    assert sup["krz"][1] == pytest.approx(1000)  # 1e6 kNmm/rad = 1000 kNm/rad
+    loads = m.tables["loads"]
+    assert loads["fz"][0] == pytest.approx(-10) and loads["my"][0] == pytest.approx(2.0)
+    assert m.tables["line_loads"]["wz"][0] == pytest.approx(-2.5)
+
+
 def test_orientation_node_read_as_gsa_defines_it():
     # an element along +X whose orientation node lies at +Z: local y is +Z
     text = (
@@ -234,7 +268,7 @@ def test_orientation_node_read_as_gsa_defines_it():
     "body,line,what",
     [
         ("NODE.2\t1\t\tNO_RGB\t0\t0\t0\n", 2, "NODE.2 is not read (this reader knows NODE.3)"),
-        ("UNIT_DATA.1\tLENGTH\tmm\t1000\n", 2, "UNIT_DATA LENGTH is 'mm'"),
+        ("UNIT_DATA.1\tLENGTH\tfurlong\t0.005\n", 2, "UNIT_DATA LENGTH is 'furlong'"),
         ("NODE.3\t1\t\tNO_RGB\t0\t0\n", 2, "has 5 fields after the keyword, needs 6"),
         ("EL.4\t1\t\tNO_RGB\tBEAM\t1\t1\t1\n", 2, "EL.4 record has 7 fields"),
         ("NODE.3\t1\t\tNO_RGB\t0\tzero\t0\n", 2, "y must be a number, got 'zero'"),
