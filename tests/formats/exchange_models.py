@@ -205,3 +205,24 @@ def assert_one_line_error(r: subprocess.CompletedProcess, *parts: str) -> str:
     for p in parts:
         assert p in errors[0], errors[0]
     return errors[0]
+
+
+def solved(model: Model) -> dict[str, np.ndarray]:
+    """Displacements (n, 6) of every case and combination as cw-solve computes them.
+
+    A model without a supports table gets the thesis's tag rules, as cw-solve does.
+    """
+    from cellwall.formats.sections import DEFAULT
+    from cellwall.tools.design import analysis as A
+
+    m = model.copy()
+    if "supports" not in m.tables:
+        m.tables["supports"] = A.supports_from_tags(m, A.DEFAULT_SUPPORTS)
+    mat = None
+    if "materials" in m.tables:
+        from cellwall.fe import Material
+
+        t = m.tables["materials"]
+        mat = Material(E=float(t["E"][0]), G=float(t["G"][0]), density=float(t["density"][0]))
+    an = A.solve(A.build_frame(m, DEFAULT, material=mat), buckling=[])
+    return {name: an.results[name].displacements for name in an.results.names()}

@@ -60,3 +60,14 @@ def test_ifc_example_is_current(tmp_path):
 def test_examples_are_small():
     for p in EXAMPLES.iterdir():
         assert p.stat().st_size < 400_000, p
+
+
+def test_formats_page_lists_the_analysis_carriers():
+    from cellwall.formats.registry import get
+
+    doc = (EXAMPLES.parent / "formats.md").read_text()
+    for name in ("gwa", "saf", "ifc"):
+        c = get(name)
+        assert c.can_read and c.can_write
+        for e in c.extensions:
+            assert f"`{e}`" in doc, e

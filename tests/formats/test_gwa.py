@@ -24,6 +24,7 @@ from .exchange_models import (
     portal,
     quietly,
     snhm,
+    solved,
 )
 
 
@@ -306,3 +307,16 @@ def test_cw_convert_writes_and_reads_gwa_with_one_line_warnings(tmp_path):
     assert all(x.startswith("cw-convert: ") for x in r.stderr.strip().split("\n")), r.stderr
     r = cw_convert(str(tmp_path / "p.gwa"), "-o", str(tmp_path / "back.txt"))
     assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.slow
+def test_the_wall_read_back_deflects_as_the_wall_written():
+    # the analysis of the GSA file read back (explicit supports, steel, axes) gives the
+    # displacements of the model written (supports by tags, default steel, node normals)
+    m = snhm()
+    back = gwa.loads_gwa(quietly(gwa.dumps_gwa, m)[0], "snhm.gwa")
+    a, b = solved(m), solved(back)
+    assert set(a) == set(b) == {"L1", "L2", "L3", "L4", "L5", "SLS", "ULS"}
+    for name in a:
+        scale = np.abs(a[name]).max()
+        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * scale)

@@ -26,6 +26,7 @@ from .exchange_models import (  # noqa: E402
     portal,
     quietly,
     snhm,
+    solved,
 )
 
 
@@ -145,3 +146,16 @@ def test_bad_files_one_line(tmp_path):
         ifc.read_ifc(str(bad))
     assert "FORCEUNIT is NEWTON; this reader takes KILONEWTON" in str(e.value)
     assert str(e.value).startswith(f"{bad}: #")
+
+
+@pytest.mark.slow
+def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
+    import numpy as np
+
+    m = snhm()
+    p = tmp_path / "snhm.ifc"
+    quietly(ifc.write_ifc, m, str(p))
+    a, b = solved(m), solved(ifc.read_ifc(str(p)))
+    assert set(a) == set(b)
+    for name in a:
+        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * np.abs(a[name]).max())

@@ -22,6 +22,7 @@ from .exchange_models import (
     portal,
     quietly,
     snhm,
+    solved,
 )
 
 # the spec's column headers (a subset: the ones the writer fills), in the spec's order
@@ -231,3 +232,16 @@ def test_plain_xlsx_stays_native_and_to_saf_is_known(tmp_path):
     r = cw_convert(str(src), "--to", "saf", "-o", str(tmp_path / "p.xlsx"))
     assert r.returncode == 0, r.stderr
     assert_same_analysis(portal(), saf.read_saf(str(tmp_path / "p.xlsx")))
+
+
+@pytest.mark.slow
+def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
+    import numpy as np
+
+    m = snhm()
+    p = tmp_path / "snhm.saf.xlsx"
+    quietly(saf.write_saf, m, str(p))
+    a, b = solved(m), solved(saf.read_saf(str(p)))
+    assert set(a) == set(b)
+    for name in a:
+        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * np.abs(a[name]).max())
