@@ -21,7 +21,7 @@ and what they carry:
 - ``LOAD_GRAVITY.3 | name | elemlist | nodelist | case | x | y | z`` (g);
 - ``TASK.2 | task | name | stage | GSS | solution | mode_1 | ...``: static and buckling;
 - ``ANAL.1 | case | name | task | desc``: an analysis case per load case (``L1``) and a
-  buckling analysis per combination;
+  buckling analysis of each case ``cw-solve`` buckles (the ``buckling`` table's, else ULS);
 - ``COMBINATION.1 | case | name | desc``: ``1.2A1 + 1.35A3 ...``.
 
 Model units are m, kN, kNm, kN/m2, MPa; the file written is SI; a file read may be in the
@@ -410,7 +410,8 @@ def _loads(model: Model) -> list[str]:
         "\tFATAL\tNONE\tNONE\tRAFT_LO\tRESID_NO\t0\t1\t0\t1000000"
     )
     combos = ex.combinations(model)
-    if combos:
+    buckle = buckling_cases(model, names, combos)
+    if buckle:
         out.append(
             f"TASK.2\t2\tbuckling\t0\tGSS\tBUCKLING\t{BUCKLING_MODES}\t0\t128\tSELF\tnone\tnone"
             "\tDRCMEFNSBUT\tNONE\tFATAL\tNONE\tNONE\tRAFT_LO\tRESID_NO\t0\t1\t0\t1000000"
@@ -422,10 +423,21 @@ def _loads(model: Model) -> list[str]:
             raise InputError(f"combination {name!r} holds a tab, which GSA text cannot")
         desc = " + ".join(f"{_num(f)}A{num[c]}" for c, f in terms)
         out.append(f"COMBINATION.1\t{k + 1}\t{name}\t{desc}")
-    for k, (name, terms) in enumerate(combos.items()):
+    for k, name in enumerate(buckle):
+        terms = combos.get(name, [(name, 1.0)])
         desc = " + ".join(f"{_num(f)}L{num[c]}" for c, f in terms)
         out.append(f"ANAL.1\t{len(names) + k + 1}\tbuckling {name}\t2\t{desc}")
     return out
+
+
+def buckling_cases(model: Model, cases: list[str], combos: dict) -> list[str]:
+    """The cases and combinations given a buckling analysis, as ``cw-solve`` chooses them:
+    those of the model's ``buckling`` table (a solved model), else ``ULS`` if there is one."""
+    t = model.tables.get("buckling")
+    if t is not None and len(t):
+        known = set(cases) | set(combos)
+        return [c for c in dict.fromkeys(t["case"].astype(str).tolist()) if c in known]
+    return ["ULS"] if "ULS" in combos else []
 
 
 # -- reading -------------------------------------------------------------------------------

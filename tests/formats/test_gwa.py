@@ -175,10 +175,29 @@ def test_tasks_analysis_cases_and_combinations(portal_text):
     # ANAL.1 | case | name | task | desc ; COMBINATION.1 | case | name | desc
     anal = records(portal_text, "ANAL.1")
     assert anal[:2] == [["ANAL.1", "1", "L1", "1", "L1"], ["ANAL.1", "2", "L2", "1", "L2"]]
-    assert anal[2] == ["ANAL.1", "3", "buckling ULS", "2", "1.35L1 + 1.5L2"]
+    # buckling of what cw-solve buckles: ULS (the model has no buckling table)
+    assert anal[2:] == [["ANAL.1", "3", "buckling ULS", "2", "1.35L1 + 1.5L2"]]
     assert records(portal_text, "COMBINATION.1") == [
         ["COMBINATION.1", "1", "ULS", "1.35A1 + 1.5A2"],
         ["COMBINATION.1", "2", "SLS", "1A1 + 1A2"],
+    ]
+
+
+def test_buckling_analyses_follow_a_solved_model_s_buckling_table():
+    from cellwall.formats.model import Table
+
+    m = portal()
+    m.tables["buckling"] = Table(
+        {
+            "case": np.array(["SLS", "SLS", "L2"]),
+            "mode": np.array([1, 2, 1]),
+            "factor": [9.0, 12.0, 20.0],
+        }
+    )
+    text = quietly(gwa.dumps_gwa, m)[0]
+    assert [r[2:] for r in records(text, "ANAL.1")[2:]] == [
+        ["buckling SLS", "2", "1L1 + 1L2"],
+        ["buckling L2", "2", "1L2"],
     ]
 
 
