@@ -66,3 +66,35 @@ register(
         write="cellwall.formats.mesh:write_mesh",
     )
 )
+register(
+    Carrier(
+        "gwa",
+        (".gwa",),
+        "Oasys GSA 10 text: nodes, restraints, springs, beam elements with orientation and "
+        "releases, RHS sections, steel, load cases, nodal/beam/gravity loads, combinations, "
+        "static and buckling tasks",
+        read="cellwall.formats.gwa:read_gwa",
+        write="cellwall.formats.gwa:write_gwa",
+    )
+)
+register(
+    Carrier(
+        "saf",
+        (".saf.xlsx",),
+        "Structural Analysis Format 2.2.0 (Excel): materials, RHS sections, nodes, members "
+        "with local axes, supports, load groups, cases, combinations, point and line loads",
+        read="cellwall.formats.saf:read_saf",
+        write="cellwall.formats.saf:write_saf",
+    )
+)
+register(
+    Carrier(
+        "ifc",
+        (".ifc",),
+        "IFC4 structural analysis view (ifcopenshell): point connections with supports, "
+        "curve members with RHS profiles and axes, releases, load cases, point and line "
+        "actions, combinations",
+        read="cellwall.formats.ifc:read_ifc",
+        write="cellwall.formats.ifc:write_ifc",
+    )
+)
