@@ -6,8 +6,13 @@ Units throughout: m, kN, kNm, kN/m2; stresses reported in MPa.
 
 from .axes import GeometryError, local_axes
 from .buckling import BucklingResult, RepeatedFactorWarning, linear_buckling
-from .elements import geometric_stiffness, local_stiffness, uniform_load_vector
-from .errors import SolverMemoryError, UnstableModelError
+from .elements import (
+    geometric_stiffness,
+    geometric_stiffness_full,
+    local_stiffness,
+    uniform_load_vector,
+)
+from .errors import BucklingError, SolverMemoryError, UnstableModelError
 from .model import Frame, LoadCase
 from .refine import RefinedFrame, subdivide
 from .sections import STEEL, Material, Section, generic_section, rhs
@@ -16,6 +21,7 @@ from .static import CaseResult, LinearStatic, StaticResults, internal_forces, so
 from .stresses import POINT_SIGNS, StressResult, von_mises
 
 __all__ = [
+    "BucklingError",
     "BucklingResult",
     "CaseResult",
     "Frame",
@@ -35,6 +41,7 @@ __all__ = [
     "available_backends",
     "generic_section",
     "geometric_stiffness",
+    "geometric_stiffness_full",
     "internal_forces",
     "linear_buckling",
     "local_axes",

@@ -1,8 +1,10 @@
 """Linear (eigenvalue) buckling analysis.
 
-Solves (K + lambda Kg(N)) phi = 0 for the smallest positive load factors
-lambda, with Kg the consistent geometric stiffness from the axial forces N of
-a chosen load case or combination. The problem is posed as
+Solves (K + lambda Kg) phi = 0 for the smallest positive load factors
+lambda, with Kg the consistent geometric stiffness of a chosen load case or
+combination: by default from the axial forces, bending moments and torsion
+(flexural, lateral-torsional and torsional modes), optionally from the axial
+forces only (``geometric="axial"``). The problem is posed as
 -Kg phi = mu K phi, mu = 1/lambda, and the largest mu are found with
 ``scipy.sparse.linalg.eigsh`` using the factorised K as the inverse
 operator (shift-invert about lambda^-1 = 0, reusing the static factor).
@@ -17,12 +19,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import assemble
-from .elements import apply_condensation, geometric_stiffness
+from .elements import apply_condensation, geometric_stiffness, geometric_stiffness_full
+from .errors import BucklingError
 from .model import Frame
 from .refine import RefinedFrame, subdivide
 from .static import CaseResult, LinearStatic
 
-__all__ = ["BucklingResult", "linear_buckling", "RepeatedFactorWarning"]
+__all__ = [
+    "BucklingResult",
+    "linear_buckling",
+    "RepeatedFactorWarning",
+    "GEOMETRIC",
+    "element_geometric_stiffness",
+]
+
+GEOMETRIC = ("full", "axial")
 
 
 @contextlib.contextmanager
@@ -59,6 +70,67 @@ class BucklingResult:
     refined: RefinedFrame | None = None
 
 
+def element_geometric_stiffness(es, res: CaseResult, geometric: str = "full") -> np.ndarray:
+    """Local geometric stiffness (m,12,12) of all elements from a case result,
+    condensed for end releases with the elastic condensation maps.
+
+    geometric: "full" (axial force, end moments, torsion:
+    :func:`cellwall.fe.elements.geometric_stiffness_full`) or "axial" (the
+    mean axial force only, :func:`cellwall.fe.elements.geometric_stiffness`,
+    as GSA-like programs do).
+    """
+    p = es.props
+    f = res.end_forces
+    if geometric == "full":
+        kg = geometric_stiffness_full(es.L, f, p["A"], p["Iy"], p["Iz"], res.member_loads)
+    elif geometric == "axial":
+        kg = geometric_stiffness(es.L, 0.5 * (f[:, 6] - f[:, 0]), p["A"], p["Iy"], p["Iz"])
+    else:
+        raise ValueError(f"geometric must be one of {GEOMETRIC}, got {geometric!r}")
+    if es.C is not None:
+        kg[es.released_idx] = apply_condensation(es.C, kg[es.released_idx])
+    return kg
+
+
+def _eigs(Kg, st, k: int, tol: float, blas_threads: int | None):
+    """Largest k eigenvalues mu of -Kg phi = mu K phi, with retries.
+
+    ARPACK can fail (no convergence, or error -9 for a start vector in the
+    null space of the operator); it is retried with two seeded random start
+    vectors and more Lanczos vectors before BucklingError.
+    """
+    from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator, eigsh
+
+    nf = Kg.shape[0]
+    Minv = LinearOperator(
+        (nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()), dtype=float
+    )
+    ncv0 = min(nf, max(2 * k + 1, k + 14))
+    attempts = [(None, ncv0), (0, min(nf, 2 * ncv0)), (1, min(nf, max(4 * ncv0, 60)))]
+    last = None
+    for seed, ncv in attempts:
+        v0 = None if seed is None else np.random.default_rng(seed).standard_normal(nf)
+        try:
+            with _blas_limit(blas_threads):
+                return eigsh(
+                    -Kg,
+                    k=k,
+                    M=st.K,
+                    Minv=Minv,
+                    which="LA",
+                    tol=tol,
+                    ncv=ncv,
+                    v0=v0,
+                    maxiter=max(1000, 10 * nf),
+                )
+        except (ArpackError, ArpackNoConvergence) as exc:
+            last = exc
+    raise BucklingError(
+        f"the buckling eigensolver failed after {len(attempts)} attempts (start vectors, "
+        f"up to {attempts[-1][1]} Lanczos vectors): {last}"
+    )
+
+
 def linear_buckling(
     frame: Frame,
     load: str | CaseResult,
@@ -68,6 +140,7 @@ def linear_buckling(
     backend: str = "auto",
     subdivisions: int = 1,
     blas_threads: int | None = 1,
+    geometric: str = "full",
 ) -> BucklingResult:
     """The ``n_modes`` smallest positive buckling factors of ``frame``.
 
@@ -78,18 +151,31 @@ def linear_buckling(
     eigensolver iterations (via threadpoolctl when installed; None leaves
     the setting alone). One thread is fastest for the many small
     triangular solves and was 2x faster than two on the benchmark machine.
+    geometric: "full" (default) uses the consistent geometric stiffness of
+    axial force, bending moments and torsion, so lateral-torsional and
+    torsional modes are found and members in bending are not overestimated;
+    "axial" uses the axial force only (comparison with GSA-like results).
     Elements with end releases use the geometric stiffness condensed with
     the elastic condensation map.
     Warns RepeatedFactorWarning on near-repeated factors (relative gap < 1e-6).
+    Raises BucklingError when the case has no compression and no bending
+    (a zero geometric stiffness), when no factor is positive, or when the
+    eigensolver fails after its retries.
     """
-    from scipy.sparse.linalg import LinearOperator, eigsh
-
+    if geometric not in GEOMETRIC:
+        raise ValueError(f"geometric must be one of {GEOMETRIC}, got {geometric!r}")
     if subdivisions > 1:
         if not isinstance(load, str):
             raise TypeError("with subdivisions > 1, give the load case or combination by name")
         rf = subdivide(frame, subdivisions)
         out = linear_buckling(
-            rf.frame, load, n_modes, tol=tol, backend=backend, blas_threads=blas_threads
+            rf.frame,
+            load,
+            n_modes,
+            tol=tol,
+            backend=backend,
+            blas_threads=blas_threads,
+            geometric=geometric,
         )
         out.refined = rf
         return out
@@ -105,26 +191,28 @@ def linear_buckling(
     es = st.es
     f = res.end_forces
     N = 0.5 * (f[:, 6] - f[:, 0])
-    p = es.props
-    kg = geometric_stiffness(es.L, N, p["A"], p["Iy"], p["Iz"])
-    if es.C is not None:
-        kg[es.released_idx] = apply_condensation(es.C, kg[es.released_idx])
+    kg = element_geometric_stiffness(es, res, geometric)
     Kg = assemble(es, st.dm, k_local=kg)
     nf = st.dm.n_free
     k = min(n_modes, nf - 1)
     if k < 1:
         raise ValueError("model too small for buckling analysis")
-    Minv = LinearOperator(
-        (nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()), dtype=float
-    )
-    ncv = min(nf, max(2 * k + 1, k + 14))
-    with _blas_limit(blas_threads):
-        mu, vec = eigsh(-Kg, k=k, M=st.K, Minv=Minv, which="LA", tol=tol, ncv=ncv)
+    scale = np.abs(st.K.data).max() if st.K.nnz else 0.0
+    if Kg.nnz == 0 or np.abs(Kg.data).max() <= 1e-14 * scale:
+        what = "compression" if geometric == "axial" else "compression, bending or torsion"
+        raise BucklingError(
+            f"no buckling: the load case {res.name!r} puts no {what} into the members "
+            "(zero geometric stiffness)"
+        )
+    mu, vec = _eigs(Kg, st, k, tol, blas_threads)
     order = np.argsort(-mu)
     mu, vec = mu[order], vec[:, order]
     pos = mu > 0
     if not pos.any():
-        raise ValueError("no positive buckling factor: the load case puts no member in compression")
+        raise BucklingError(
+            f"no positive buckling factor for {res.name!r}: the load case does not "
+            "destabilise the structure"
+        )
     lam = 1.0 / mu[pos]
     vec = vec[:, pos]
     n = frame.n_nodes

@@ -13,6 +13,7 @@ import numpy as np
 __all__ = [
     "local_stiffness",
     "geometric_stiffness",
+    "geometric_stiffness_full",
     "uniform_load_vector",
     "condensation_matrices",
     "apply_condensation",
@@ -103,6 +104,99 @@ def geometric_stiffness(
         b[1, 3] = b[3, 1] = -(L**2) / 30.0 * c
         g[idx[:, None], idx[None, :]] = b
     return np.ascontiguousarray(g.transpose(2, 0, 1))
+
+
+_GAUSS3 = (
+    np.array([0.5 - np.sqrt(0.15), 0.5, 0.5 + np.sqrt(0.15)]),
+    np.array([5.0, 8.0, 5.0]) / 18.0,
+)
+
+
+def _derivative_rows(xi: float, L: np.ndarray) -> np.ndarray:
+    """Rows (m, 6, 12) giving v', w', theta, theta', v'', w'' at xi = s / L.
+
+    Cubic Hermite v (uy, rz = v') and w (uz, ry = -w'), linear twist theta (rx).
+    """
+    m = len(L)
+    d1 = np.array([-6 * xi + 6 * xi**2, 1 - 4 * xi + 3 * xi**2, 6 * xi - 6 * xi**2])
+    d1 = np.r_[d1, -2 * xi + 3 * xi**2]  # dN/dxi with the L of N2, N4 taken out
+    d2 = np.array([-6 + 12 * xi, -4 + 6 * xi, 6 - 12 * xi, -2 + 6 * xi])
+    S = np.zeros((m, 6, 12))
+    sl = (1.0, L, 1.0, L)  # N2, N4 carry a factor L
+    for k, (iv, iw, sw) in enumerate(((1, 2, 1), (5, 4, -1), (7, 8, 1), (11, 10, -1))):
+        a1 = d1[k] * sl[k] / L
+        a2 = d2[k] * sl[k] / L**2
+        S[:, 0, iv] = a1
+        S[:, 1, iw] = sw * a1
+        S[:, 4, iv] = a2
+        S[:, 5, iw] = sw * a2
+    S[:, 2, 3], S[:, 2, 9] = 1.0 - xi, xi
+    S[:, 3, 3], S[:, 3, 9] = -1.0 / L, 1.0 / L
+    return S
+
+
+def geometric_stiffness_full(
+    L: np.ndarray,
+    end_forces: np.ndarray,
+    A: np.ndarray,
+    Iy: np.ndarray,
+    Iz: np.ndarray,
+    member_loads: np.ndarray | None = None,
+) -> np.ndarray:
+    """Consistent geometric stiffness (m,12,12) from axial force, moments and torsion.
+
+    end_forces (m,12): member-end forces in local axes as in
+    :mod:`cellwall.fe.static` (f = k u - p); member_loads (m,3) [kN/m] the
+    uniform local member load (its parabolic moment is integrated exactly).
+    Second-order strain energy of a doubly symmetric section with the shear
+    centre at the centroid, from the Green strain of the linear displacement
+    field (the quadratic terms as in Yang & McGuire, J. Struct. Eng. 112(4),
+    1986, and McGuire, Gallagher & Ziemian, Matrix Structural Analysis,
+    2nd ed., ch. 9), with N tension +, My, Mz, T the internal forces of
+    :func:`cellwall.fe.static.internal_forces` and r^2 = (Iy + Iz) / A:
+
+        1/2 N (u'^2 + v'^2 + w'^2) + 1/2 N r^2 theta'^2
+        - (My theta)' v' - (Mz theta)' w' + T/2 (v'' w' - w'' v')
+
+    (the shear terms use Vz = My', Vy = -Mz' and St Venant's shear split
+    int(y tau_xz) = -int(z tau_xy) = T/2). Integrated with 3-point Gauss,
+    exact for the cubic/linear interpolation. With moments and torsion zero
+    it equals :func:`geometric_stiffness`. Moments enter in each element's
+    own axes (no joint-moment correction at non-collinear joints); warping
+    (bimoment) and monosymmetry terms are not included.
+    """
+    L = np.asarray(L, dtype=float)
+    f = np.asarray(end_forces, dtype=float)
+    m = len(L)
+    w = np.zeros((m, 3)) if member_loads is None else np.asarray(member_loads, float)
+    r2 = (np.asarray(Iy, float) + np.asarray(Iz, float)) / np.asarray(A, float)
+    T = -f[:, 3]
+    kg = np.zeros((m, 12, 12))
+    for xi, wt in zip(*_GAUSS3, strict=True):
+        s = xi * L
+        N = -f[:, 0] - w[:, 0] * s
+        Vy = -f[:, 1] - w[:, 1] * s
+        Vz = -f[:, 2] - w[:, 2] * s
+        My = -f[:, 4] - f[:, 2] * s - w[:, 2] * s * s / 2.0
+        Mz = -f[:, 5] + f[:, 1] * s + w[:, 1] * s * s / 2.0
+        Q = np.zeros((m, 6, 6))  # over (v', w', theta, theta', v'', w'')
+        Q[:, 0, 0] = Q[:, 1, 1] = N
+        Q[:, 3, 3] = N * r2
+        Q[:, 0, 3] = Q[:, 3, 0] = -My
+        Q[:, 0, 2] = Q[:, 2, 0] = -Vz
+        Q[:, 1, 3] = Q[:, 3, 1] = -Mz
+        Q[:, 1, 2] = Q[:, 2, 1] = Vy
+        Q[:, 4, 1] = Q[:, 1, 4] = T / 2.0
+        Q[:, 5, 0] = Q[:, 0, 5] = -T / 2.0
+        S = _derivative_rows(float(xi), L)
+        kg += (wt * L)[:, None, None] * np.matmul(S.transpose(0, 2, 1), np.matmul(Q, S))
+        # axial string term 1/2 N u'^2 with u' = (u_j - u_i) / L
+        c = wt * N / L
+        kg[:, 0, 0] += c
+        kg[:, 6, 6] += c
+        kg[:, 0, 6] -= c
+        kg[:, 6, 0] -= c
+    return kg
 
 
 def uniform_load_vector(L: np.ndarray, w: np.ndarray) -> np.ndarray:

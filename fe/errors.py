@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["UnstableModelError", "SolverMemoryError"]
+__all__ = ["UnstableModelError", "SolverMemoryError", "BucklingError"]
 
 DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
 
@@ -18,6 +18,12 @@ class UnstableModelError(RuntimeError):
         super().__init__(message)
         self.nodes = list(nodes)
         self.dofs = list(dofs)
+
+
+class BucklingError(ValueError):
+    """A buckling analysis that cannot be done: no compression and no bending
+    in the chosen case, no positive factor, or an eigensolver that failed
+    after its retries."""
 
 
 class SolverMemoryError(MemoryError):

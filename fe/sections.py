@@ -53,7 +53,8 @@ class Section:
     A [m2]; Iy, Iz [m4] about local y and z; J [m4] torsion constant;
     Asy, Asz [m2] shear areas for shear along local y and z.
     For RHS sections ``D``, ``B``, ``t`` [m] are set (else NaN) and the
-    stress check points and moduli are available.
+    stress check points and moduli are available. Iw [m6] warping constant
+    (0 = no warping stiffness; see :mod:`cellwall.fe.warping`).
     """
 
     A: float
@@ -66,6 +67,7 @@ class Section:
     B: float = float("nan")
     t: float = float("nan")
     name: str = field(default="", compare=False)
+    Iw: float = 0.0
 
     @property
     def is_rhs(self) -> bool:
@@ -115,6 +117,11 @@ def rhs(D: float, t: float, B: float | None = None, name: str = "") -> Section:
            p = 2 ((D - t) + (B - t)) the centreline perimeter
       Asz = A D / (B + D), Asy = A B / (B + D)  (EN 1993-1-1 6.2.6(3)(f),
            for a square section this is 2 t (D - t))
+      Iw = 0: a closed section resists twist by St Venant shear flow; its
+           warping constant is zero for a square tube and, for a deep
+           narrow one, changes the lateral-torsional buckling moment by the
+           factor sqrt(1 + pi^2 E Iw / (G J L^2)), under 0.2 % for
+           RHS 800x150x8 at L = 8 m, so it is left out.
     """
     B = D if B is None else B
     if not (D > 0 and B > 0 and 0 < t < min(D, B) / 2):
@@ -139,8 +146,15 @@ def generic_section(
     Asy: float | None = None,
     Asz: float | None = None,
     name: str = "",
+    Iw: float = 0.0,
 ) -> Section:
-    """Section from given properties [m2, m4]. Shear areas default to ``A``."""
+    """Section from given properties [m2, m4, Iw m6]. Shear areas default to ``A``.
+
+    Iw: warping constant, e.g. I_z h^2 / 4 for a doubly symmetric I section
+    of flange-centroid distance h; 0 leaves warping out.
+    """
+    if not (np.isfinite(Iw) and Iw >= 0):
+        raise ValueError(f"warping constant Iw must be >= 0, got {Iw}")
     return Section(
         A=A,
         Iy=Iy,
@@ -149,11 +163,12 @@ def generic_section(
         Asy=A if Asy is None else Asy,
         Asz=A if Asz is None else Asz,
         name=name,
+        Iw=float(Iw),
     )
 
 
 def section_arrays(sections: list[Section], index: np.ndarray) -> dict[str, np.ndarray]:
     """Per-element property arrays (m,) from a section table and an index (m,)."""
-    keys = ("A", "Iy", "Iz", "J", "Asy", "Asz", "D", "B", "t")
+    keys = ("A", "Iy", "Iz", "J", "Asy", "Asz", "D", "B", "t", "Iw")
     table = {k: np.array([getattr(s, k) for s in sections], dtype=float) for k in keys}
     return {k: v[index] for k, v in table.items()}

@@ -30,6 +30,7 @@ from .errors import UnstableModelError
 from .model import Frame, LoadCase
 from .solvers import Factorization, factorize
 from .stability import DEFAULT_MAX_RATIO, check_before_factorization, check_factorization
+from .warping import warping_matrix
 
 __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
 
@@ -128,6 +129,8 @@ class LinearStatic:
     "nd" for SuperLU and PARDISO and "backend" for CHOLMOD, the faster
     choices measured on the lattice benchmark; ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
+    Sections with a warping constant add the warping stiffness of
+    :mod:`cellwall.fe.warping` (``Kw``, over all 6n DOFs, else None).
     """
 
     def __init__(
@@ -159,6 +162,19 @@ class LinearStatic:
             raise ValueError(f"unknown ordering {ordering!r}; use 'auto', 'nd' or 'backend'")
         try:
             self.K = assemble(self.es, self.dm, springs=frame.springs)
+            self.Kw = warping_matrix(
+                frame.nodes,
+                frame.elements,
+                self.es.R,
+                self.es.L,
+                self.es.props["Iw"],
+                frame.element_section,
+                frame.material.E,
+            )
+            if self.Kw is not None:
+                d = self.dm.dofs
+                self.K = (self.K + self.Kw[d][:, d]).tocsc()
+                self.K.sort_indices()
         except MemoryError as exc:
             from .errors import SolverMemoryError
 
@@ -228,7 +244,7 @@ class LinearStatic:
     def _solve_cases(self, cases: dict[str, LoadCase]) -> dict[str, CaseResult]:
         if not cases:
             return {}
-        frame, es, dm = self.frame, self.es, self.dm
+        frame, dm = self.frame, self.dm
         n = frame.n_nodes
         loads = {name: self._case_loads(c) for name, c in cases.items()}
         B = np.stack([ld[3][dm.dofs] for ld in loads.values()], axis=1)
@@ -244,33 +260,53 @@ class LinearStatic:
                 "unstable model: linear solve residual too large (ill-conditioned or mechanism)"
             )
         out = {}
-        x = frame.nodes
         for j, (name, (P, w, p, _F, applied)) in enumerate(loads.items()):
             u = np.zeros(6 * n)
             u[dm.dofs] = U[:, j]
-            ul = to_local(es.R, u[es.edof])
-            f = np.einsum("eij,ej->ei", es.k, ul) - p
-            fg = to_global(es.R, f)
-            S = np.bincount(es.edof.ravel(), weights=fg.ravel(), minlength=6 * n)
-            react = np.zeros(6 * n)
-            fixed = ~dm.free
-            react[fixed] = S[fixed] - P.ravel()[fixed]
-            if frame.springs is not None:
-                sv = frame.springs.ravel()
-                sel = dm.free & (sv != 0)
-                react[sel] = -sv[sel] * u[sel]
-            react = react.reshape(n, 6)
-            out[name] = CaseResult(
-                name=name,
-                displacements=u.reshape(n, 6),
-                reactions=react,
-                end_forces=f,
-                member_loads=w,
-                lengths=es.L,
-                applied_resultant=applied,
-                reaction_resultant=_moment_about_origin(x, react),
-            )
+            out[name] = self.case_result(name, u, P, w, p, applied)
         return out
+
+    def case_result(
+        self,
+        name: str,
+        u: np.ndarray,
+        P: np.ndarray,
+        w: np.ndarray,
+        p: np.ndarray,
+        applied: np.ndarray,
+        k_local: np.ndarray | None = None,
+    ) -> CaseResult:
+        """CaseResult from node displacements u (6n,) and the case loads
+        (nodal P, member loads w, element load vectors p, resultant applied);
+        k_local (m,12,12) replaces the element stiffness (e.g. k + kg in a
+        second-order analysis)."""
+        frame, es, dm = self.frame, self.es, self.dm
+        n = frame.n_nodes
+        k = es.k if k_local is None else k_local
+        ul = to_local(es.R, u[es.edof])
+        f = np.einsum("eij,ej->ei", k, ul) - p
+        fg = to_global(es.R, f)
+        S = np.bincount(es.edof.ravel(), weights=fg.ravel(), minlength=6 * n)
+        if self.Kw is not None:
+            S += self.Kw @ u
+        react = np.zeros(6 * n)
+        fixed = ~dm.free
+        react[fixed] = S[fixed] - P.ravel()[fixed]
+        if frame.springs is not None:
+            sv = frame.springs.ravel()
+            sel = dm.free & (sv != 0)
+            react[sel] = -sv[sel] * u[sel]
+        react = react.reshape(n, 6)
+        return CaseResult(
+            name=name,
+            displacements=u.reshape(n, 6),
+            reactions=react,
+            end_forces=f,
+            member_loads=w,
+            lengths=es.L,
+            applied_resultant=applied,
+            reaction_resultant=_moment_about_origin(frame.nodes, react),
+        )
 
     def solve_case(self, case: LoadCase, name: str = "case") -> CaseResult:
         return self.solve_cases({name: case})[name]
