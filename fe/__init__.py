@@ -15,6 +15,7 @@ from .elements import (
 from .errors import BucklingError, SolverMemoryError, UnstableModelError
 from .model import Frame, LoadCase
 from .refine import RefinedFrame, subdivide
+from .second_order import SecondOrderError, SecondOrderResult, mode_imperfection, second_order
 from .sections import STEEL, Material, Section, generic_section, rhs
 from .solvers import available_backends
 from .static import CaseResult, LinearStatic, StaticResults, internal_forces, solve_static
@@ -33,6 +34,8 @@ __all__ = [
     "RefinedFrame",
     "RepeatedFactorWarning",
     "STEEL",
+    "SecondOrderError",
+    "SecondOrderResult",
     "Section",
     "SolverMemoryError",
     "StaticResults",
@@ -46,7 +49,9 @@ __all__ = [
     "linear_buckling",
     "local_axes",
     "local_stiffness",
+    "mode_imperfection",
     "rhs",
+    "second_order",
     "solve_static",
     "subdivide",
     "uniform_load_vector",
