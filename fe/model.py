@@ -50,6 +50,7 @@ class Frame:
     load_cases: name -> LoadCase; combinations: name -> {case name: factor}.
     timoshenko: include shear deformation (Timoshenko beams).
     vertical_tol_deg: GSA vertical element tolerance [deg].
+    node_ids: (n,) ids naming the nodes in messages (default the 0-based indices).
     """
 
     nodes: np.ndarray
@@ -66,6 +67,7 @@ class Frame:
     combinations: dict[str, dict[str, float]] = field(default_factory=dict)
     timoshenko: bool = False
     vertical_tol_deg: float = 0.01
+    node_ids: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.nodes = np.asarray(self.nodes, dtype=float).reshape(-1, 3)
@@ -91,6 +93,13 @@ class Frame:
             self.orientation = np.asarray(self.orientation, dtype=float).reshape(m, 3)
         if self.angle_deg is not None:
             self.angle_deg = np.asarray(self.angle_deg, dtype=float).reshape(m)
+        if self.node_ids is not None:
+            self.node_ids = np.asarray(self.node_ids, dtype=np.int64).reshape(n)
+
+    @property
+    def ids(self) -> np.ndarray:
+        """Node ids for messages: ``node_ids`` or the 0-based indices."""
+        return np.arange(self.n_nodes) if self.node_ids is None else self.node_ids
 
     @property
     def n_nodes(self) -> int:

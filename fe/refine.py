@@ -29,7 +29,8 @@ class RefinedFrame:
 def subdivide(frame: Frame, k: int) -> RefinedFrame:
     """Split each element into ``k`` elements; loads, supports, sections,
     orientation and end releases are carried over (i-end releases on the
-    first piece, j-end releases on the last)."""
+    first piece, j-end releases on the last). With ``node_ids`` the new
+    nodes are numbered on from the largest id."""
     if k < 1:
         raise ValueError("k must be >= 1")
     n, m = frame.n_nodes, frame.n_elements
@@ -84,5 +85,8 @@ def subdivide(frame: Frame, k: int) -> RefinedFrame:
         springs=pad(frame.springs, 0.0),
         load_cases=cases,
         combinations=dict(frame.combinations),
+        node_ids=None
+        if frame.node_ids is None
+        else np.concatenate([frame.node_ids, frame.node_ids.max() + 1 + np.arange(nn - n)]),
     )
     return RefinedFrame(frame=refined, element_line=line, line_nodes=chain)

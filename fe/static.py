@@ -29,7 +29,13 @@ from .elements import apply_condensation, uniform_load_vector
 from .errors import UnstableModelError
 from .model import Frame, LoadCase
 from .solvers import Factorization, factorize
-from .stability import DEFAULT_MAX_RATIO, check_before_factorization, check_factorization
+from .stability import (
+    DEFAULT_MAX_RATIO,
+    check_before_factorization,
+    check_displacements,
+    check_factorization,
+    weakest_dofs,
+)
 from .warping import warping_matrix
 
 __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
@@ -121,7 +127,9 @@ class LinearStatic:
 
     ``LinearStatic(frame, backend="auto")`` assembles K and factorises it
     (raising UnstableModelError for mechanisms; ``pivots=True`` adds the
-    pivot-ratio test, ``check=False`` skips the post-factorisation test).
+    pivot-ratio test, ``check=False`` skips the post-factorisation test;
+    near-mechanisms and implausibly large displacements warn, see
+    :mod:`cellwall.fe.stability`, and are errors with ``strict=True``).
     ``ordering="nd"`` numbers the DOFs by geometric nested dissection of
     the nodes (:mod:`cellwall.fe.ordering`) and the backend keeps that order;
     ``ordering="backend"`` leaves ordering to the backend (SuperLU: MMD on
@@ -141,6 +149,7 @@ class LinearStatic:
         pivots: bool = False,
         check: bool = True,
         ordering: str = "auto",
+        strict: bool = False,
     ):
         from .solvers import available_backends
 
@@ -186,8 +195,16 @@ class LinearStatic:
         self.fac: Factorization = factorize(
             self.K, backend=backend, pivots=pivots, preordered=(ordering == "nd")
         )
+        self.strict = strict
         if check or self.fac.singular:
-            check_factorization(self.fac, self.dm, max_ratio)
+            check_factorization(
+                self.fac,
+                self.dm,
+                max_ratio,
+                ids=frame.ids,
+                strict=strict,
+                preordered=(ordering == "nd"),
+            )
         t2 = time.perf_counter()
         self.timings = {"assemble": t1 - t0, "factorize": t2 - t1}
 
@@ -257,12 +274,14 @@ class LinearStatic:
         bad = np.abs(resid).max(axis=0) > 1e-6 * np.maximum(scale, np.finfo(float).tiny)
         if bad.any():
             raise UnstableModelError(
-                "unstable model: linear solve residual too large (ill-conditioned or mechanism)"
+                "unstable model: linear solve residual too large (near-mechanism); the "
+                "weakest DOFs are " + weakest_dofs(self.fac, dm, frame.ids)
             )
         out = {}
         for j, (name, (P, w, p, _F, applied)) in enumerate(loads.items()):
             u = np.zeros(6 * n)
             u[dm.dofs] = U[:, j]
+            check_displacements(frame, name, u, strict=self.strict)
             out[name] = self.case_result(name, u, P, w, p, applied)
         return out
 
