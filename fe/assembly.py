@@ -47,11 +47,10 @@ def element_set(frame: Frame) -> ElementSet:
     d = frame.nodes[frame.elements[:, 1]] - frame.nodes[frame.elements[:, 0]]
     L = np.sqrt(np.einsum("ij,ij->i", d, d))
     p = frame.section_properties()
-    mat = frame.material
     k = local_stiffness(
         L,
-        mat.E,
-        mat.shear_modulus,
+        p["E"],
+        p["G"],
         p["A"],
         p["Iy"],
         p["Iz"],

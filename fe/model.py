@@ -41,7 +41,7 @@ class Frame:
     nodes: (n, 3) [m]; elements: (m, 2) node indices (i, j).
     sections: one Section or a table (list) of them; element_section (m,)
         indexes the table (default all 0).
-    material: one Material for all elements.
+    material: the Material of every section that names none (Section.material).
     orientation: (m, 3) orientation vectors (NaN rows = none); angle_deg (m,)
         orientation angles [deg]; see :func:`cellwall.fe.axes.local_axes`.
     releases: (m, 12) bool, True = released end DOF in local axes.
@@ -110,8 +110,9 @@ class Frame:
         return len(self.elements)
 
     def section_properties(self) -> dict[str, np.ndarray]:
-        """Per-element arrays (m,): A, Iy, Iz, J, Asy, Asz, D, B, t (NaN if not RHS)."""
-        return section_arrays(list(self.sections), self.element_section)
+        """Per-element arrays (m,): A, Iy, Iz, J, Asy, Asz, D, B, t (NaN if not RHS),
+        Iw, and the material's E, G, density, unit_weight."""
+        return section_arrays(list(self.sections), self.element_section, self.material)
 
     def case_names(self) -> list[str]:
         return list(self.load_cases)

@@ -25,12 +25,15 @@ class Material:
     G: shear modulus [kN/m2]; ``None`` gives ``E / 2.6`` (nu = 0.3).
     density: mass density [kg/m3].
     g: gravitational acceleration [m/s2] used for self-weight.
+    fy: yield strength [MPa] or None; name: for messages.
     """
 
     E: float = 210e6
     G: float | None = None
     density: float = 7850.0
     g: float = 9.81
+    fy: float | None = None
+    name: str = field(default="", compare=False)
 
     @property
     def shear_modulus(self) -> float:
@@ -54,7 +57,8 @@ class Section:
     Asy, Asz [m2] shear areas for shear along local y and z.
     For RHS sections ``D``, ``B``, ``t`` [m] are set (else NaN) and the
     stress check points and moduli are available. Iw [m6] warping constant
-    (0 = no warping stiffness; see :mod:`cellwall.fe.warping`).
+    (0 = no warping stiffness; see :mod:`cellwall.fe.warping`). material:
+    the section's Material, None = the frame's.
     """
 
     A: float
@@ -68,6 +72,7 @@ class Section:
     t: float = float("nan")
     name: str = field(default="", compare=False)
     Iw: float = 0.0
+    material: Material | None = None
 
     @property
     def is_rhs(self) -> bool:
@@ -167,8 +172,20 @@ def generic_section(
     )
 
 
-def section_arrays(sections: list[Section], index: np.ndarray) -> dict[str, np.ndarray]:
-    """Per-element property arrays (m,) from a section table and an index (m,)."""
+def section_arrays(
+    sections: list[Section], index: np.ndarray, material: Material = STEEL
+) -> dict[str, np.ndarray]:
+    """Per-element property arrays (m,) from a section table and an index (m,).
+
+    Besides the section properties: E, G [kN/m2], density [kg/m3] and
+    unit_weight [kN/m3] of each section's material (``material`` where a
+    section has none).
+    """
     keys = ("A", "Iy", "Iz", "J", "Asy", "Asz", "D", "B", "t", "Iw")
     table = {k: np.array([getattr(s, k) for s in sections], dtype=float) for k in keys}
+    mats = [s.material or material for s in sections]
+    table["E"] = np.array([m.E for m in mats], float)
+    table["G"] = np.array([m.shear_modulus for m in mats], float)
+    table["density"] = np.array([m.density for m in mats], float)
+    table["unit_weight"] = np.array([m.unit_weight for m in mats], float)
     return {k: v[index] for k, v in table.items()}

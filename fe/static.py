@@ -178,7 +178,7 @@ class LinearStatic:
                 self.es.L,
                 self.es.props["Iw"],
                 frame.element_section,
-                frame.material.E,
+                self.es.props["E"],
             )
             if self.Kw is not None:
                 d = self.dm.dofs
@@ -222,7 +222,7 @@ class LinearStatic:
             w += mu if case.member_local else np.einsum("eij,ej->ei", R, mu)
         if case.gravity is not None:
             gvec = np.asarray(case.gravity, dtype=float).reshape(3)
-            wg = np.outer(self.es.props["A"] * self.frame.material.unit_weight, gvec)
+            wg = np.outer(self.es.props["A"] * self.es.props["unit_weight"], gvec)
             w += np.einsum("eij,ej->ei", R, wg)
         return w
 

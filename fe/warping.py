@@ -23,11 +23,11 @@ import numpy as np
 __all__ = ["warping_matrix"]
 
 
-def warping_matrix(nodes, elements, R, L, Iw, section, E: float):
+def warping_matrix(nodes, elements, R, L, Iw, section, E):
     """The warping stiffness (6n x 6n, scipy CSR) or None when no section warps.
 
     nodes (n,3); elements (m,2); R (m,3,3) local axes (rows x, y, z); L (m,);
-    Iw (m,) warping constants [m6]; section (m,) section index; E [kN/m2].
+    Iw (m,) warping constants [m6]; section (m,) section index; E (m,) [kN/m2].
     """
     import scipy.sparse as sp
 
@@ -55,7 +55,7 @@ def warping_matrix(nodes, elements, R, L, Iw, section, E: float):
     c = np.stack(
         [2 / (h1 * (h1 + h2)), -2 / (h1 * h2), 2 / (h2 * (h1 + h2))], axis=1
     )  # (t, 3) for nodes (a, k, b)
-    wgt = E * Iw[e1] * (h1 + h2) / 2.0
+    wgt = np.broadcast_to(np.asarray(E, float), Iw.shape)[e1] * Iw[e1] * (h1 + h2) / 2.0
     ax = R[e1, 0]  # (t, 3) member axis, the same for the three nodes
     tri = np.stack([a, k, b], axis=1)
     vec = (c[:, :, None] * ax[:, None, :]).reshape(-1, 9)  # (t, 9) rotation components
