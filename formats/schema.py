@@ -45,6 +45,7 @@ TABLES: dict[str, list[Col]] = {
         Col("Iy", "float", "m4", False),
         Col("Iz", "float", "m4", False),
         Col("J", "float", "m4", False),
+        Col("Iw", "float", "m6", False),
     ],
     "materials": [
         Col("name", "str"),
@@ -53,6 +54,7 @@ TABLES: dict[str, list[Col]] = {
         Col("density", "float", "kg/m3"),
         Col("fy", "float", "MPa", False),
     ],
+    "releases": [Col("line", "int"), Col("end", "str"), Col("dofs", "str")],
     "supports": [Col("node", "int"), Col("dofs", "str")]
     + _cols("kx ky kz", "float", "kN/m", False)
     + _cols("krx kry krz", "float", "kNm/rad", False),
