@@ -101,6 +101,9 @@ class Analysis:
     stresses: dict[str, object] = field(default_factory=dict)
     stations: int = 5
     convention: str = "thin_walled"
+    geometric: str = "full"
+    amplification: dict[str, float] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
 
 
 def build_frame(
@@ -109,8 +112,12 @@ def build_frame(
     timoshenko: bool = False,
     material=None,
 ) -> Analysis:
-    """A :class:`cellwall.fe.Frame` of the model's lines, supports, sections and loads."""
+    """A :class:`cellwall.fe.Frame` of the model's lines, supports, sections, materials,
+    end releases and loads (``material``: a Material for every section, else the
+    materials table; see :mod:`.stability`)."""
     from cellwall.fe import STEEL, Frame
+
+    from .stability import release_array, section_materials
 
     if len(model.lines) == 0:
         raise InputError("the model has no lines to analyse")
@@ -120,20 +127,27 @@ def build_frame(
     orient = member_orientation(model, ends)
     cases = _load_cases(model)
     combos = _combinations(model, set(cases))
+    notes: list[str] = []
+    if material is None:
+        mats, notes = section_materials(model, specs)
+    else:
+        mats = [material] * len(specs)
     frame = Frame(
         nodes=model.xyz,
         elements=ends,
-        sections=[s.to_fe() for s in specs],
+        sections=[s.to_fe(m) for s, m in zip(specs, mats, strict=True)],
         element_section=index,
         material=material or STEEL,
         orientation=orient,
+        releases=release_array(model),
         fixed=fixed,
         springs=springs,
         load_cases=cases,
         combinations=combos,
         timoshenko=timoshenko,
+        node_ids=model.nodes["id"],
     )
-    return Analysis(model, frame, specs, index)
+    return Analysis(model, frame, specs, index, notes=notes)
 
 
 def member_orientation(model: Model, ends: np.ndarray) -> np.ndarray | None:
@@ -243,18 +257,29 @@ def solve(
     stations: int = 5,
     convention: str = "thin_walled",
     backend: str = "auto",
+    geometric: str = "full",
+    strict: bool = False,
 ) -> Analysis:
-    """Run linear statics of every case and combination, stresses and buckling."""
+    """Run linear statics of every case and combination, stresses and buckling.
+
+    geometric: "full" or "axial" geometric stiffness for buckling; strict: near-mechanism
+    and large-displacement warnings are errors. Warnings go to ``an.notes``."""
+    import warnings
+
     from cellwall.fe import LinearStatic, UnstableModelError, von_mises
 
-    ids = an.model.nodes["id"]
+    from .stability import caught_messages, unstable_message
+
     try:
-        st = LinearStatic(an.frame, backend=backend)
-        res = st.run()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            st = LinearStatic(an.frame, backend=backend, strict=strict)
+            res = st.run()
     except UnstableModelError as e:
-        raise InputError(_unstable_message(e, ids)) from None
+        raise InputError(unstable_message(e)) from None
+    an.notes.extend(caught_messages(caught))
     an.static, an.results = st, res
-    an.stations, an.convention = stations, convention
+    an.stations, an.convention, an.geometric = stations, convention, geometric
     for name in res.names():
         an.stresses[name] = von_mises(an.frame, res[name], stations, convention)
     for name in buckling:
@@ -270,34 +295,25 @@ def solve(
 def _buckle(an: Analysis, name: str, n_modes: int, subdivide: int, backend: str):
     import warnings
 
-    from cellwall.fe import LinearStatic, RepeatedFactorWarning, linear_buckling
+    from cellwall.fe import BucklingError, LinearStatic, RepeatedFactorWarning, linear_buckling
     from cellwall.fe import subdivide as sub
-
-    from .. import cli
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RepeatedFactorWarning)
-        if subdivide > 1:
-            rf = sub(an.frame, subdivide)
-            st = LinearStatic(rf.frame, backend=backend)
-            b = linear_buckling(rf.frame, name, n_modes, static=st)
-            b.modes = b.modes[:, : an.frame.n_nodes]  # original nodes come first
-        else:
-            b = linear_buckling(an.frame, name, n_modes, static=an.static)
-    for w in caught:
-        cli.warn(f"{name}: {w.message}")
+        try:
+            if subdivide > 1:
+                rf = sub(an.frame, subdivide)
+                st = LinearStatic(rf.frame, backend=backend)
+                b = linear_buckling(rf.frame, name, n_modes, static=st, geometric=an.geometric)
+                b.modes = b.modes[:, : an.frame.n_nodes]  # original nodes come first
+            else:
+                b = linear_buckling(
+                    an.frame, name, n_modes, static=an.static, geometric=an.geometric
+                )
+        except BucklingError as e:
+            raise InputError(f"buckling of {name}: {e}") from None
+    an.notes.extend(f"{name}: {w.message}" for w in caught)
     return b
-
-
-def _unstable_message(e, ids: np.ndarray) -> str:
-    msg = str(e).split("\n")[0]
-    if msg.lower().startswith("unstable model: "):
-        msg = msg[len("unstable model: ") :]
-    nodes = [int(ids[k]) for k in getattr(e, "nodes", [])[:10] if k < len(ids)]
-    if nodes:
-        more = "" if len(e.nodes) <= 10 else f" and {len(e.nodes) - 10} more"
-        return f"unstable model: {msg.rstrip('.')}; node ids {', '.join(map(str, nodes))}{more}"
-    return f"unstable model: {msg}"
 
 
 # -- results into tables ---------------------------------------------------------------------
@@ -402,7 +418,7 @@ def steel_weight(an: Analysis) -> float:
     x = an.frame.nodes
     e = an.frame.elements
     length = np.linalg.norm(x[e[:, 1]] - x[e[:, 0]], axis=1)
-    return float(np.sum(p["A"] * length) * an.frame.material.density / 1000.0)
+    return float(np.sum(p["A"] * length * p["density"]) / 1000.0)
 
 
 def summary_table(an: Analysis) -> Table:
@@ -434,6 +450,10 @@ def summary_table(an: Analysis) -> Table:
     t = Table({c: np.asarray(v) for c, v in rows.items()})
     t["case"] = t["case"].astype(str)
     t["max_vm_line"] = t["max_vm_line"].astype(np.int64)
+    if an.amplification:  # second-order rows: max |u| over the linear one's
+        t["amplification"] = np.array(
+            [an.amplification.get(c, np.nan) for c in an.results.names()], float
+        )
     return t
 
 

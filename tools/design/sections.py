@@ -21,7 +21,7 @@ RHS_NAME = re.compile(r"^RHS(\d+(?:\.\d+)?)x(\d+(?:\.\d+)?)(?:x(\d+(?:\.\d+)?))?
 
 @dataclass(frozen=True)
 class SectionSpec:
-    """An RHS (D, B, t in m) or a generic section (A m2, Iy Iz J m4)."""
+    """An RHS (D, B, t in m) or a generic section (A m2, Iy Iz J m4, Iw m6)."""
 
     name: str
     shape: str = "RHS"
@@ -33,13 +33,20 @@ class SectionSpec:
     Iz: float = float("nan")
     J: float = float("nan")
     material: str = "steel"
+    Iw: float = float("nan")
 
-    def to_fe(self):
+    def to_fe(self, material=None):
+        """The cellwall.fe Section (with ``material``, a cellwall.fe.Material, if given)."""
+        from dataclasses import replace
+
         from cellwall.fe import generic_section, rhs
 
         if self.shape.upper() == "RHS":
-            return rhs(self.D, self.t, self.B, name=self.name)
-        return generic_section(self.A, self.Iy, self.Iz, self.J, name=self.name)
+            sec = rhs(self.D, self.t, self.B, name=self.name)
+        else:
+            iw = 0.0 if np.isnan(self.Iw) else self.Iw
+            sec = generic_section(self.A, self.Iy, self.Iz, self.J, name=self.name, Iw=iw)
+        return sec if material is None else replace(sec, material=material)
 
 
 def rhs_name(D: float, t: float, B: float | None = None) -> str:
@@ -97,6 +104,7 @@ def table_specs(model: Model) -> dict[str, SectionSpec]:
             Iz=num("Iz", k),
             J=num("J", k),
             material=str(t["material"][k]),
+            Iw=num("Iw", k),
         )
         out[spec.name] = check_rhs(spec, f"sections table row {k + 1}")
     return out
@@ -144,6 +152,7 @@ def sections_table(specs: list[SectionSpec]) -> Table:
             "Iy": np.array([f.Iy for f in fe]),
             "Iz": np.array([f.Iz for f in fe]),
             "J": np.array([f.J for f in fe]),
+            **({"Iw": np.array([f.Iw for f in fe])} if any(f.Iw for f in fe) else {}),
         }
     )
 

@@ -64,13 +64,17 @@ def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float
     if sup is not None and len(sup):
         rows = model.node_index(sup["node"])
         supported[rows] = np.array([c != "000000" for c in sup["dofs"].astype(str).tolist()])
+        for c in ("kx", "ky", "kz", "krx", "kry", "krz"):  # springs are supports too
+            if c in sup:
+                supported[rows] |= np.nan_to_num(np.asarray(sup[c], float)) != 0
     held = np.zeros(ncomp, bool)
     held[label[supported]] = True
     if not held.all():
         free = np.flatnonzero(~held)
         part = np.flatnonzero(label == free[0])
         raise InputError(
-            f"{len(free)} part(s) of the lattice have no support (e.g. the {len(part)} nodes "
+            f"{len(free)} part(s) of the lattice have no support (no fixed DOF, no "
+            f"spring; e.g. the {len(part)} nodes "
             f"{', '.join(map(str, ids[part][:5]))}{'...' if len(part) > 5 else ''})"
         )
     return warnings
