@@ -22,9 +22,18 @@ Sections: each line's section (sections table, or a name like RHS600x20); lines 
 section '-' take the default RHS --D x --t. Members are oriented by the lines' vx vy vz
 vectors (local y normal to the surface, written by cw-uvmap), else by the GSA rules.
 
+Materials from the materials table (each section names one; without a table, steel
+E = 210 GPa is assumed and said); end releases from the releases table.
+Buckling uses the full geometric stiffness (axial force, moments, torsion: flexural,
+lateral-torsional and torsional modes); --geometric axial uses the axial force only.
+--second-order ULS runs a P-Delta analysis of that combination, written as ULS_2nd
+beside the linear results; --imperfection 1:L/300 adds buckling mode 1 scaled to
+span/300 (or 1:0.02 in m) as the equivalent imperfection of EN 1993-1-1 5.3.2(11).
+
 Writes the results into the model (-o), and optionally an xlsx workbook (--xlsx), a
 ParaView file (--vtu) and a DXF with lines coloured by von Mises (--dxf).
-Units: m, kN, kNm; stresses MPa. Exit status 1 with --strict when a criterion fails."""
+Units: m, kN, kNm; stresses MPa. Exit status 1 with --strict when a criterion fails;
+with --strict a near-mechanism or an implausibly large displacement is an error."""
 
 
 @app.command(help=HELP)
@@ -51,6 +60,28 @@ def solve(
         typer.Option(help="Case or combination for linear buckling (repeatable; 'none')."),
     ] = None,
     modes: Annotated[int, typer.Option(help="Number of buckling modes.")] = 6,
+    geometric: Annotated[
+        str,
+        typer.Option(
+            help="Geometric stiffness for buckling and second order: 'full' (axial force, "
+            "moments, torsion) or 'axial' (axial force only, as GSA)."
+        ),
+    ] = "full",
+    second_order: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--second-order",
+            help="Case or combination for a second-order (P-Delta) analysis, written as "
+            "NAME_2nd (repeatable).",
+        ),
+    ] = None,
+    imperfection: Annotated[
+        str | None,
+        typer.Option(
+            help="Equivalent imperfection for --second-order: MODE:AMPLITUDE, the buckling "
+            "mode scaled to AMPLITUDE m or L/N of the span, e.g. 1:L/300."
+        ),
+    ] = None,
     subdivide: Annotated[
         int, typer.Option(help="Split every line into k elements for member buckling.")
     ] = 1,
@@ -72,7 +103,13 @@ def solve(
         float | None, typer.Option(help="Span for the deformation limit (m); default wall height.")
     ] = None,
     buckling_min: Annotated[float, typer.Option(help="Minimum buckling factor.")] = 6.0,
-    strict: Annotated[bool, typer.Option(help="Exit with status 1 if a criterion fails.")] = False,
+    strict: Annotated[
+        bool,
+        typer.Option(
+            help="Exit with status 1 if a criterion fails; near-mechanism and large-"
+            "displacement warnings become errors."
+        ),
+    ] = False,
     xlsx: Annotated[
         str | None, typer.Option(help="Also write the results workbook (.xlsx).")
     ] = None,
@@ -89,6 +126,8 @@ def solve(
 ) -> None:
     cli.setup(quiet, verbose)
     import time
+
+    import numpy as np
 
     from cellwall.formats.errors import InputError
 
@@ -113,6 +152,13 @@ def solve(
     if buckling is None:
         buckling = ["ULS"] if "ULS" in names else []
     buckling = [b for b in buckling if b.lower() != "none"]
+    if geometric not in ("full", "axial"):
+        raise InputError(f"--geometric must be full or axial, got {geometric!r}")
+    second = second_order or []
+    if imperfection and not second:
+        raise InputError("--imperfection needs --second-order CASE")
+    if imperfection:
+        buckling += [c for c in second if c not in buckling]  # the modes to scale
     A.solve(
         an,
         buckling,
@@ -121,7 +167,16 @@ def solve(
         stations=stations,
         convention="gsa" if stress == "gsa" else "thin_walled",
         backend=backend,
+        geometric=geometric,
+        strict=strict,
     )
+    from .design.stability import second_order_case
+
+    z = an.frame.nodes[:, 2]
+    for name in second:
+        cli.info(second_order_case(an, name, imperfection, geometric, span or float(np.ptp(z)))[2])
+    for note in an.notes:
+        cli.warn(note)
     crit = A.check_criteria(
         an,
         A.Criteria(
