@@ -148,22 +148,29 @@ def geometric_stiffness_full(
     end_forces (m,12): member-end forces in local axes as in
     :mod:`cellwall.fe.static` (f = k u - p); member_loads (m,3) [kN/m] the
     uniform local member load (its parabolic moment is integrated exactly).
-    Second-order strain energy of a doubly symmetric section with the shear
-    centre at the centroid, from the Green strain of the linear displacement
-    field (the quadratic terms as in Yang & McGuire, J. Struct. Eng. 112(4),
-    1986, and McGuire, Gallagher & Ziemian, Matrix Structural Analysis,
-    2nd ed., ch. 9), with N tension +, My, Mz, T the internal forces of
-    :func:`cellwall.fe.static.internal_forces` and r^2 = (Iy + Iz) / A:
+    Second-order strain energy of a doubly symmetric Euler-Bernoulli beam with
+    the shear centre at the centroid (Green strain including the second-order
+    rotation of the cross-section; cf. Yang & McGuire, J. Struct. Eng. 112(4),
+    1986; McGuire, Gallagher & Ziemian, Matrix Structural Analysis, 2nd ed.,
+    ch. 9), N tension +, My, Mz, T the internal forces of
+    :func:`cellwall.fe.static.internal_forces`, r^2 = (Iy + Iz) / A:
 
         1/2 N (u'^2 + v'^2 + w'^2) + 1/2 N r^2 theta'^2
-        - (My theta)' v' - (Mz theta)' w' + T/2 (v'' w' - w'' v')
+        + My theta v'' + Mz theta w'' + T/2 (v'' w' - w'' v')
 
-    (the shear terms use Vz = My', Vy = -Mz' and St Venant's shear split
-    int(y tau_xz) = -int(z tau_xy) = T/2). Integrated with 3-point Gauss,
-    exact for the cubic/linear interpolation. With moments and torsion zero
-    it equals :func:`geometric_stiffness`. Moments enter in each element's
-    own axes (no joint-moment correction at non-collinear joints); warping
-    (bimoment) and monosymmetry terms are not included.
+    (the shear forces drop out; St Venant's shear split int(y tau_xz) =
+    -int(z tau_xy) = T/2). The nodal rotations are rotation-vector
+    components (semitangential), which differ from the end slopes at second
+    order: the end moments working on that difference add
+    -1/2 [My theta v' + Mz theta w'] from end i to end j. These end terms
+    cancel between collinear elements and make moments at non-collinear
+    joints consistent (a curved bar of straight elements converges to the
+    closed form). Integrated with 3-point Gauss, exact for the cubic/linear
+    interpolation; computed as -(My theta)' v' - (Mz theta)' w' (with
+    Vz = My', Vy = -Mz') plus +1/2 [My theta v' + Mz theta w'] at the ends,
+    which is the same. With moments and torsion zero it equals
+    :func:`geometric_stiffness`. Warping (bimoment) and monosymmetry terms
+    are not included.
     """
     L = np.asarray(L, dtype=float)
     f = np.asarray(end_forces, dtype=float)
@@ -196,6 +203,11 @@ def geometric_stiffness_full(
         kg[:, 6, 6] += c
         kg[:, 0, 6] -= c
         kg[:, 6, 0] -= c
+    # end terms +1/2 [My theta rz - Mz theta ry] (v' = rz, w' = -ry), end j minus end i
+    My0, MyL, Mz0, MzL = -f[:, 4], f[:, 10], -f[:, 5], f[:, 11]
+    for a, b, v in ((9, 11, MyL), (9, 10, -MzL), (3, 5, -My0), (3, 4, Mz0)):
+        kg[:, a, b] += 0.5 * v
+        kg[:, b, a] += 0.5 * v
     return kg
 
 

@@ -59,11 +59,11 @@ class SecondOrderResult:
 
 def mode_imperfection(buckling: BucklingResult, mode: int, amplitude: float) -> np.ndarray:
     """Node offsets (n, 3) [m]: buckling mode ``mode`` (1-based) scaled so that its
-    largest node translation is ``amplitude`` [m]."""
+    largest node translation (vector length) is ``amplitude`` [m]."""
     if not 1 <= mode <= len(buckling.factors):
         raise ValueError(f"mode {mode} not available ({len(buckling.factors)} computed)")
     t = buckling.modes[mode - 1][:, :3]
-    peak = np.abs(t).max()
+    peak = np.linalg.norm(t, axis=1).max()
     if not peak > 0:
         raise ValueError(f"buckling mode {mode} has no translation to scale")
     return t * (float(amplitude) / peak)

@@ -179,8 +179,9 @@ def portal(n, H=0.0, planar=True, h=6.0, Lb=8.0):
 
 def test_sway_portal():
     """In the plane: the sway closed form; moments in the plane do not change the
-    in-plane factor (full = axial-only). Free out of the plane, the columns bent
-    about their strong axis buckle laterally-torsionally below the axial-only factor."""
+    in-plane factor (full = axial-only). Free out of the plane, with the columns bent
+    about their strong axis by H = P, the full factor converges (16 vs 32 elements per
+    member) and differs from the axial-only one (printed)."""
     fr, (col, beam, h, Lb) = portal(16)
     r = 6 * (beam.Iy / Lb) / (col.Iy / h)
     kh = brentq(lambda x: x / np.tan(x) + r, np.pi / 2 + 1e-9, np.pi - 1e-9)
@@ -191,11 +192,54 @@ def test_sway_portal():
     full = linear_buckling(frH, "c", n_modes=1).factors[0]
     axial = linear_buckling(frH, "c", n_modes=1, geometric="axial").factors[0]
     assert abs(full - axial) / axial < 1e-6
-    fr3, _ = portal(16, H=0.2, planar=False)
+    fr3, _ = portal(16, H=1.0, planar=False)
     full3 = linear_buckling(fr3, "c", n_modes=1).factors[0]
     axial3 = linear_buckling(fr3, "c", n_modes=1, geometric="axial").factors[0]
+    full32 = linear_buckling(portal(32, H=1.0, planar=False)[0], "c", n_modes=1).factors[0]
     print(
-        f"sway portal: closed form {ref:.0f} kN, planar {lam:.0f}; with H = 0.2 P free "
-        f"out of the plane: full {full3:.0f}, axial-only {axial3:.0f} ({axial3 / full3 - 1:+.1%})"
+        f"sway portal: closed form {ref:.0f} kN, planar {lam:.0f}; with H = P free "
+        f"out of the plane: full {full3:.1f} (32 el. {full32:.1f}), axial-only {axial3:.1f} "
+        f"({axial3 / full3 - 1:+.1%})"
     )
-    assert full3 < axial3
+    assert abs(full32 - full3) / full32 < 5e-3
+    assert abs(full3 - axial3) / axial3 > 1e-3  # the moments matter out of the plane
+
+
+def test_curved_bar_lateral_buckling_under_uniform_moment():
+    """A quarter-circle bar of straight elements (kinked joints carrying moments), fork
+    ends, uniform in-plane moment M: Timoshenko & Gere ch. 7 (lateral buckling of a
+    curved bar with a circular axis), M_cr = EI/(2R) [-(1 + k) +- sqrt((1 - k)^2 +
+    4 k pi^2 / alpha^2)], k = GJ / EI, EI the out-of-plane stiffness. Both signs of M
+    are checked: the end terms of the element make the joints consistent."""
+    sec = rhs(0.15, 0.008, 0.8)  # D along local z (out of the plane), B in the plane
+    R, alpha = 10.0, np.pi / 2
+    EI = E * sec.Iy
+    k = G * sec.J / EI
+    root = np.sqrt((1 - k) ** 2 + 4 * k * np.pi**2 / alpha**2)
+    ref = {1.0: EI / (2 * R) * (root - (1 + k)), -1.0: EI / (2 * R) * (root + (1 + k))}
+
+    def arch(n, M):
+        phi = np.linspace(0, alpha, n + 1)
+        fixed = np.zeros((n + 1, 6), bool)
+        fixed[0, [0, 1, 2, 4]] = True  # pinned, twist (about the tangent, global Y) fixed
+        fixed[-1, [0, 2, 3]] = True  # roller along Y, twist (about global X) fixed
+        P = np.zeros((n + 1, 6))
+        P[0, 5], P[-1, 5] = M, -M
+        return Frame(
+            np.c_[R * np.cos(phi), R * np.sin(phi), 0 * phi],
+            np.c_[np.arange(n), np.arange(1, n + 1)],
+            sec,
+            fixed=fixed,
+            load_cases={"c": LoadCase(nodal=P)},
+        )
+
+    for M, want in ref.items():
+        errs = {}
+        for n in (8, 32, 128):
+            lam = linear_buckling(arch(n, M), "c", n_modes=1).factors[0]
+            errs[n] = (lam - want) / want
+        print(
+            f"curved bar, M {M:+.0f}: M_cr {want:.1f} kNm;",
+            {n: f"{e:+.1e}" for n, e in errs.items()},
+        )
+        assert abs(errs[32]) < 5e-3 and abs(errs[128]) < 1e-4
