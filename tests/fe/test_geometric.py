@@ -21,6 +21,7 @@ from cellwall.fe import (
     BucklingError,
     Frame,
     LoadCase,
+    RepeatedFactorWarning,
     generic_section,
     geometric_stiffness,
     geometric_stiffness_full,
@@ -243,3 +244,31 @@ def test_curved_bar_lateral_buckling_under_uniform_moment():
             {n: f"{e:+.1e}" for n, e in errs.items()},
         )
         assert abs(errs[32]) < 5e-3 and abs(errs[128]) < 1e-4
+
+
+def test_shaft_under_end_torque():
+    """Pinned shaft under an end torque T (nodal moments act as semitangential torques,
+    conjugate to the rotation-vector DOFs). With q = v + i w the continuous problem is
+    EI q'''' - i T q''' = 0, q = 0 and EI q'' - i (T/2) q' = 0 at both ends (Ziegler,
+    Principles of Structural Stability, semitangential torque); its first root is
+    mu = T L / EI with mu + 2 atan(mu / 6) = 2 pi (mu = 4.9113)."""
+    sec, L = rhs(0.3, 0.01), 10.0
+    mu = brentq(lambda m: m + 2 * np.arctan(m / 6) - 2 * np.pi, 3.0, 6.0)
+    ref = mu * E * sec.Iy / L
+    n = 32
+    x = np.linspace(0, L, n + 1)
+    fixed = np.zeros((n + 1, 6), bool)
+    fixed[0, [0, 1, 2, 3]] = True
+    fixed[-1, [1, 2]] = True
+    P = np.zeros((n + 1, 6))
+    P[-1, 3] = 1.0
+    fr = Frame(
+        np.c_[x, 0 * x, 0 * x],
+        np.c_[np.arange(n), np.arange(1, n + 1)],
+        sec,
+        fixed=fixed,
+        load_cases={"t": LoadCase(nodal=P)},
+    )
+    with pytest.warns(RepeatedFactorWarning):  # square section: two equal modes
+        lam = linear_buckling(fr, "t", n_modes=2).factors[0]
+    assert abs(lam - ref) / ref < 1e-3
