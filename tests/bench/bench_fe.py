@@ -2,6 +2,11 @@
 
     python tests/bench/bench_fe.py            # 5k and 20k nodes, OpenSees, PyNite, 1M DOF
     python tests/bench/bench_fe.py --quick    # small smoke run (seconds)
+    python tests/bench/bench_fe.py --stability-only   # the two stability rows below
+
+Stability rows (targets): buckling with the full geometric stiffness, 6 modes,
+~120k DOF, within 1.3x of the axial-only time in the same run; second-order ULS
+of the SNHM default wall with the mode-1 imperfection from the shell < 10 s.
 
 Each measurement runs in a fresh subprocess so that its peak memory
 (resource.getrusage ru_maxrss) is its own. BLAS threads are limited with
@@ -170,6 +175,120 @@ def child_euler(args) -> dict:
     return table
 
 
+def child_stability(args) -> dict:
+    """Full vs axial-only geometric stiffness, 6 buckling modes, same static model."""
+    from fe_lattice import lattice_wall
+
+    from cellwall.fe import LinearStatic, linear_buckling
+    from cellwall.fe.assembly import assemble
+    from cellwall.fe.buckling import element_geometric_stiffness
+
+    fr = lattice_wall(args.nodes)
+    st = LinearStatic(fr, backend=args.backend)
+    res = st.run()["ULS"]
+    out: dict = {"dof": st.dm.n_free, "nodes": fr.n_nodes, "elements": fr.n_elements}
+    for _ in range(args.repeat):
+        for g in ("axial", "full"):
+            t0 = time.perf_counter()
+            Kg = assemble(st.es, st.dm, k_local=element_geometric_stiffness(st.es, res, g))
+            tk = time.perf_counter() - t0
+            del Kg
+            t0, c0 = time.perf_counter(), time.process_time()
+            b = linear_buckling(fr, res, n_modes=6, static=st, geometric=g)
+            t, c = time.perf_counter() - t0, time.process_time() - c0
+            best = out.get(g)
+            if best is None or t < best["time"]:
+                out[g] = dict(time=t, cpu=c, kg=tk, factors=b.factors.tolist())
+    return out
+
+
+def sh(cmd: str, cwd: Path) -> tuple[float, float, str]:
+    """Run a shell command; wall seconds, children's CPU seconds, stderr."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, shell=True, cwd=cwd, capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        raise RuntimeError(f"'{cmd}' failed: {p.stderr.strip()[-300:]}")
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return dt, cpu, p.stderr
+
+
+def child_second_order(args) -> dict:
+    """SNHM default wall from the shell: linear + ULS buckling vs the same with
+    --second-order ULS --imperfection 1:L/300 (best of --repeat each)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        cwd = Path(d)
+        sh("cw-loft -o surface.txt", cwd)
+        sh("cw-grid tri surface.txt -L 11 --rsc 0.2 --seed 1 -o grid.txt", cwd)
+        sh("cw-mesh hex grid.txt -o pattern.txt", cwd)
+        sh("cw-uvmap pattern.txt --surface surface.txt -o wall.txt", cwd)
+        sh("cw-loads wall.txt -o loaded.txt", cwd)
+        runs = {
+            "linear": "cw-solve loaded.txt --buckling ULS -o lin.txt",
+            "second": "cw-solve loaded.txt --buckling ULS --second-order ULS "
+            "--imperfection 1:L/300 -o so.txt",
+        }
+        out: dict = {}
+        for _ in range(args.repeat):
+            for k, cmd in runs.items():
+                t, c, err = sh(cmd, cwd)
+                if k not in out or t < out[k]["time"]:
+                    out[k] = dict(time=t, cpu=c)
+                if k == "second":
+                    out["note"] = next(
+                        (ln.split(": ", 1)[-1] for ln in err.splitlines() if "second order" in ln),
+                        "",
+                    )
+        text = (cwd / "wall.txt").read_text()
+        k = text.index("[nodes] ")
+        out["nodes"] = int(text[k + 8 : text.index("\n", k)])
+    return out
+
+
+def stability_rows(args) -> None:
+    rep = 1 if args.quick else args.repeat
+    n = 800 if args.quick else args.stability_nodes
+    print(f"Buckling, 6 modes, full vs axial-only geometric stiffness, best of {rep} each")
+    r = run_child("stability", args, nodes=n, repeat=rep)
+    if "error" in r:
+        print("  ", r["error"])
+    else:
+        print(
+            f"  {'stiffness':10s} {'DOF':>8s} {'Kg s':>6s} {'total s':>8s} {'cpu s':>7s} "
+            f"{'ratio':>6s} {'target':>7s}  factors 1..3"
+        )
+        base = r["axial"]["time"]
+        for g in ("axial", "full"):
+            x = r[g]
+            ratio = x["time"] / base
+            ok = "" if g == "axial" else ("  ok" if ratio <= 1.3 else "  NO")
+            f = ", ".join(f"{v:.2f}" for v in x["factors"][:3])
+            print(
+                f"  {g:10s} {r['dof']:8d} {x['kg']:6.2f} {x['time']:8.2f} {x['cpu']:7.2f} "
+                f"{ratio:6.2f} {'<= 1.3' if g == 'full' else '':>7s}{ok}  {f}"
+            )
+    print()
+    print(f"cw-solve from the shell, SNHM default wall (L = 11 m), best of {rep}")
+    r = run_child("second_order", args, repeat=rep)
+    if "error" in r:
+        print("  ", r["error"])
+        return
+    lin, so = r["linear"], r["second"]
+    print(f"  {'run':46s} {'nodes':>6s} {'wall s':>7s} {'cpu s':>6s} {'target':>7s}")
+    print(f"  {'linear + ULS buckling':46s} {r['nodes']:6d} {lin['time']:7.2f} {lin['cpu']:6.2f}")
+    ok = "ok" if so["time"] < 10 else "NO"
+    print(
+        f"  {'+ --second-order ULS --imperfection 1:L/300':46s} {r['nodes']:6d} "
+        f"{so['time']:7.2f} {so['cpu']:6.2f} {'< 10':>7s}  {ok}"
+    )
+    print(f"  {r['note']}")
+    print()
+
+
 def run_child(kind: str, args, **extra) -> dict | None:
     cmd = [
         sys.executable,
@@ -246,6 +365,10 @@ def main() -> None:
     ap.add_argument("--no-pynite", action="store_true")
     ap.add_argument("--no-scale", action="store_true", help="skip the ~1M DOF run")
     ap.add_argument("--scale-nodes", type=int, default=170_000)
+    ap.add_argument("--stability-only", action="store_true", help="only the stability rows")
+    ap.add_argument(
+        "--stability-nodes", type=int, default=20_000, help="lattice size (~6 DOF per node)"
+    )
     ap.add_argument(
         "--mem-limit-gib",
         type=float,
@@ -271,6 +394,8 @@ def main() -> None:
             "opensees": child_compare,
             "pynite": child_compare,
             "euler": child_euler,
+            "stability": child_stability,
+            "second_order": child_second_order,
         }[args.child]
         try:
             out = fn(args)
@@ -288,6 +413,10 @@ def main() -> None:
     print(f"load average at start: {os.getloadavg()[0]:.2f} (other processes share the cores)")
     print(f"factorisation backends available: {info['backends']}")
     print()
+
+    if args.stability_only:
+        stability_rows(args)
+        return
 
     sizes = [800] if args.quick else [5000, 20000]
     rep = 1 if args.quick else args.repeat
@@ -346,6 +475,7 @@ def main() -> None:
             )
             print(f"  factors: {f}")
     print()
+    stability_rows(args)
 
     if not args.no_opensees:
         print(
