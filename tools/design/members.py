@@ -109,9 +109,21 @@ def _analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis
 def _specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.ndarray]:
     D = np.array([an.specs[k].D for k in an.section_index])
     B = np.array([an.specs[k].B for k in an.section_index])
-    key = np.column_stack([D, B, t])
+    mats = sorted({sp.material for sp in an.specs})
+    mat = np.array([mats.index(an.specs[k].material) for k in an.section_index], float)
+    key = np.column_stack([D, B, t, mat])
     uniq, inv = np.unique(key, axis=0, return_inverse=True)
-    specs = [SectionSpec(name=rhs_name(d, tt, b), D=d, B=b, t=tt) for d, b, tt in uniq]
+    many = len(mats) > 1  # the section name then also names the material
+    specs = [
+        SectionSpec(
+            name=rhs_name(d, tt, b) + (f"_{mats[int(k)]}" if many else ""),
+            D=d,
+            B=b,
+            t=tt,
+            material=mats[int(k)],
+        )
+        for d, b, tt, k in uniq
+    ]
     return specs, inv.ravel().astype(np.int64)
 
 
