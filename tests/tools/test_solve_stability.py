@@ -261,3 +261,21 @@ def test_a_part_held_only_by_springs_solves():
     assert r.returncode == 0, r.stderr
     rz = loads(r.stdout).tables["reactions"]
     assert rz["fz"][rz["case"] == "P"].sum() == pytest.approx(1.0, rel=1e-9)
+
+
+def test_fy_of_the_materials_table_and_the_second_order_stress_are_criteria():
+    L, n = 5.0, 8
+    Pcr = np.pi**2 * E * I_SQ / (4 * L**2)
+    m = with_material(column(0.3 * Pcr, 10.0, n), 210e6)
+    m.tables["combinations"] = Table({"name": ["ULS"], "case": ["P"], "factor": [1.0]})
+    r = run(
+        ["-", "--D", str(D), "--t", str(T), "--stress", "gsa", "--second-order", "ULS"], dumps(m)
+    )
+    assert r.returncode == 0, r.stderr
+    c = loads(r.stdout).tables["criteria"]
+    names = c["criterion"].tolist()
+    fy_row = [k for k, x in enumerate(names) if x.startswith("von Mises / fy")]
+    assert fy_row and c["limit"][fy_row[0]] == 355.0
+    so = names.index("von Mises stress, second order [MPa]")
+    first = names.index("von Mises stress [MPa]")
+    assert c["case"][so] == "ULS_2nd" and c["value"][so] > c["value"][first]

@@ -499,6 +499,30 @@ def check_criteria(an: Analysis, c: Criteria) -> Table:
         s = an.stresses[c.stress_case].max
         v = float(np.nanmax(s))
         rows.append(("von Mises stress [MPa]", c.stress_case, v, c.allowable, v / c.allowable))
+        fy = np.array(
+            [
+                np.nan if sec.material is None or sec.material.fy is None else sec.material.fy
+                for sec in an.frame.sections
+            ]
+        )[an.frame.element_section]
+        if np.isfinite(fy).any():  # the materials table gives fy: stress over fy per line
+            u = s / fy
+            k = int(np.nanargmax(u))
+            rows.append(
+                (
+                    f"von Mises / fy [MPa] (line {an.model.lines['id'][k]})",
+                    c.stress_case,
+                    float(s[k]),
+                    float(fy[k]),
+                    float(u[k]),
+                )
+            )
+    second = f"{c.stress_case}_2nd"
+    if second in an.stresses:  # the second-order design check
+        v = float(np.nanmax(an.stresses[second].max))
+        rows.append(
+            ("von Mises stress, second order [MPa]", second, v, c.allowable, v / c.allowable)
+        )
     if c.deflection_case in names:
         u = an.results[c.deflection_case].displacements[:, :3]
         v = float(np.linalg.norm(u, axis=1).max())
