@@ -272,3 +272,29 @@ def test_shaft_under_end_torque():
     with pytest.warns(RepeatedFactorWarning):  # square section: two equal modes
         lam = linear_buckling(fr, "t", n_modes=2).factors[0]
     assert abs(lam - ref) / ref < 1e-3
+
+
+def test_arpack_failure_is_retried_then_a_clear_error(monkeypatch):
+    import scipy.sparse.linalg as sla
+
+    real = sla.eigsh
+    calls = []
+
+    def flaky(*a, **kw):
+        calls.append(kw.get("ncv"))
+        if len(calls) == 1:
+            raise sla.ArpackError(-9)  # "Starting vector is zero"
+        return real(*a, **kw)
+
+    monkeypatch.setattr(sla, "eigsh", flaky)
+    fr = fork_beam(RHS_DEEP, 8.0, 8, M=1.0)
+    lam = linear_buckling(fr, "c", n_modes=1).factors[0]
+    assert len(calls) == 2 and calls[1] > calls[0]  # retried with more Lanczos vectors
+    assert abs(lam - m_cr(RHS_DEEP, 8.0)) / m_cr(RHS_DEEP, 8.0) < 1e-2
+
+    def broken(*a, **kw):
+        raise sla.ArpackNoConvergence("no convergence", np.zeros(0), np.zeros((0, 0)))
+
+    monkeypatch.setattr(sla, "eigsh", broken)
+    with pytest.raises(BucklingError, match="failed after 3 attempts"):
+        linear_buckling(fr, "c", n_modes=1)
