@@ -41,7 +41,7 @@ class Frame:
     nodes: (n, 3) [m]; elements: (m, 2) node indices (i, j).
     sections: one Section or a table (list) of them; element_section (m,)
         indexes the table (default all 0).
-    material: one Material for all elements.
+    material: the Material of every section that names none (Section.material).
     orientation: (m, 3) orientation vectors (NaN rows = none); angle_deg (m,)
         orientation angles [deg]; see :func:`cellwall.fe.axes.local_axes`.
     releases: (m, 12) bool, True = released end DOF in local axes.
@@ -50,6 +50,7 @@ class Frame:
     load_cases: name -> LoadCase; combinations: name -> {case name: factor}.
     timoshenko: include shear deformation (Timoshenko beams).
     vertical_tol_deg: GSA vertical element tolerance [deg].
+    node_ids: (n,) ids naming the nodes in messages (default the 0-based indices).
     """
 
     nodes: np.ndarray
@@ -66,6 +67,7 @@ class Frame:
     combinations: dict[str, dict[str, float]] = field(default_factory=dict)
     timoshenko: bool = False
     vertical_tol_deg: float = 0.01
+    node_ids: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.nodes = np.asarray(self.nodes, dtype=float).reshape(-1, 3)
@@ -91,6 +93,13 @@ class Frame:
             self.orientation = np.asarray(self.orientation, dtype=float).reshape(m, 3)
         if self.angle_deg is not None:
             self.angle_deg = np.asarray(self.angle_deg, dtype=float).reshape(m)
+        if self.node_ids is not None:
+            self.node_ids = np.asarray(self.node_ids, dtype=np.int64).reshape(n)
+
+    @property
+    def ids(self) -> np.ndarray:
+        """Node ids for messages: ``node_ids`` or the 0-based indices."""
+        return np.arange(self.n_nodes) if self.node_ids is None else self.node_ids
 
     @property
     def n_nodes(self) -> int:
@@ -101,8 +110,9 @@ class Frame:
         return len(self.elements)
 
     def section_properties(self) -> dict[str, np.ndarray]:
-        """Per-element arrays (m,): A, Iy, Iz, J, Asy, Asz, D, B, t (NaN if not RHS)."""
-        return section_arrays(list(self.sections), self.element_section)
+        """Per-element arrays (m,): A, Iy, Iz, J, Asy, Asz, D, B, t (NaN if not RHS),
+        Iw, and the material's E, G, density, unit_weight."""
+        return section_arrays(list(self.sections), self.element_section, self.material)
 
     def case_names(self) -> list[str]:
         return list(self.load_cases)

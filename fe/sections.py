@@ -25,12 +25,15 @@ class Material:
     G: shear modulus [kN/m2]; ``None`` gives ``E / 2.6`` (nu = 0.3).
     density: mass density [kg/m3].
     g: gravitational acceleration [m/s2] used for self-weight.
+    fy: yield strength [MPa] or None; name: for messages.
     """
 
     E: float = 210e6
     G: float | None = None
     density: float = 7850.0
     g: float = 9.81
+    fy: float | None = None
+    name: str = field(default="", compare=False)
 
     @property
     def shear_modulus(self) -> float:
@@ -53,7 +56,9 @@ class Section:
     A [m2]; Iy, Iz [m4] about local y and z; J [m4] torsion constant;
     Asy, Asz [m2] shear areas for shear along local y and z.
     For RHS sections ``D``, ``B``, ``t`` [m] are set (else NaN) and the
-    stress check points and moduli are available.
+    stress check points and moduli are available. Iw [m6] warping constant
+    (0 = no warping stiffness; see :mod:`cellwall.fe.warping`). material:
+    the section's Material, None = the frame's.
     """
 
     A: float
@@ -66,6 +71,8 @@ class Section:
     B: float = float("nan")
     t: float = float("nan")
     name: str = field(default="", compare=False)
+    Iw: float = 0.0
+    material: Material | None = None
 
     @property
     def is_rhs(self) -> bool:
@@ -115,6 +122,11 @@ def rhs(D: float, t: float, B: float | None = None, name: str = "") -> Section:
            p = 2 ((D - t) + (B - t)) the centreline perimeter
       Asz = A D / (B + D), Asy = A B / (B + D)  (EN 1993-1-1 6.2.6(3)(f),
            for a square section this is 2 t (D - t))
+      Iw = 0: a closed section resists twist by St Venant shear flow; its
+           warping constant is zero for a square tube and, for a deep
+           narrow one, changes the lateral-torsional buckling moment by the
+           factor sqrt(1 + pi^2 E Iw / (G J L^2)), under 0.2 % for
+           RHS 800x150x8 at L = 8 m, so it is left out.
     """
     B = D if B is None else B
     if not (D > 0 and B > 0 and 0 < t < min(D, B) / 2):
@@ -139,8 +151,15 @@ def generic_section(
     Asy: float | None = None,
     Asz: float | None = None,
     name: str = "",
+    Iw: float = 0.0,
 ) -> Section:
-    """Section from given properties [m2, m4]. Shear areas default to ``A``."""
+    """Section from given properties [m2, m4, Iw m6]. Shear areas default to ``A``.
+
+    Iw: warping constant, e.g. I_z h^2 / 4 for a doubly symmetric I section
+    of flange-centroid distance h; 0 leaves warping out.
+    """
+    if not (np.isfinite(Iw) and Iw >= 0):
+        raise ValueError(f"warping constant Iw must be >= 0, got {Iw}")
     return Section(
         A=A,
         Iy=Iy,
@@ -149,11 +168,24 @@ def generic_section(
         Asy=A if Asy is None else Asy,
         Asz=A if Asz is None else Asz,
         name=name,
+        Iw=float(Iw),
     )
 
 
-def section_arrays(sections: list[Section], index: np.ndarray) -> dict[str, np.ndarray]:
-    """Per-element property arrays (m,) from a section table and an index (m,)."""
-    keys = ("A", "Iy", "Iz", "J", "Asy", "Asz", "D", "B", "t")
+def section_arrays(
+    sections: list[Section], index: np.ndarray, material: Material = STEEL
+) -> dict[str, np.ndarray]:
+    """Per-element property arrays (m,) from a section table and an index (m,).
+
+    Besides the section properties: E, G [kN/m2], density [kg/m3] and
+    unit_weight [kN/m3] of each section's material (``material`` where a
+    section has none).
+    """
+    keys = ("A", "Iy", "Iz", "J", "Asy", "Asz", "D", "B", "t", "Iw")
     table = {k: np.array([getattr(s, k) for s in sections], dtype=float) for k in keys}
+    mats = [s.material or material for s in sections]
+    table["E"] = np.array([m.E for m in mats], float)
+    table["G"] = np.array([m.shear_modulus for m in mats], float)
+    table["density"] = np.array([m.density for m in mats], float)
+    table["unit_weight"] = np.array([m.unit_weight for m in mats], float)
     return {k: v[index] for k, v in table.items()}

@@ -29,7 +29,14 @@ from .elements import apply_condensation, uniform_load_vector
 from .errors import UnstableModelError
 from .model import Frame, LoadCase
 from .solvers import Factorization, factorize
-from .stability import DEFAULT_MAX_RATIO, check_before_factorization, check_factorization
+from .stability import (
+    DEFAULT_MAX_RATIO,
+    check_before_factorization,
+    check_displacements,
+    check_factorization,
+    weakest_dofs,
+)
+from .warping import warping_matrix
 
 __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
 
@@ -120,7 +127,9 @@ class LinearStatic:
 
     ``LinearStatic(frame, backend="auto")`` assembles K and factorises it
     (raising UnstableModelError for mechanisms; ``pivots=True`` adds the
-    pivot-ratio test, ``check=False`` skips the post-factorisation test).
+    pivot-ratio test, ``check=False`` skips the post-factorisation test;
+    near-mechanisms and implausibly large displacements warn, see
+    :mod:`cellwall.fe.stability`, and are errors with ``strict=True``).
     ``ordering="nd"`` numbers the DOFs by geometric nested dissection of
     the nodes (:mod:`cellwall.fe.ordering`) and the backend keeps that order;
     ``ordering="backend"`` leaves ordering to the backend (SuperLU: MMD on
@@ -128,6 +137,8 @@ class LinearStatic:
     "nd" for SuperLU and PARDISO and "backend" for CHOLMOD, the faster
     choices measured on the lattice benchmark; ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
+    Sections with a warping constant add the warping stiffness of
+    :mod:`cellwall.fe.warping` (``Kw``, over all 6n DOFs, else None).
     """
 
     def __init__(
@@ -138,6 +149,7 @@ class LinearStatic:
         pivots: bool = False,
         check: bool = True,
         ordering: str = "auto",
+        strict: bool = False,
     ):
         from .solvers import available_backends
 
@@ -159,6 +171,19 @@ class LinearStatic:
             raise ValueError(f"unknown ordering {ordering!r}; use 'auto', 'nd' or 'backend'")
         try:
             self.K = assemble(self.es, self.dm, springs=frame.springs)
+            self.Kw = warping_matrix(
+                frame.nodes,
+                frame.elements,
+                self.es.R,
+                self.es.L,
+                self.es.props["Iw"],
+                frame.element_section,
+                self.es.props["E"],
+            )
+            if self.Kw is not None:
+                d = self.dm.dofs
+                self.K = (self.K + self.Kw[d][:, d]).tocsc()
+                self.K.sort_indices()
         except MemoryError as exc:
             from .errors import SolverMemoryError
 
@@ -170,8 +195,16 @@ class LinearStatic:
         self.fac: Factorization = factorize(
             self.K, backend=backend, pivots=pivots, preordered=(ordering == "nd")
         )
+        self.strict = strict
         if check or self.fac.singular:
-            check_factorization(self.fac, self.dm, max_ratio)
+            check_factorization(
+                self.fac,
+                self.dm,
+                max_ratio,
+                ids=frame.ids,
+                strict=strict,
+                preordered=(ordering == "nd"),
+            )
         t2 = time.perf_counter()
         self.timings = {"assemble": t1 - t0, "factorize": t2 - t1}
 
@@ -189,7 +222,7 @@ class LinearStatic:
             w += mu if case.member_local else np.einsum("eij,ej->ei", R, mu)
         if case.gravity is not None:
             gvec = np.asarray(case.gravity, dtype=float).reshape(3)
-            wg = np.outer(self.es.props["A"] * self.frame.material.unit_weight, gvec)
+            wg = np.outer(self.es.props["A"] * self.es.props["unit_weight"], gvec)
             w += np.einsum("eij,ej->ei", R, wg)
         return w
 
@@ -228,7 +261,7 @@ class LinearStatic:
     def _solve_cases(self, cases: dict[str, LoadCase]) -> dict[str, CaseResult]:
         if not cases:
             return {}
-        frame, es, dm = self.frame, self.es, self.dm
+        frame, dm = self.frame, self.dm
         n = frame.n_nodes
         loads = {name: self._case_loads(c) for name, c in cases.items()}
         B = np.stack([ld[3][dm.dofs] for ld in loads.values()], axis=1)
@@ -241,36 +274,58 @@ class LinearStatic:
         bad = np.abs(resid).max(axis=0) > 1e-6 * np.maximum(scale, np.finfo(float).tiny)
         if bad.any():
             raise UnstableModelError(
-                "unstable model: linear solve residual too large (ill-conditioned or mechanism)"
+                "unstable model: linear solve residual too large (near-mechanism); the "
+                "weakest DOFs are " + weakest_dofs(self.fac, dm, frame.ids)
             )
         out = {}
-        x = frame.nodes
         for j, (name, (P, w, p, _F, applied)) in enumerate(loads.items()):
             u = np.zeros(6 * n)
             u[dm.dofs] = U[:, j]
-            ul = to_local(es.R, u[es.edof])
-            f = np.einsum("eij,ej->ei", es.k, ul) - p
-            fg = to_global(es.R, f)
-            S = np.bincount(es.edof.ravel(), weights=fg.ravel(), minlength=6 * n)
-            react = np.zeros(6 * n)
-            fixed = ~dm.free
-            react[fixed] = S[fixed] - P.ravel()[fixed]
-            if frame.springs is not None:
-                sv = frame.springs.ravel()
-                sel = dm.free & (sv != 0)
-                react[sel] = -sv[sel] * u[sel]
-            react = react.reshape(n, 6)
-            out[name] = CaseResult(
-                name=name,
-                displacements=u.reshape(n, 6),
-                reactions=react,
-                end_forces=f,
-                member_loads=w,
-                lengths=es.L,
-                applied_resultant=applied,
-                reaction_resultant=_moment_about_origin(x, react),
-            )
+            check_displacements(frame, name, u, strict=self.strict)
+            out[name] = self.case_result(name, u, P, w, p, applied)
         return out
+
+    def case_result(
+        self,
+        name: str,
+        u: np.ndarray,
+        P: np.ndarray,
+        w: np.ndarray,
+        p: np.ndarray,
+        applied: np.ndarray,
+        k_local: np.ndarray | None = None,
+    ) -> CaseResult:
+        """CaseResult from node displacements u (6n,) and the case loads
+        (nodal P, member loads w, element load vectors p, resultant applied);
+        k_local (m,12,12) replaces the element stiffness (e.g. k + kg in a
+        second-order analysis)."""
+        frame, es, dm = self.frame, self.es, self.dm
+        n = frame.n_nodes
+        k = es.k if k_local is None else k_local
+        ul = to_local(es.R, u[es.edof])
+        f = np.einsum("eij,ej->ei", k, ul) - p
+        fg = to_global(es.R, f)
+        S = np.bincount(es.edof.ravel(), weights=fg.ravel(), minlength=6 * n)
+        if self.Kw is not None:
+            S += self.Kw @ u
+        react = np.zeros(6 * n)
+        fixed = ~dm.free
+        react[fixed] = S[fixed] - P.ravel()[fixed]
+        if frame.springs is not None:
+            sv = frame.springs.ravel()
+            sel = dm.free & (sv != 0)
+            react[sel] = -sv[sel] * u[sel]
+        react = react.reshape(n, 6)
+        return CaseResult(
+            name=name,
+            displacements=u.reshape(n, 6),
+            reactions=react,
+            end_forces=f,
+            member_loads=w,
+            lengths=es.L,
+            applied_resultant=applied,
+            reaction_resultant=_moment_about_origin(frame.nodes, react),
+        )
 
     def solve_case(self, case: LoadCase, name: str = "case") -> CaseResult:
         return self.solve_cases({name: case})[name]

@@ -23,9 +23,18 @@ Sections: each line's section (sections table, or a name like RHS600x20); lines 
 section '-' take the default RHS --D x --B x --t. Members are oriented by the lines' vx vy
 vz vectors (local y normal to the surface, written by cw-uvmap), else by the GSA rules.
 
+Materials from the materials table (each section names one; without a table, steel
+E = 210 GPa is assumed and said); end releases from the releases table.
+Buckling uses the full geometric stiffness (axial force, moments, torsion: flexural,
+lateral-torsional and torsional modes); --geometric axial uses the axial force only.
+--second-order ULS runs a P-Delta analysis of that combination, written as ULS_2nd
+beside the linear results; --imperfection 1:L/300 adds buckling mode 1 scaled to
+span/300 (or 1:0.02 in m) as the equivalent imperfection of EN 1993-1-1 5.3.2(11).
+
 Writes the results into the model (-o), and optionally a workbook (--report), a
 ParaView file (--vtu) and a DXF with lines coloured by von Mises (--dxf).
-Units: m, kN, kNm; stresses MPa. Exit status 1 with --strict when a criterion fails."""
+Units: m, kN, kNm; stresses MPa. Exit status 1 with --strict when a criterion fails;
+with --strict a near-mechanism or an implausibly large displacement is an error."""
 
 
 @cli.command(app, HELP)
@@ -46,6 +55,28 @@ def solve(
         list[str] | None,
     ) = None,
     modes: opt.option("--modes", "N", "Number of buckling modes.", int, opt.at_least_one) = 6,
+    geometric: opt.option(
+        "--geometric",
+        "full|axial",
+        "Geometric stiffness for buckling and second order: 'full' (axial force, moments, "
+        "torsion) or 'axial' (axial force only, as GSA).",
+        str,
+        opt.choice("full", "axial"),
+    ) = "full",
+    second_order: opt.option(
+        "--second-order",
+        "CASE",
+        "Case or combination for a second-order (P-Delta) analysis, written as CASE_2nd "
+        "(repeatable).",
+        list[str] | None,
+    ) = None,
+    imperfection: opt.option(
+        "--imperfection",
+        "MODE:AMPLITUDE",
+        "Equivalent imperfection for --second-order: the buckling mode scaled to AMPLITUDE m "
+        "or L/N of the span, e.g. 1:L/300.",
+        str | None,
+    ) = None,
     subdivide: opt.option(
         "--subdivide",
         "K",
@@ -58,7 +89,13 @@ def solve(
     ) = 5,
     stress: opt.Stress = "thin-walled",
     limits: dict = opt.CRITERIA,
-    strict: opt.option("--strict", None, "Exit with status 1 if a criterion fails.", bool) = False,
+    strict: opt.option(
+        "--strict",
+        None,
+        "Exit with status 1 if a criterion fails; near-mechanism and large-displacement "
+        "warnings become errors.",
+        bool,
+    ) = False,
     report: opt.Report = None,
     vtu: opt.Vtu = None,
     dxf: opt.Dxf = None,
@@ -69,6 +106,9 @@ def solve(
     output, from_, to = io["output"], io["from_"], io["to"]
     import time
 
+    import numpy as np
+
+    from cellwall.formats.errors import InputError
     from cellwall.formats.sections import rhs
 
     from .design import analysis as A
@@ -91,6 +131,11 @@ def solve(
     if not case:
         case = ["ULS"] if "ULS" in names else []
     case = [b for b in case if b.lower() != "none"]
+    second = second_order or []
+    if imperfection and not second:
+        raise InputError("--imperfection needs --second-order CASE")
+    if imperfection:
+        case += [c for c in second if c not in case]  # the modes to scale
     A.solve(
         an,
         case,
@@ -99,8 +144,18 @@ def solve(
         stations=stations,
         convention="gsa" if stress == "gsa" else "thin_walled",
         backend=backend,
+        geometric=geometric,
+        strict=strict,
     )
+    from .design.stability import second_order_case
+
+    span = limits["span"] or float(np.ptp(an.frame.nodes[:, 2]))
+    for name in second:
+        cli.info(second_order_case(an, name, imperfection, geometric, span)[2])
+    for note in an.notes:
+        cli.warn(note)
     criteria = C.thesis_criteria(**limits)
+    criteria[1:1] = [C.VonMises(f"{n}_2nd", limits["allowable"]) for n in second]
     crit = C.check(an, criteria)
     A.write_results(an, crit)
     cli.detail(

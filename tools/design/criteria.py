@@ -57,6 +57,10 @@ class Criterion:
     def passes(self, an) -> bool:
         return bool(self.utilisation(an) <= 1.0)
 
+    def row(self, an) -> tuple[str, str, float, float, float]:
+        """(criterion, case, value, limit, utilisation) of the criteria table."""
+        return (self.describe(an), self.case, self.value(an), self.limit, self.utilisation(an))
+
     def line_utilisation(self, an, thickness: float, settings) -> np.ndarray:
         """Utilisation (m,) of every line if it had wall ``thickness`` (m)."""
         raise NotImplementedError(f"{self.key} is not a line criterion")
@@ -69,6 +73,14 @@ class VonMises(Criterion):
     key: ClassVar[str] = "stress"
     label: ClassVar[str] = "von Mises stress [MPa]"
     line: ClassVar[bool] = True
+
+    def applies(self, an) -> bool:
+        return self.case in an.stresses
+
+    def describe(self, an) -> str:
+        if self.case.endswith("_2nd"):
+            return "von Mises stress, second order [MPa]"
+        return self.label
 
     def value(self, an) -> float:
         return float(np.nanmax(an.stresses[self.case].max))
@@ -107,6 +119,9 @@ class Deformation(Criterion):
     def utilisation(self, an) -> float:
         return self.value(an) / self.bound(an)
 
+    def row(self, an):
+        return (self.describe(an), self.case, self.value(an), self.bound(an), self.utilisation(an))
+
 
 @dataclass
 class Buckling(Criterion):
@@ -127,6 +142,45 @@ class Buckling(Criterion):
         return float(f[0]) if len(f) else np.inf
 
 
+@dataclass
+class YieldRatio(Criterion):
+    """The von Mises stress over the yield strength fy of each line's material (when the
+    materials table gives fy); reported at the line where the ratio is largest."""
+
+    limit: float = 1.0
+
+    key: ClassVar[str] = "yield"
+    label: ClassVar[str] = "von Mises / fy [MPa]"
+
+    def _fy(self, an) -> np.ndarray:
+        secs = an.frame.sections
+        fy = [
+            np.nan
+            if getattr(s, "material", None) is None or s.material.fy is None
+            else s.material.fy
+            for s in secs
+        ]
+        return np.asarray(fy, float)[an.frame.element_section]
+
+    def applies(self, an) -> bool:
+        return self.case in an.stresses and bool(np.isfinite(self._fy(an)).any())
+
+    def _worst(self, an) -> int:
+        return int(np.nanargmax(an.stresses[self.case].max / self._fy(an)))
+
+    def value(self, an) -> float:
+        return float(an.stresses[self.case].max[self._worst(an)])
+
+    def utilisation(self, an) -> float:
+        k = self._worst(an)
+        return float(an.stresses[self.case].max[k] / self._fy(an)[k])
+
+    def row(self, an):
+        k = self._worst(an)
+        label = f"von Mises / fy [MPa] (line {an.model.lines['id'][k]})"
+        return (label, self.case, self.value(an), float(self._fy(an)[k]), self.utilisation(an))
+
+
 REGISTRY: dict[str, type[Criterion]] = {}
 
 
@@ -136,7 +190,7 @@ def register(cls: type[Criterion]) -> type[Criterion]:
     return cls
 
 
-for _c in (VonMises, Deformation, Buckling):
+for _c in (VonMises, Deformation, Buckling, YieldRatio):
     register(_c)
 
 
@@ -148,7 +202,7 @@ def thesis_criteria(
     stress_case: str = "ULS",
     deflection_case: str = "SLS",
     buckling_case: str = "ULS",
-    keys: tuple[str, ...] = ("stress", "deflection", "buckling"),
+    keys: tuple[str, ...] = ("stress", "yield", "deflection", "buckling"),
 ) -> list[Criterion]:
     """The criteria of thesis 7.5 with their limits (any subset by ``keys``); other
     registered keys take their class's default limit under ``stress_case``."""
@@ -160,6 +214,8 @@ def thesis_criteria(
             out.append(Deformation(deflection_case, deflection_ratio, span))
         elif k == "buckling":
             out.append(Buckling(buckling_case, buckling_min))
+        elif k == "yield":
+            out.append(YieldRatio(stress_case))
         elif k in REGISTRY:
             out.append(REGISTRY[k](stress_case, getattr(REGISTRY[k], "default_limit", 1.0)))
         else:
@@ -178,12 +234,7 @@ def check(an, criteria: list[Criterion]):
     """The criteria table: criterion, case, value, limit, utilisation, pass."""
     from cellwall.formats.model import Table
 
-    rows = []
-    for c in criteria:
-        if not c.applies(an):
-            continue
-        lim = c.bound(an) if isinstance(c, Deformation) else c.limit
-        rows.append((c.describe(an), c.case, c.value(an), lim, c.utilisation(an)))
+    rows = [c.row(an) for c in criteria if c.applies(an)]
     stress = next((c for c in criteria if isinstance(c, VonMises)), None)
     case = stress.case if stress is not None else "ULS"
     top = an.model.has_tag("top") & an.frame.fixed.any(axis=1)

@@ -15,7 +15,7 @@ fixed D/t until the first criterion fails, and reports the last passing section.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -126,9 +126,16 @@ def analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
 def _specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.ndarray]:
     D = np.array([an.specs[k].D for k in an.section_index])
     B = np.array([an.specs[k].B for k in an.section_index])
-    key = np.column_stack([D, B, t])
+    mats = sorted({sp.material for sp in an.specs})
+    mat = np.array([mats.index(an.specs[k].material) for k in an.section_index], float)
+    key = np.column_stack([D, B, t, mat])
     uniq, inv = np.unique(key, axis=0, return_inverse=True)
-    specs = [rhs(d, tt, b) for d, b, tt in uniq]
+    many = len(mats) > 1  # the section name then also names the material
+    specs = []
+    for d, b, tt, k in uniq:
+        sp = rhs(d, tt, b)
+        name = sp.name + (f"_{mats[int(k)]}" if many else "")  # then it names the material
+        specs.append(replace(sp, name=name, material=mats[int(k)]))
     return specs, inv.ravel().astype(np.int64)
 
 
