@@ -4,7 +4,8 @@
 templates. When every entity of the ENTITIES section still matches those templates
 group code for group code (the file has not been re-saved by another program), the XDATA
 records are picked out of the tag stream by position, which is some ten times faster than
-building ezdxf entities. Anything else returns ``None`` and the caller reads the file with
+building ezdxf entities; the drawing aids (cell outlines, texts, the paper sheet) are
+skipped. Anything else returns ``None`` and the caller reads the file with
 ezdxf.
 """
 
@@ -14,6 +15,8 @@ import functools
 
 import numpy as np
 
+# layers of the drawing aids, which readers of a cellwall DXF skip
+DRAWING_LAYERS = frozenset({"CELLS_OUTLINE", "LEGEND", "SHEET"})
 _ENTITY = ["  0", "  5", "330", "100", "  8", "100"]
 _XD = ["1001", "1000", "1071", "1070"]
 
@@ -88,6 +91,8 @@ def _parse(text: str):
             if c < 3 or n != len(want) or codes[s:e] != want:
                 return None
             cls.append((s, e, c))
+        elif _drawing_aid(codes, values, s, e):
+            continue  # cell outlines, text block, paper sheet: no model data
         else:
             return None
         if values[s + 9 if kind == "POINT" else s + 12 if kind == "LINE" else e - 4 - c] != (
@@ -115,6 +120,16 @@ def _parse(text: str):
         [values[e - c : e] for s, e, c in cls],
     )
     return nodes, lines, cells
+
+
+def _drawing_aid(codes: list[str], values: list[str], s: int, e: int) -> bool:
+    """Whether the entity ``s:e`` lies on a drawing-aid layer or in paper space."""
+    for k in range(s + 1, min(e, s + 8)):
+        if codes[k] == " 67" and values[k].strip() == "1":
+            return True
+        if codes[k] == "  8":
+            return values[k] in DRAWING_LAYERS
+    return False
 
 
 def _count_back(codes: list[str], s: int, e: int) -> int:

@@ -3,7 +3,11 @@
 Written: nodes as POINTs on layer ``NODES``; lines as 3D LINEs on layer
 ``LINES_<section>`` (characters a layer name cannot hold become ``_``); cells as 3DFACEs
 (3 or 4 vertices; a triangle repeats its last vertex) or MESH entities (5 or more) on
-layer ``CELLS``. ``$INSUNITS`` is 6 (metres). Every entity carries XDATA of the
+layer ``CELLS``, and again as closed 3D POLYLINEs on layer ``CELLS_OUTLINE`` (FreeCAD and
+LibreCAD import no 3DFACE or MESH but keep polylines). ``$INSUNITS`` is 6 (metres). A text
+block beside the wall (name, pattern, criteria, date, layer legend), the extents and a
+plot-ready A3 layout are added by :mod:`.dxf_sheet`; readers skip those (and the
+outlines), which carry no model data. Every entity carries XDATA of the
 application ``CELLWALL``: ``node id tags``, ``line id i j section``, ``cell id n v1 ..
 vn`` (strings escaped as in the native format), so a cellwall DXF reads back exactly.
 
@@ -29,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._dxf_fast import DRAWING_LAYERS
 from .errors import InputError
 from .model import Model, Ragged, Table
 
@@ -37,6 +42,7 @@ INSUNITS_METRES = 6
 _BAD_LAYER = re.compile(r'[<>/\\":;?*|=`,\x00-\x1f]')
 INT32 = 2**31 - 1
 XDATA_TEXT = 255  # bytes in one XDATA string (group 1000)
+OUTLINE_LAYER = "CELLS_OUTLINE"
 
 _HEAD = "  0\n{kind}\n  5\n%X\n330\n{owner}\n100\nAcDbEntity\n  8\n%s\n100\n{sub}\n"
 _XD = f"1001\n{APPID}\n"
@@ -91,9 +97,11 @@ def dxf_text(model: Model) -> str:
     sections = np.asarray(model.lines["section"], dtype=str)
     uniq, sec_idx = np.unique(sections, return_inverse=True)
     layers = [layer_name(s) for s in uniq.tolist()]
-    for name in ["NODES", "CELLS", *dict.fromkeys(layers)]:
+    for name in ["NODES", "CELLS", OUTLINE_LAYER, *dict.fromkeys(layers)]:
         if name not in doc.layers:
             doc.layers.add(name)
+    doc.layers.get(OUTLINE_LAYER).color = 8  # grey
+    _dress(doc, model, uniq.tolist())
     owner = doc.modelspace().block_record.dxf.handle
     buf = io.StringIO()
     doc.write(buf)
@@ -104,6 +112,19 @@ def dxf_text(model: Model) -> str:
     text = text[: m.start(1)] + f"{seed:X}" + text[m.end(1) :]
     at = text.index("ENTITIES\n") + len("ENTITIES\n")
     return text[:at] + parts + text[at:]
+
+
+def _dress(doc, model: Model, sections: list[str]) -> None:
+    """Text block, extents and A3 sheet of the drawing (see :mod:`.dxf_sheet`)."""
+    from . import dxf_sheet
+
+    rows = dxf_sheet.model_rows(model, model.meta.get("name") or None)
+    legend = ["layers:", "NODES  nodes (points)"]
+    legend += [f"{layer_name(s)}  members, section {s}" for s in sections[:20]]
+    if len(sections) > 20:
+        legend.append(f"... {len(sections) - 20} more LINES_ layers")
+    legend += ["CELLS  cell faces", f"{OUTLINE_LAYER}  cell outlines"]
+    dxf_sheet.finish(doc, model.xyz, rows + legend, sheet_rows=rows)
 
 
 def _chain(*cols) -> tuple:
@@ -150,7 +171,46 @@ def _entities(model: Model, owner: str, seed: int, line_layers: np.ndarray) -> t
     if len(cells):
         out.append(_cells_text(model, owner, seed, sxyz))
         seed += len(cells)
+        text, seed = _outlines_text(model, owner, seed, sxyz)
+        out.append(text)
     return "".join(out), seed
+
+
+def _outlines_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> tuple[str, int]:
+    """Each cell as a closed 3D POLYLINE (VERTEX ... SEQEND) on the outline layer."""
+    rag: Ragged = model.cells["nodes"]
+    counts = rag.counts
+    vidx = model.node_index(rag.values).tolist()
+    n_cells, n_vert = len(counts), len(vidx)
+    # handles: polyline, its vertices, its seqend, cell after cell
+    first = seed + np.concatenate([[0], np.cumsum(counts + 2)[:-1]]).astype(np.int64)
+    head = "  0\n%s\n  5\n%X\n330\n%s\n100\nAcDbEntity\n  8\n" + OUTLINE_LAYER + "\n"
+    poly = head + "100\nAcDb3dPolyline\n 66\n1\n 10\n0.0\n 20\n0.0\n 30\n0.0\n 70\n9\n"
+    vert = head + (
+        "100\nAcDbVertex\n100\nAcDb3dPolylineVertex\n 10\n%s\n 20\n%s\n 30\n%s\n 70\n32\n"
+    )
+    row = rag.row_ids()
+    vh = (first[row] + 1 + (np.arange(n_vert) - rag.offsets[row])).tolist()
+    owners = [f"{h:X}" for h in first[row].tolist()]
+    vtext = (vert * n_vert) % _chain(
+        ["VERTEX"] * n_vert, vh, owners, *(sxyz[vidx, q].tolist() for q in range(3))
+    )
+    # cut back per vertex, then group per cell
+    marker = "  0\nVERTEX\n"
+    vparts = [marker + t for t in vtext.split(marker)[1:]]
+    ptext = (poly * n_cells) % _chain(["POLYLINE"] * n_cells, first.tolist(), [owner] * n_cells)
+    pparts = [t for t in ptext.split("  0\nPOLYLINE\n")[1:]]
+    seq_h = (first + counts + 1).tolist()
+    seqs = (head * n_cells) % _chain(
+        ["SEQEND"] * n_cells, seq_h, [f"{h:X}" for h in first.tolist()]
+    )
+    sparts = ["  0\nSEQEND\n" + t for t in seqs.split("  0\nSEQEND\n")[1:]]
+    offs = rag.offsets.tolist()
+    out = [
+        "  0\nPOLYLINE\n" + pparts[k] + "".join(vparts[offs[k] : offs[k + 1]]) + sparts[k]
+        for k in range(n_cells)
+    ]
+    return "".join(out), seed + int(np.sum(counts + 2))
 
 
 def _cells_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> str:
@@ -199,6 +259,8 @@ def read_dxf(path: str, tol: float = 1e-6) -> Model:
     msp = doc.modelspace()
     kinds = ("POINT", "LINE", "3DFACE", "MESH", "LWPOLYLINE", "POLYLINE")
     entities = [e for e in msp if e.dxftype() in kinds]
+    if APPID in doc.appids:  # written by cellwall: outlines, texts are drawing aids
+        entities = [e for e in entities if e.dxf.layer not in DRAWING_LAYERS]
     if not entities and APPID in doc.appids:
         return Model()  # an empty cellwall model
     if not entities:

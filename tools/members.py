@@ -295,6 +295,12 @@ def write_group_dxf(model, thickness, path) -> None:
             tuple(xyz[ends[k, 1]]),
             dxfattribs={"layer": f"T{thickness[k] * 1000:g}MM"},
         )
+    from cellwall.formats import dxf_sheet
+
+    rows = [f"T{t * 1000:g}MM  RHS wall thickness {t * 1000:g} mm" for t in uniq]
+    title = dxf_sheet.model_rows(model, model.meta.get("name") or None)
+    rows = [f"{title[0]}: member groups", *rows]
+    dxf_sheet.finish(doc, xyz, rows, sheet_rows=[*title, "lines on layers by wall thickness"])
     with atomic_path(path) as tmp:
         doc.saveas(tmp)
     cli.info(f"wrote {path}")

@@ -174,7 +174,7 @@ def test_drawing_and_segments(arcs, tmp_path):
     assert r.returncode == 0, r.stderr
     doc = ezdxf.readfile(dxf)
     layers = {e.dxf.layer for e in doc.modelspace()}
-    assert layers == {"BOTTOM", "TOP", "RULINGS", "DOMAIN"}
+    assert layers == {"BOTTOM", "TOP", "RULINGS", "DOMAIN", "LEGEND"}
     spline = doc.modelspace().query("SPLINE[layer=='BOTTOM']")[0]
     np.testing.assert_allclose(np.array(spline.control_points), circle_poles(R1, 0.0), atol=1e-12)
     ws = load_workbook(xlsx)["segments"]
@@ -190,7 +190,7 @@ def test_drawing_and_segments(arcs, tmp_path):
     assert sum(bottom_edges) == pytest.approx(R1 * PHI, rel=1e-6)
     for r_ in body:  # left/right edges are rulings: half the slant each
         assert r_[col["left_m"]] == pytest.approx(slant / 2, rel=1e-9)
-    seg_layers = {e.dxf.layer for e in ezdxf.readfile(sdxf).modelspace()}
+    seg_layers = {e.dxf.layer for e in ezdxf.readfile(sdxf).modelspace()} - {"LEGEND"}
     assert len(seg_layers) == 8
     table = read_model(str(out)).tables["segments"]  # for cw-plot and scripts
     assert len(table) == 8

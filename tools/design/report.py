@@ -58,7 +58,8 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
 
     Lines go on layers by stress band (``VM_000-050`` ... in MPa, band width
     ``allowable / 8``, the last band everything above the allowable) with a true colour
-    from blue (0) to red (allowable); a legend is drawn beside the wall.
+    from blue (0) to red (allowable); a legend is written beside the wall in plan and an
+    A3 sheet is added (:mod:`cellwall.formats.dxf_sheet`).
     """
     import ezdxf
 
@@ -91,13 +92,13 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
             tuple(xyz[ends[k, 0]]), tuple(xyz[ends[k, 1]]), dxfattribs={"layer": names[band[k]]}
         )
         e.rgb = tuple(int(c) for c in rgb[k])
-    x0, y0, z0 = xyz[:, 0].max() + 5, xyz[:, 1].min(), xyz[:, 2].min()
-    msp.add_text(
-        f"von Mises [MPa], {case}", height=1.0, dxfattribs={"layer": "LEGEND"}
-    ).set_placement((x0, y0, z0 + (STRESS_BANDS + 2) * 1.5))
+    from cellwall.formats import dxf_sheet
+
+    rows = [f"{model.meta.get('name') or 'wall'}: von Mises [MPa], {case}"]
     for b in range(STRESS_BANDS + 1):
-        txt = msp.add_text(names[b][3:], height=0.8, dxfattribs={"layer": "LEGEND"})
-        txt.set_placement((x0, y0, z0 + b * 1.5))
-        txt.rgb = tuple(int(c) for c in stress_colour(np.array([(b + 0.5) * width]), allowable)[0])
+        rgb = stress_colour(np.array([(b + 0.5) * width]), allowable)[0]
+        rows.append((f"{names[b]}  {names[b][3:]} MPa", tuple(int(c) for c in rgb)))
+    title = dxf_sheet.model_rows(model, model.meta.get("name") or None)
+    dxf_sheet.finish(doc, xyz, rows, sheet_rows=[*title, f"lines coloured by von Mises, {case}"])
     with atomic_path(path) as tmp:
         doc.saveas(tmp)

@@ -33,6 +33,17 @@ def surface_dxf(surface: Surface, path: str, n_rulings: int = 65) -> None:
         msp.add_line(tuple(p), tuple(q), dxfattribs={"layer": "RULINGS"})
     uv, _ = surface.domain()
     msp.add_lwpolyline([tuple(p) for p in uv], close=True, dxfattribs={"layer": "DOMAIN"})
+    _finish(
+        doc,
+        np.vstack([b, c]),
+        [
+            "surface",
+            "BOTTOM, TOP  edge curves",
+            "RULINGS  rulings",
+            "DOMAIN  unfolded domain (u, v)",
+        ],
+        extra=uv,
+    )
     doc.saveas(path)
 
 
@@ -44,4 +55,20 @@ def segments_dxf(pieces, path: str) -> None:
         layer = f"SEG_{p.iu:02d}_{p.iv:02d}"
         doc.layers.add(layer)
         msp.add_polyline3d([tuple(x) for x in p.outline], close=True, dxfattribs={"layer": layer})
+    pts = np.vstack([np.asarray(p.outline, float) for p in pieces]) if pieces else np.zeros((0, 3))
+    _finish(doc, pts, [f"{len(pieces)} fabrication segments", "SEG_iu_iv  one layer per piece"])
     doc.saveas(path)
+
+
+def _finish(doc, xyz: np.ndarray, rows: list[str], extra: np.ndarray | None = None) -> None:
+    """Text block, extents, layers and A3 sheet (:mod:`cellwall.formats.dxf_sheet`)."""
+    import datetime
+
+    from cellwall.formats import dxf_sheet
+
+    pts = np.asarray(xyz, float).reshape(-1, 3)
+    if extra is not None and len(extra):
+        e = np.asarray(extra, float)
+        pts = np.vstack([pts, np.column_stack([e[:, :2], np.zeros(len(e))])])
+    rows = [*rows, f"date: {datetime.date.today().isoformat()}"]
+    dxf_sheet.finish(doc, pts, rows)
