@@ -59,12 +59,34 @@ def write_mesh(model: Model, path: str) -> None:
         # meshio writes no legacy field data: the legend rides as 0/1 cell arrays
         sec = mesh.cell_data.get("section", [])
         for k, s in enumerate(legend):
-            mesh.cell_data[f"section:{_esc(s)}"] = [(a == k).astype(np.uint8) for a in sec]
+            mesh.cell_data[f"section:{_esc(s)}"] = [(a == k) for a in sec]
+        _vtk_integers(mesh)
         meshio.write(path, mesh, file_format="vtk", binary=True)
     else:
         meshio.write(path, mesh, file_format="vtu")
         if legend:
             _add_vtu_legend(path, legend)
+
+
+def _vtk_integers(mesh) -> None:
+    """Integer and 0/1 arrays as 64-bit integers, the one integer type that meshio names
+    in a way VTK's legacy reader takes (``vtktypeint64``): VTK refuses meshio's
+    ``vtktypeuint8``/``vtktypeint32`` and then loads no array at all."""
+    for name, v in mesh.point_data.items():
+        if v.dtype.kind in "biu":
+            mesh.point_data[name] = v.astype(np.int64)
+    for name, blocks in mesh.cell_data.items():
+        mesh.cell_data[name] = [b.astype(np.int64) if b.dtype.kind in "biu" else b for b in blocks]
+    # VTK decodes %XX in array names: a name's own escapes (%2D, %20 ...) are kept by
+    # writing their % as %25 (undone by :func:`_vtk_names` on reading)
+    mesh.point_data = {k.replace("%", "%25"): v for k, v in mesh.point_data.items()}
+    mesh.cell_data = {k.replace("%", "%25"): v for k, v in mesh.cell_data.items()}
+
+
+def _vtk_names(mesh) -> None:
+    """Array names of a legacy file as VTK reads them (``%25`` is ``%``)."""
+    mesh.point_data = {k.replace("%25", "%"): v for k, v in mesh.point_data.items()}
+    mesh.cell_data = {k.replace("%25", "%"): v for k, v in mesh.cell_data.items()}
 
 
 def _add_vtu_legend(path: str, legend: list[str]) -> None:
@@ -239,6 +261,8 @@ def read_mesh(path: str) -> Model:
         line = getattr(e, "position", (None,))[0]
         msg = " ".join(str(e).split()) or type(e).__name__
         raise InputError(f"cannot read this {fmt.upper()} file: {msg}", path, line) from None
+    if fmt == "vtk":
+        _vtk_names(mesh)
     return from_meshio(mesh, path)
 
 
