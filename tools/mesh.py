@@ -318,6 +318,12 @@ def hex(
     )
     if xy.shape[1] == 3:
         m.meta["space"] = model.meta.get("space", "surface")
+    if xy.shape[1] == 3 and all(c in model.lines for c in ("vx", "vy", "vz")):
+        from cellwall.tools.patterns.hexagons import carried_line_vectors
+
+        v = np.column_stack([model.lines[c] for c in ("vx", "vy", "vz")])
+        v = carried_line_vectors(hm.parent, hm.lines, hm.xy, model.line_nodes(), v)
+        m.lines["vx"], m.lines["vy"], m.lines["vz"] = v[:, 0], v[:, 1], v[:, 2]
     _write(
         m,
         output,

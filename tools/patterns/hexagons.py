@@ -106,3 +106,48 @@ def hexagons(xy: np.ndarray, tris: np.ndarray) -> HexMesh:
     kind = np.array(["tri"] * t + ["vertex"] * (len(off) - 1), dtype=str)
     # drop nodes no line uses (none in a proper triangulation)
     return HexMesh(nodes, parent, lines, offsets, cells, kind)
+
+
+def carried_line_vectors(
+    parent: np.ndarray,
+    lines: np.ndarray,
+    xyz: np.ndarray,
+    source_lines: np.ndarray,
+    source_vectors: np.ndarray,
+) -> np.ndarray:
+    """Member orientation vectors (m, 3) of the hexagon ``lines``, from those of the
+    triangle grid they were cut from.
+
+    ``parent`` is :attr:`HexMesh.parent`, ``source_lines`` (k, 2) the grid's line rows
+    and ``source_vectors`` (k, 3) their ``vx vy vz``. A line on a grid edge (a middle
+    third, an outer third) takes that edge's vector; a corner cut, between two edges of
+    one triangle, the mean of theirs; each made perpendicular to the line and of unit
+    length. A line whose edges have no vector gets NaN.
+    """
+    parent = np.asarray(parent, np.int64)
+    lines = np.asarray(lines, np.int64).reshape(-1, 2)
+    src = np.sort(np.asarray(source_lines, np.int64).reshape(-1, 2), axis=1)
+    big = int(max(parent.max(initial=0), src.max(initial=0))) + 2
+    order = np.argsort(src[:, 0] * big + src[:, 1])
+    skeys = (src[:, 0] * big + src[:, 1])[order]
+
+    def edge_vectors(nodes: np.ndarray) -> np.ndarray:
+        """The vector of the grid edge each node lies on (NaN at a grid point)."""
+        pa = np.sort(parent[nodes], axis=1)
+        on_edge = pa[:, 0] >= 0
+        key = pa[:, 0] * big + pa[:, 1]
+        k = np.clip(np.searchsorted(skeys, key), 0, max(len(skeys) - 1, 0))
+        found = on_edge & (len(skeys) > 0) & (skeys[k] == key if len(skeys) else False)
+        out = np.full((len(nodes), 3), np.nan)
+        out[found] = np.asarray(source_vectors, float)[order[k[found]]]
+        return out
+
+    va, vb = edge_vectors(lines[:, 0]), edge_vectors(lines[:, 1])
+    # the second end's vector turned to the first one's side before the mean
+    flip = np.sum(np.nan_to_num(va) * np.nan_to_num(vb), axis=1) < 0
+    vb[flip] *= -1
+    v = np.nanmean(np.stack([va, vb]), axis=0) if len(lines) else np.zeros((0, 3))
+    e = xyz[lines[:, 1]] - xyz[lines[:, 0]]
+    e = e / np.linalg.norm(e, axis=1, keepdims=True)
+    v = v - np.sum(v * e, axis=1, keepdims=True) * e
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
