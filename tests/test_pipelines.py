@@ -6,6 +6,7 @@ import os
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -75,3 +76,31 @@ def test_a_failure_keeps_an_earlier_complete_result(tmp_path):
     r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env)
     assert r.returncode != 0
     assert (out / "summary.md").read_text() == "earlier run"
+
+
+def test_freecad_finds_every_cell_of_the_main_wall(snhm_out, tmp_path):
+    """``cw-convert 6_designed.txt -o ids.dxf`` imported by FreeCAD: all 162 cells."""
+    import sys
+
+    from cellwall.formats.io import read_model
+    from .formats.cad_readers import closed_chains, freecad_layers
+
+    out, _ = snhm_out
+    dxf = tmp_path / "ids.dxf"
+    r = subprocess.run(
+        [sys.executable, "-m", "cellwall.tools.convert", str(out / "6_designed.txt"), "-o", dxf],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    layers = freecad_layers(dxf, tmp_path)
+    if layers is None:
+        pytest.skip("FreeCAD (freecadcmd) is not installed")
+    model = read_model(str(out / "6_designed.txt"))
+    chains = closed_chains(layers["CELLS_OUTLINE"]["edges"], tol=1e-6)
+    assert len(chains) == len(model.cells) == 162
+    xyz = model.xyz
+    for k, ids in enumerate(model.cells["nodes"].tolists()):
+        np.testing.assert_allclose(
+            chains[k] / 1000, xyz[model.node_index(np.array(ids))], atol=1e-9
+        )
