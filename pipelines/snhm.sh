@@ -8,8 +8,8 @@
 #
 # Settings by environment: L (grid size, m, default 11), RSC (randomness, default 0.2),
 # SEED (default 1). Writes into OUTDIR: the model after every step (native text),
-# results.xlsx, wall.dxf, wall.vtu, members.xlsx, quality.xlsx, the pictures (*.png) and
-# summary.csv/.md. The folder is built beside OUTDIR and renamed into place only when every
+# results.xlsx, wall.dxf, wall.vtu, members.xlsx, quality.xlsx, the pictures (*.png), the 3-D
+# page wall.html and summary.csv/.md. The folder is built beside OUTDIR and renamed into place only when every
 # step succeeded, so a failed run never leaves a results folder that looks complete.
 . "$(dirname "$0")/lib.sh"
 L=${L:-11}
@@ -35,6 +35,7 @@ step plot-buckling cw-plot 5_solved.txt --kind buckling --case ULS --mode 1 --na
                    -o buckling.png
 step plot-groups   cw-plot 6_designed.txt --kind groups --name "$name, member design" -o groups.png
 step plot-segments cw-plot 0_surface.txt --kind segments --name "SNHM surface" -o segments.png
+step view     cw-view 5_solved.txt --name "$name" -o wall.html
 step compare  cw-compare 5_solved.txt 6_designed.txt --name uniform --name designed \
               -o summary.csv --md summary.md
 finish

@@ -30,6 +30,8 @@ def test_main_job_outputs_open(snhm_out):
     import meshio
     from openpyxl import load_workbook
 
+    from cellwall.formats.io import read_model
+
     out, stderr = snhm_out
     for name in (
         "0_surface.txt",
@@ -50,6 +52,11 @@ def test_main_job_outputs_open(snhm_out):
     for png in ("pattern", "stress", "deformed", "buckling", "groups", "segments"):
         data = (out / f"{png}.png").read_bytes()
         assert data[:4] == b"\x89PNG" and len(data) > 20_000, png
+    html = (out / "wall.html").read_text()
+    assert "<html>" in html and "von Mises ULS" in html and "buckling mode 1" in html
+    wall = read_model(str(out / "3_wall.txt"))  # cw-mesh hex kept the member vectors
+    v = np.column_stack([wall.lines[c] for c in ("vx", "vy", "vz")])
+    np.testing.assert_allclose(np.linalg.norm(v, axis=1), 1.0, atol=1e-12)
     summary = (out / "summary.md").read_text()
     assert "| uniform |" in summary and "| designed |" in summary
     assert "done" in stderr

@@ -11,6 +11,25 @@ import numpy as np
 from cellwall.formats.model import Model
 
 KINDS = ("pattern", "stress", "deformed", "buckling", "groups", "segments")
+# colour maps (matplotlib names), shared with the browser view (cellwall.tools.view_html)
+STRESS_CMAP, DEFORMED_CMAP, BUCKLING_CMAP, GROUP_CMAP = "jet", "viridis", "plasma", "tab10"
+MODE_SIZE = 0.05  # a buckling mode's largest displacement, drawn as this share of the wall
+
+
+def group_colours(sections) -> dict[str, tuple[float, float, float, float]]:
+    """RGBA per section, thickest first, in the order of the groups picture."""
+    import matplotlib
+
+    cmap = matplotlib.colormaps[GROUP_CMAP]
+    uniq = sorted(set(np.asarray(sections, str).tolist()), key=_thickness_key, reverse=True)
+    return {s: cmap(k % 10) for k, s in enumerate(uniq)}
+
+
+def mode_scale(xyz: np.ndarray, u: np.ndarray) -> float:
+    """The factor drawing mode shape ``u`` with its largest displacement MODE_SIZE of the
+    wall's size."""
+    mag = np.linalg.norm(u, axis=1)
+    return MODE_SIZE * float(np.ptp(xyz, axis=0).max()) / max(float(mag.max(initial=0)), 1e-300)
 
 
 def _plt():
@@ -138,7 +157,7 @@ def stress(model: Model, path: str, name: str, case: str, allowable: float = 400
     v = np.array([vm.get(int(k), np.nan) for k in model.lines["id"]])
     xyz = model.xyz
     fig, ax = _axes3d(plt, xyz, f"{name}: von Mises stress, {case} (max {np.nanmax(v):.0f} MPa)")
-    lc = Line3DCollection(_segments(model, xyz), array=v, cmap="jet", linewidths=1.2)
+    lc = Line3DCollection(_segments(model, xyz), array=v, cmap=STRESS_CMAP, linewidths=1.2)
     lc.set_clim(0, max(allowable, np.nanmax(v)))
     ax.add_collection3d(lc)
     fig.colorbar(lc, ax=ax, label="von Mises [MPa]", shrink=0.6, pad=0.08)
@@ -160,7 +179,7 @@ def deformed(model: Model, path: str, name: str, case: str, scale: float = 100.0
     lc = Line3DCollection(
         _segments(model, xyz + scale * u),
         array=mag[ends].mean(axis=1) * 1000,
-        cmap="viridis",
+        cmap=DEFORMED_CMAP,
         linewidths=1.2,
     )
     ax.add_collection3d(lc)
@@ -179,7 +198,7 @@ def buckling(model: Model, path: str, name: str, case: str, mode: int = 1) -> No
     f = b["factor"][(b["case"] == case) & (b["mode"] == mode)]
     xyz = model.xyz
     mag = np.linalg.norm(u, axis=1)
-    k = 0.05 * np.ptp(xyz, axis=0).max() / max(mag.max(), 1e-300)
+    k = mode_scale(xyz, u)
     title = f"{name}: buckling mode {mode}, {case}, factor {f[0]:.2f}" if len(f) else name
     fig, ax = _axes3d(plt, np.vstack([xyz, xyz + k * u]), title)
     ax.add_collection3d(Line3DCollection(_segments(model, xyz), colors="0.8", linewidths=0.4))
@@ -187,7 +206,7 @@ def buckling(model: Model, path: str, name: str, case: str, mode: int = 1) -> No
     lc = Line3DCollection(
         _segments(model, xyz + k * u),
         array=mag[ends].mean(axis=1) / mag.max(),
-        cmap="plasma",
+        cmap=BUCKLING_CMAP,
         linewidths=1.2,
     )
     ax.add_collection3d(lc)
@@ -202,9 +221,8 @@ def groups(model: Model, path: str, name: str) -> None:
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     sec = model.lines["section"].astype(str)
-    uniq = sorted(set(sec.tolist()), key=_thickness_key, reverse=True)
-    cmap = plt.get_cmap("tab10")
-    colour = {s: cmap(k % 10) for k, s in enumerate(uniq)}
+    colour = group_colours(sec)
+    uniq = list(colour)
     xyz = model.xyz
     fig, ax = _axes3d(plt, xyz, f"{name}: member groups ({len(uniq)} sections)")
     ax.add_collection3d(

@@ -1,0 +1,337 @@
+"""The wall in 3-D as one self-contained HTML page (plotly, its JavaScript embedded).
+
+Traces: the members coloured by their largest von Mises stress under a case (ULS when the
+model has it) or, without stresses, by section (the colours of ``cw-plot --kind
+groups``); the deformed shape of the displacement cases with a slider for the
+magnification; each buckling mode (toggled in the legend, drawn with its largest
+displacement 5 % of the wall); supports (markers, fixed DOFs in the hover) and nodal
+loads of each load case (cones). Hovering a member shows its line id, section and
+stresses. Units: m, kN, MPa.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cellwall.formats.model import Model
+
+from . import pictures as P
+
+DEFORM_SCALES = (0, 10, 20, 50, 100, 200, 500, 1000)
+DEFAULT_SCALE = 100  # the thesis figures' magnification
+
+
+def _colourscale(name: str, n: int = 11) -> list[list]:
+    """A plotly colour scale sampled from matplotlib's ``name``."""
+    import matplotlib
+    from matplotlib.colors import to_hex
+
+    cmap = matplotlib.colormaps[name]
+    return [[k / (n - 1), to_hex(cmap(k / (n - 1)))] for k in range(n)]
+
+
+def _polyline(xyz: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, ...]:
+    """x, y, z of all segments in one trace, NaN between segments."""
+    pts = np.full((len(ends), 3, 3), np.nan)
+    pts[:, 0], pts[:, 1] = xyz[ends[:, 0]], xyz[ends[:, 1]]
+    flat = pts.reshape(-1, 3)
+    return flat[:, 0], flat[:, 1], flat[:, 2]
+
+
+def _per_vertex(values, fill=None) -> list:
+    """One value per segment end (and ``fill`` at the gaps) for :func:`_polyline`."""
+    out = []
+    for v in values:
+        out += [v, v, fill]
+    return out
+
+
+def line_stress(model: Model, case: str) -> np.ndarray:
+    """The largest von Mises stress (MPa) of each line under ``case`` (NaN if none)."""
+    st = model.tables["stresses"]
+    sel = st["case"] == case
+    v = np.full(len(model.lines), -np.inf)
+    ids = model.lines["id"]
+    order = np.argsort(ids)
+    pos = np.searchsorted(ids, st["line"][sel], sorter=order)
+    pos = order[np.clip(pos, 0, len(ids) - 1)]
+    ok = ids[pos] == st["line"][sel]
+    np.maximum.at(v, pos[ok], np.asarray(st["von_mises"][sel], float)[ok])
+    return np.where(np.isfinite(v), v, np.nan)
+
+
+def stress_case(model: Model, case: str | None = None) -> str | None:
+    """The case the members are coloured by: ``case``, else ULS, else the first one."""
+    if "stresses" not in model.tables or not len(model.tables["stresses"]):
+        return None
+    cases = list(dict.fromkeys(model.tables["stresses"]["case"].astype(str).tolist()))
+    if case is not None:
+        return case if case in cases else None
+    return "ULS" if "ULS" in cases else cases[0]
+
+
+def figure(model: Model, title: str, case: str | None = None, allowable: float = 400.0):
+    """The plotly figure of ``model`` (see the module's description)."""
+    import plotly.graph_objects as go
+
+    xyz = model.xyz
+    ends = model.line_nodes() if len(model.lines) else np.zeros((0, 2), np.int64)
+    x, y, z = _polyline(xyz, ends)
+    lid = model.lines["id"].tolist()
+    sec = np.asarray(model.lines["section"], str).tolist()
+    fig = go.Figure()
+    vcase = stress_case(model, case)
+    hover = [f"line {i}<br>section {s}" for i, s in zip(lid, sec, strict=True)]
+    if vcase is not None:
+        vm = line_stress(model, vcase)
+        cases = list(dict.fromkeys(model.tables["stresses"]["case"].astype(str).tolist()))
+        per_case = {c: line_stress(model, c) for c in cases}
+        hover = [
+            h
+            + f"<br>von Mises {vcase}: {vm[k]:.1f} MPa"
+            + "".join(f"<br>{c}: {per_case[c][k]:.1f} MPa" for c in cases if c != vcase)
+            for k, h in enumerate(hover)
+        ]
+        fig.add_trace(
+            go.Scatter3d(
+                x=x,
+                y=y,
+                z=z,
+                mode="lines",
+                name=f"members: von Mises {vcase}",
+                line={
+                    "color": _per_vertex(np.nan_to_num(vm).tolist(), 0.0),
+                    "colorscale": _colourscale(P.STRESS_CMAP),
+                    "cmin": 0.0,
+                    "cmax": float(max(allowable, np.nanmax(vm) if len(vm) else 0.0)),
+                    "width": 5,
+                    "colorbar": {"title": {"text": "von Mises [MPa]"}, "x": 1.0},
+                },
+                text=_per_vertex(hover, ""),
+                hoverinfo="text",
+            )
+        )
+    else:
+        colour = P.group_colours(sec)
+        from matplotlib.colors import to_hex
+
+        for s, rgba in colour.items():
+            rows = np.flatnonzero(np.asarray(sec) == s)
+            gx, gy, gz = _polyline(xyz, ends[rows])
+            fig.add_trace(
+                go.Scatter3d(
+                    x=gx,
+                    y=gy,
+                    z=gz,
+                    mode="lines",
+                    name=f"{s} ({len(rows)} lines)",
+                    line={"color": to_hex(rgba), "width": 5},
+                    text=_per_vertex([hover[k] for k in rows.tolist()], ""),
+                    hoverinfo="text",
+                )
+            )
+    steps = _add_deformed(fig, model, xyz, ends)
+    _add_modes(fig, model, xyz, ends)
+    _add_supports(fig, model, xyz)
+    _add_loads(fig, model, xyz)
+    lo, hi = xyz.min(axis=0), xyz.max(axis=0)
+    span = np.maximum(hi - lo, 1e-9 * max(float(np.max(hi - lo)), 1.0))
+    aspect = span / span.max()
+    fig.update_layout(
+        title={"text": title},
+        scene={
+            "xaxis": {"title": {"text": "x [m]"}},
+            "yaxis": {"title": {"text": "y [m]"}},
+            "zaxis": {"title": {"text": "z [m]"}},
+            "aspectmode": "manual",
+            "aspectratio": {"x": aspect[0], "y": aspect[1], "z": aspect[2]},
+        },
+        legend={"x": 0.0, "y": 1.0, "bgcolor": "rgba(255,255,255,0.7)"},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        paper_bgcolor="white",
+    )
+    if steps:
+        fig.update_layout(
+            sliders=[
+                {
+                    "active": DEFORM_SCALES.index(DEFAULT_SCALE),
+                    "currentvalue": {"prefix": "deformed shape magnified x"},
+                    "pad": {"t": 10},
+                    "steps": steps,
+                }
+            ]
+        )
+    return fig
+
+
+def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> list:
+    """A deformed-shape trace per displacement case (SLS shown); the slider's steps."""
+    import plotly.graph_objects as go
+
+    if "displacements" not in model.tables or not len(ends):
+        return []
+    d = model.tables["displacements"]
+    cases = list(dict.fromkeys(d["case"].astype(str).tolist()))
+    combos = (
+        set(model.tables["combinations"]["name"].astype(str).tolist())
+        if ("combinations" in model.tables)
+        else set()
+    )
+    cases = [c for c in cases if c in combos] or cases  # the combinations, when there are
+    shown = "SLS" if "SLS" in cases else cases[0]
+    first = len(fig.data)
+    disp = []
+    for c in cases:
+        u = P._node_vectors(model, "displacements", d["case"] == c)
+        disp.append(u)
+        mag = np.linalg.norm(u, axis=1)
+        x, y, z = _polyline(xyz + DEFAULT_SCALE * u, ends)
+        node_txt = [
+            f"node {n}<br>{c}: |U| {m * 1000:.1f} mm"
+            for n, m in zip(model.nodes["id"].tolist(), mag.tolist(), strict=True)
+        ]
+        fig.add_trace(
+            go.Scatter3d(
+                x=x,
+                y=y,
+                z=z,
+                mode="lines",
+                name=f"deformed {c}",
+                line={"color": "rgba(120,120,120,0.9)", "width": 3},
+                text=_per_vertex([node_txt[i] for i in ends[:, 0].tolist()], ""),
+                hoverinfo="text",
+                visible=True if c == shown else "legendonly",
+            )
+        )
+    idx = list(range(first, first + len(cases)))
+    steps = []
+    for s in DEFORM_SCALES:
+        xs, ys, zs = [], [], []
+        for u in disp:
+            x, y, z = _polyline(np.round(xyz + s * u, 4), ends)  # 0.1 mm
+            xs.append(x)
+            ys.append(y)
+            zs.append(z)
+        steps.append(
+            {"label": f"{s}", "method": "restyle", "args": [{"x": xs, "y": ys, "z": zs}, idx]}
+        )
+    return steps
+
+
+def _add_modes(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> None:
+    import plotly.graph_objects as go
+
+    if "modes" not in model.tables or not len(ends):
+        return
+    t = model.tables["modes"]
+    b = model.tables.get("buckling")
+    keys = list(dict.fromkeys(zip(t["case"].astype(str).tolist(), t["mode"].tolist(), strict=True)))
+    for c, mode in keys:
+        u = P._node_vectors(model, "modes", (t["case"] == c) & (t["mode"] == mode))
+        k = P.mode_scale(xyz, u)
+        x, y, z = _polyline(xyz + k * u, ends)
+        factor = ""
+        if b is not None:
+            f = b["factor"][(b["case"] == c) & (b["mode"] == mode)]
+            factor = f", factor {float(f[0]):.2f}" if len(f) else ""
+        fig.add_trace(
+            go.Scatter3d(
+                x=x,
+                y=y,
+                z=z,
+                mode="lines",
+                name=f"buckling mode {mode}, {c}{factor}",
+                line={"color": "rgba(200,0,160,0.85)", "width": 3},
+                hoverinfo="name",
+                visible="legendonly",
+            )
+        )
+
+
+def _add_supports(fig, model: Model, xyz: np.ndarray) -> None:
+    import plotly.graph_objects as go
+
+    if "supports" not in model.tables or not len(model.tables["supports"]):
+        return
+    s = model.tables["supports"]
+    p = xyz[model.node_index(s["node"])]
+    text = [
+        f"support at node {n}<br>fixed DOFs (ux uy uz rx ry rz): {dofs}"
+        for n, dofs in zip(s["node"].tolist(), s["dofs"].astype(str).tolist(), strict=True)
+    ]
+    fig.add_trace(
+        go.Scatter3d(
+            x=p[:, 0],
+            y=p[:, 1],
+            z=p[:, 2],
+            mode="markers",
+            name=f"supports ({len(s)})",
+            marker={"symbol": "diamond", "size": 4, "color": "black"},
+            text=text,
+            hoverinfo="text",
+        )
+    )
+
+
+def _add_loads(fig, model: Model, xyz: np.ndarray) -> None:
+    """Nodal forces of each load case as cones (kN), the first case shown."""
+    import plotly.graph_objects as go
+
+    if "loads" not in model.tables or not len(model.tables["loads"]):
+        return
+    t = model.tables["loads"]
+    cases = list(dict.fromkeys(t["case"].astype(str).tolist()))
+    titles = {}
+    if "cases" in model.tables:
+        c = model.tables["cases"]
+        titles = dict(
+            zip(c["name"].astype(str).tolist(), c["title"].astype(str).tolist(), strict=True)
+        )
+    for k, c in enumerate(cases):
+        sel = t["case"] == c
+        f = np.column_stack([t["fx"][sel], t["fy"][sel], t["fz"][sel]]).astype(float)
+        keep = np.linalg.norm(f, axis=1) > 0
+        if not keep.any():
+            continue
+        p = xyz[model.node_index(t["node"][sel][keep])]
+        f = f[keep]
+        text = [
+            f"{c} ({titles.get(c, '')}) at node {n}<br>F = ({a:.2f}, {b:.2f}, {d:.2f}) kN"
+            for n, (a, b, d) in zip(t["node"][sel][keep].tolist(), f.tolist(), strict=True)
+        ]
+        fig.add_trace(
+            go.Cone(
+                x=p[:, 0],
+                y=p[:, 1],
+                z=p[:, 2],
+                u=f[:, 0],
+                v=f[:, 1],
+                w=f[:, 2],
+                anchor="tip",
+                sizemode="scaled",
+                sizeref=0.6,
+                showscale=False,
+                colorscale=[[0, "#d62728"], [1, "#d62728"]],
+                name=f"loads {c} [kN]",
+                text=text,
+                hoverinfo="text",
+                showlegend=True,
+                visible=True if k == 0 else "legendonly",
+            )
+        )
+
+
+def write_html(
+    model: Model, path: str, title: str, case: str | None = None, allowable: float = 400.0
+) -> int:
+    """Write the page at ``path`` (atomically); its size in bytes. The plotly.js bundle
+    (some 4.6 MB) is embedded, so the page opens without a network."""
+    from pathlib import Path
+
+    from cellwall.formats.io import atomic_path
+
+    fig = figure(model, title, case, allowable)
+    html = fig.to_html(include_plotlyjs=True, full_html=True, config={"displaylogo": False})
+    with atomic_path(path, suffix=".html") as tmp:
+        Path(tmp).write_text(html, encoding="utf-8")
+    return len(html.encode("utf-8"))
