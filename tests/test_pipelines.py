@@ -90,6 +90,7 @@ def test_freecad_finds_every_cell_of_the_main_wall(snhm_out, tmp_path):
     import sys
 
     from cellwall.formats.io import read_model
+
     from .formats.cad_readers import closed_chains, freecad_layers
 
     out, _ = snhm_out
