@@ -8,9 +8,9 @@ Every cellwall DXF writer calls :func:`finish` on its ezdxf document last:
 - a text block (title and legend) beside the wall in plan (the x-y plane at the wall's
   lowest z), its text height scaled to the wall, one row under the other so nothing
   overlaps in plan view;
-- a paper-space layout ``A3`` (or ``A1``) with a frame, one viewport showing the wall in
-  elevation at a standard scale (1:100, 1:200, 1:250, 1:500, ...) and a title block (wall
-  name, pattern, criteria, date, scale).
+- a paper-space layout ``A3`` (or ``A1``) with a frame, two viewports showing the wall in
+  plan and in elevation at one standard scale (1:100, 1:200, 1:250, 1:500, ...) and a
+  title block (wall name, pattern, criteria, date, scale).
 
 Units: model space in metres (``$INSUNITS`` 6). Paper space is drawn in metres too and
 plotted at 1 mm = 0.001 unit, so paper limits are the sheet in metres (0.420 x 0.297 for
@@ -199,9 +199,10 @@ def add_sheet(
     plan_lo: np.ndarray | None = None,
     plan_hi: np.ndarray | None = None,
 ) -> int:
-    """A paper-space layout named ``paper``: frame, elevation viewport, title block.
+    """A paper-space layout named ``paper``: frame, two viewports (plan and elevation, at
+    one standard scale) and a title block.
 
-    Returns the scale denominator of the viewport. ``plan_lo/hi`` (the plan box of wall
+    Returns the scale denominator of the viewports. ``plan_lo/hi`` (the plan box of wall
     and text block) set LibreCAD's print scale and origin for the plan on the same page.
     """
     wmm, hmm = PAPER_MM[paper]
@@ -222,29 +223,42 @@ def add_sheet(
         [(m, m), (W - m, m), (W - m, H - m), (m, H - m)], close=True, dxfattribs=att
     )
     layout.add_lwpolyline([(m, m + th), (W - m, m + th)], dxfattribs=att)
-    # the viewport: the wall in elevation
+    # two viewports side by side at one standard scale: plan (top view) and elevation
     xyz = np.asarray(xyz, float).reshape(-1, 3)
+    if not len(xyz):
+        xyz = np.zeros((1, 3))
     lo, hi = bounds(xyz)
-    view = elevation_direction(xyz) * -1.0  # DXF view direction points to the viewer
-    ax, ay = _dcs_axes(view)
     centre = (lo + hi) / 2
-    d = xyz - centre if len(xyz) else np.zeros((1, 3))
-    span = np.array([np.ptp(d @ ax), np.ptp(d @ ay)]) if len(xyz) else np.ones(2)
-    mid = np.array([(d @ ax).max() + (d @ ax).min(), (d @ ay).max() + (d @ ay).min()]) / 2
-    vw, vh = W - 2 * m - 2 * 0.005, H - 2 * m - th - 2 * 0.005
-    scale = standard_scale(np.maximum(span, 1e-9) * 1.05, np.array([vw, vh]))
-    vp = layout.add_viewport(
-        center=(W / 2, m + th + (H - 2 * m - th) / 2),
-        size=(vw, vh),
-        view_center_point=(float(mid[0]), float(mid[1])),
-        view_height=vh * scale,
-        dxfattribs=att,
-    )
-    vp.dxf.view_direction_vector = tuple(float(v) for v in view)
-    vp.dxf.view_target_point = tuple(float(v) for v in centre)
+    views = {"plan": np.array([0.0, 0.0, 1.0]), "elevation": -elevation_direction(xyz)}
+    gap = 0.005
+    box = np.array([(W - 2 * m - 3 * gap) / 2, H - 2 * m - th - 2 * gap])
+    frames = {}
+    for name, view in views.items():
+        ax, ay = _dcs_axes(view)
+        d = xyz - centre
+        px, py = d @ ax, d @ ay
+        frames[name] = (
+            np.array([np.ptp(px), np.ptp(py)]),
+            np.array([px.max() + px.min(), py.max() + py.min()]) / 2,
+        )
+    need = np.max([np.maximum(span, 1e-9) * 1.05 for span, _ in frames.values()], axis=0)
+    scale = standard_scale(need, box)
+    for k, (name, view) in enumerate(views.items()):
+        span, mid = frames[name]
+        vp = layout.add_viewport(
+            center=(m + gap + box[0] / 2 + k * (box[0] + gap), m + th + gap + box[1] / 2),
+            size=(float(box[0]), float(box[1])),
+            view_center_point=(float(mid[0]), float(mid[1])),
+            view_height=float(box[1]) * scale,
+            dxfattribs=att,
+        )
+        vp.dxf.view_direction_vector = tuple(float(v) for v in view)
+        vp.dxf.view_target_point = tuple(float(v) for v in centre)
+        label = layout.add_text(f"{name} 1:{scale}", height=TEXT_ROWS_MM / 1000, dxfattribs=att)
+        label.set_placement((m + gap + k * (box[0] + gap) + 0.003, H - m - gap - 0.006))
     # title block: rows in two columns, 3.5 mm text
     th_txt = TEXT_ROWS_MM / 1000
-    info = [*rows, f"scale 1:{scale} on {paper} ({wmm:.0f} x {hmm:.0f} mm), elevation"]
+    info = [*rows, f"plan and elevation 1:{scale} on {paper} ({wmm:.0f} x {hmm:.0f} mm)"]
     per_col = max(int((th - 0.006) // (1.6 * th_txt)), 1)
     for k, text in enumerate(info):
         col, row = divmod(k, per_col)

@@ -126,18 +126,28 @@ def test_extents_layers_and_text_block(ids_dxf):
 
 
 def test_a3_sheet_with_title_block(ids_dxf):
-    _, dxf, _ = ids_dxf
+    model, dxf, _ = ids_dxf
     doc = ezdxf.readfile(dxf)
     sheet = doc.layouts.get("A3")
     assert sheet.dxf.paper_width == 420 and sheet.dxf.paper_height == 297
     assert tuple(doc.header["$PLIMMAX"]) == pytest.approx((0.42, 0.297))
     vps = [v for v in sheet.query("VIEWPORT") if v.dxf.id > 1]
-    assert len(vps) == 1
-    vp = vps[0]
-    scale = round(vp.dxf.view_height / vp.dxf.height, 6)  # model metres per paper metre
+    assert len(vps) == 2
+    scales = {round(v.dxf.view_height / v.dxf.height, 6) for v in vps}  # model m per paper m
+    assert len(scales) == 1
+    scale = scales.pop()
     assert scale in (50, 100, 200, 250, 500, 1000)
-    # the wall (about 14 m wide) fits the viewport's width at that scale
-    assert 14.0 / scale < vp.dxf.width
+    plan, elevation = vps
+    assert tuple(plan.dxf.view_direction_vector) == (0, 0, 1)
+    assert elevation.dxf.view_direction_vector[2] == 0  # a horizontal view: an elevation
+    # the wall's plan, drawn at that scale, fits its viewport
+    span = np.ptp(model.xyz[:, :2], axis=0) / scale
+    assert span[0] < plan.dxf.width and span[1] < plan.dxf.height
+    # and every viewport lies on the sheet
+    for v in vps:
+        cx, cy, _ = v.dxf.center
+        assert 0 < cx - v.dxf.width / 2 and cx + v.dxf.width / 2 < 0.42
+        assert 0 < cy - v.dxf.height / 2 and cy + v.dxf.height / 2 < 0.297
     texts = " | ".join(t.dxf.text for t in sheet.query("TEXT"))
     assert "mixed" in texts and "date:" in texts and f"1:{scale:g}" in texts
 
