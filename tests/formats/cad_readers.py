@@ -98,3 +98,17 @@ def media_box_mm(pdf: bytes) -> tuple[float, float]:
     assert m, "no MediaBox in the PDF"
     x0, y0, x1, y1 = (float(v) for v in m.groups())
     return (x1 - x0) * 25.4 / 72, (y1 - y0) * 25.4 / 72
+
+
+def pdf_segments(pdf: bytes) -> int:
+    """How many straight segments (``l`` operators) the page streams of ``pdf`` draw."""
+    import zlib
+
+    n = 0
+    for m in re.finditer(rb"stream\r?\n(.*?)\r?\nendstream", pdf, re.S):
+        try:
+            text = zlib.decompress(m.group(1))
+        except zlib.error:
+            text = m.group(1)
+        n += len(re.findall(rb"\sl\s", text))
+    return n

@@ -15,7 +15,7 @@ from cellwall.formats._samples import grid_model, tagged_model
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model
 
-from .cad_readers import closed_chains, dxf2pdf, freecad_layers, media_box_mm
+from .cad_readers import closed_chains, dxf2pdf, freecad_layers, media_box_mm, pdf_segments
 
 
 def mixed_model() -> Model:
@@ -160,6 +160,29 @@ def test_librecad_prints_an_a3_page(ids_dxf):
     w, h = media_box_mm(pdf)
     assert (w, h) == pytest.approx((420, 297), abs=1)  # was 420 m before paper limits
     assert len(pdf) > 5000  # the wall and the texts are drawn, not an empty page
+
+
+def only(dxf, kinds: set[str], out):
+    """A copy of ``dxf`` with nothing but the model-space entities of ``kinds``."""
+    doc = ezdxf.readfile(dxf)
+    for layout in doc.layouts:
+        for e in list(layout):
+            if layout.name != "Model" or e.dxftype() not in kinds:
+                layout.delete_entity(e)
+    doc.saveas(out)
+    return out
+
+
+def test_librecad_draws_every_cell_edge(ids_dxf):
+    """LibreCAD keeps the outline polylines (every edge drawn), not the MESH faces."""
+    model, dxf, tmp = ids_dxf
+    outlines = dxf2pdf(only(dxf, {"POLYLINE"}, tmp / "outlines.dxf"), tmp)
+    if outlines is None:
+        pytest.skip("LibreCAD is not installed")
+    edges = int(model.cells["nodes"].counts.sum())
+    assert pdf_segments(outlines) >= edges
+    faces = dxf2pdf(only(dxf, {"3DFACE", "MESH"}, tmp / "faces.dxf"), tmp)
+    assert pdf_segments(faces) < edges  # the 5- to 7-gons (MESH) are lost without them
 
 
 def test_snhm_sized_scale_is_standard():
