@@ -266,7 +266,7 @@ def _add_supports(fig, model: Model, xyz: np.ndarray) -> None:
             z=p[:, 2],
             mode="markers",
             name=f"supports ({len(s)})",
-            marker={"symbol": "diamond", "size": 4, "color": "black"},
+            marker={"symbol": "diamond", "size": 2.5, "color": "rgb(60,60,60)"},
             text=text,
             hoverinfo="text",
         )
@@ -287,6 +287,7 @@ def _add_loads(fig, model: Model, xyz: np.ndarray) -> None:
         titles = dict(
             zip(c["name"].astype(str).tolist(), c["title"].astype(str).tolist(), strict=True)
         )
+    size = float(np.ptp(xyz, axis=0).max()) or 1.0
     for k, c in enumerate(cases):
         sel = t["case"] == c
         f = np.column_stack([t["fx"][sel], t["fy"][sel], t["fz"][sel]]).astype(float)
@@ -308,8 +309,8 @@ def _add_loads(fig, model: Model, xyz: np.ndarray) -> None:
                 v=f[:, 1],
                 w=f[:, 2],
                 anchor="tip",
-                sizemode="scaled",
-                sizeref=0.6,
+                sizemode="raw",  # in data units: the largest force 4 % of the wall's size
+                sizeref=0.04 * size / float(np.linalg.norm(f, axis=1).max()),
                 showscale=False,
                 colorscale=[[0, "#d62728"], [1, "#d62728"]],
                 name=f"loads {c} [kN]",
