@@ -6,6 +6,7 @@ import os
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,6 +30,8 @@ def test_main_job_outputs_open(snhm_out):
     import meshio
     from openpyxl import load_workbook
 
+    from cellwall.formats.io import read_model
+
     out, stderr = snhm_out
     for name in (
         "0_surface.txt",
@@ -49,6 +52,11 @@ def test_main_job_outputs_open(snhm_out):
     for png in ("pattern", "stress", "deformed", "buckling", "groups", "segments"):
         data = (out / f"{png}.png").read_bytes()
         assert data[:4] == b"\x89PNG" and len(data) > 20_000, png
+    html = (out / "wall.html").read_text()
+    assert "<html>" in html and "von Mises ULS" in html and "buckling mode 1" in html
+    wall = read_model(str(out / "3_wall.txt"))  # cw-mesh hex kept the member vectors
+    v = np.column_stack([wall.lines[c] for c in ("vx", "vy", "vz")])
+    np.testing.assert_allclose(np.linalg.norm(v, axis=1), 1.0, atol=1e-12)
     summary = (out / "summary.md").read_text()
     assert "| uniform |" in summary and "| designed |" in summary
     assert "done" in stderr
@@ -123,3 +131,32 @@ def test_a_killed_run_keeps_the_earlier_result_and_leaves_no_debris(tmp_path, de
     assert sorted(x.name for x in tmp_path.iterdir()) == ["res"]
     time.sleep(0.5)
     assert _cw_processes(str(tmp_path)) == []
+
+
+def test_freecad_finds_every_cell_of_the_main_wall(snhm_out, tmp_path):
+    """``cw-convert 6_designed.txt -o ids.dxf`` imported by FreeCAD: all 162 cells."""
+    import sys
+
+    from cellwall.formats.io import read_model
+
+    from .formats.cad_readers import closed_chains, freecad_layers
+
+    out, _ = snhm_out
+    dxf = tmp_path / "ids.dxf"
+    r = subprocess.run(
+        [sys.executable, "-m", "cellwall.tools.convert", str(out / "6_designed.txt"), "-o", dxf],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    layers = freecad_layers(dxf, tmp_path)
+    if layers is None:
+        pytest.skip("FreeCAD (freecadcmd) is not installed")
+    model = read_model(str(out / "6_designed.txt"))
+    chains = closed_chains(layers["CELLS_OUTLINE"]["edges"], tol=1e-6)
+    assert len(chains) == len(model.cells) == 162
+    xyz = model.xyz
+    for k, ids in enumerate(model.cells["nodes"].tolists()):
+        np.testing.assert_allclose(
+            chains[k] / 1000, xyz[model.node_index(np.array(ids))], atol=1e-9
+        )

@@ -193,6 +193,12 @@ def hex_step(model: Model, source: str) -> tuple[Model, str]:
     )
     if xy.shape[1] == 3:
         m.meta["space"] = model.meta.get("space", "surface")
+    if xy.shape[1] == 3 and all(c in model.lines for c in ("vx", "vy", "vz")):
+        from .hexagons import carried_line_vectors
+
+        v = np.column_stack([model.lines[c] for c in ("vx", "vy", "vz")])
+        v = carried_line_vectors(hm.parent, hm.lines, hm.xy, model.line_nodes(), v)
+        m.lines["vx"], m.lines["vy"], m.lines["vz"] = v[:, 0], v[:, 1], v[:, 2]
     summary = (
         f"hex: {int((hm.kind == 'tri').sum())} hexagons on triangles, "
         f"{int((hm.kind == 'vertex').sum())} around grid points"
