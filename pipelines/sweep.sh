@@ -47,6 +47,8 @@ case $executor in
             exit 2
         }
         command -v sbatch >/dev/null || { echo "sweep.sh: sbatch not found: no SLURM client on this host" >&2; exit 2; }
+        timeout 30 sinfo -h -o %P >/dev/null 2>&1 \
+            || { echo "sweep.sh: no SLURM controller answers sinfo (SLURM_CONF=${SLURM_CONF:-unset})" >&2; exit 2; }
         run=()
         [ "$profile_given" = yes ] || run+=(--profile "$here/sweep/profiles/slurm")
         [ -n "$cores" ] && run+=(--jobs "$cores")
