@@ -12,7 +12,7 @@ from cellwall.formats.model import Table
 from cellwall.formats.native import dumps, loads
 from cellwall.tools.design import loads as L
 
-from .walls import flat_wall
+from .walls import c_wall, flat_wall
 
 LAW = (np.array([0.0, 10.0]), np.array([20.0, 20.0]))  # constant span 20 m over 10 m
 
@@ -61,16 +61,72 @@ def test_glass_thickness_and_weight():
 
 
 def test_wind_loads_only_the_windward_face():
+    # the rule by the outward normal (--wind-faces normal; the default is the faces the
+    # wind meets, see the C-shaped wall below)
     # the cells' normals point to +y: a wind blowing towards -y (270 deg) hits that face
     hit = flat_wall()
-    L.generate(hit, LAW, L.LoadSettings(wind_direction=270.0), "law")
+    L.generate(hit, LAW, L.LoadSettings(wind_direction=270.0, wind_faces="normal"), "law")
     np.testing.assert_allclose(totals(hit)["L5"], [0, -1.0 * 40, 0], atol=1e-9)
     lee = flat_wall()
-    L.generate(lee, LAW, L.LoadSettings(wind_direction=90.0), "law")
+    L.generate(lee, LAW, L.LoadSettings(wind_direction=90.0, wind_faces="normal"), "law")
     np.testing.assert_allclose(totals(lee)["L5"], [0, 0, 0], atol=1e-12)
     every = flat_wall()
     L.generate(every, LAW, L.LoadSettings(wind_direction=90.0, wind_all=True), "law")
     np.testing.assert_allclose(totals(every)["L5"], [0, 40, 0], atol=1e-9)
+
+
+def test_glass_is_the_nominal_edge_length_over_150():
+    # thesis 7.4: "Edge length (L)" is the input, thickness = span / 150; cells 2 x 4 m:
+    # 10 lines of 2 m and 6 of 4 m, mean line length 44/16 = 2.75 m, longest edge 4 m
+    m = flat_wall(width=10, height=4, nx=5, nz=1)
+    rep = L.generate(m, LAW, L.LoadSettings(), "law")
+    assert rep.edge_length == pytest.approx(2.75, rel=1e-15)
+    assert rep.glass_thickness == pytest.approx(2.75 / 150, rel=1e-15)
+    assert totals(m)["L4"][2] == pytest.approx(-(10 * 4) * (2.75 / 150) * 25, rel=1e-12)
+    # the longest-span rule ("estimation should be done by the largest cell span")
+    rep = L.generate(flat_wall(10, 4, 5, 1), LAW, L.LoadSettings(glass_span="edge"), "law")
+    assert rep.glass_thickness == pytest.approx(4 / 150, rel=1e-15)
+    # the design cases of 7.7: 4.0 m elements, 26.7 mm glass
+    rep = L.generate(flat_wall(10, 4, 5, 1), LAW, L.LoadSettings(edge_length=4.0), "law")
+    assert round(rep.glass_thickness * 1000, 1) == 26.7
+
+
+def test_facade_area_per_node_is_the_regular_hexagon_rule():
+    # thesis 7.4: A = 3 sqrt(3)/4 L^2 ~ 1.3 L^2 per node, L the edge length
+    m = flat_wall(width=10, height=4, nx=5, nz=1)  # 12 nodes, L = 2.75 m
+    rep = L.generate(m, LAW, L.LoadSettings(glass_area="hex", wind_direction=270.0), "law")
+    a = 3 * np.sqrt(3) / 4 * 2.75**2
+    assert a == pytest.approx(1.3 * 2.75**2, rel=0.01)
+    assert rep.facade_area == pytest.approx(12 * a, rel=1e-12)
+    assert totals(m)["L4"][2] == pytest.approx(-12 * a * (2.75 / 150) * 25, rel=1e-12)
+    # the wind meets the whole of a single flat wall: 1 kN/m2 x 12 A along the wind
+    np.testing.assert_allclose(totals(m)["L5"], [0, -12 * a, 0], atol=1e-9)
+
+
+def test_wind_into_the_opening_of_a_c_shaped_plan():
+    # an arc from 45 to 315 degrees: the opening looks to +x; the wind blows into it (180
+    # deg). It meets the outer faces of the arms (|phi| <= 90 deg) and, through the
+    # opening, the inner faces of the back within 45 deg of 180 deg; the rest is in the
+    # arms' shade. Share of the facade: (2 (90 - 45) + 2 x 45) / 270 = pi / (2 pi - 2 a) = 2/3
+    m = c_wall(radius=20.0, opening=45.0, n=108)
+    rep = L.generate(m, LAW, L.LoadSettings(span_fit=True), "law")
+    assert rep.wind_direction == pytest.approx(180.0, abs=1e-9)
+    # a node carries a column of cells (half on each side): each of the 4 edges of the
+    # shade moves the share by at most half a column, 2 columns in all
+    step = 270.0 / 108
+    assert abs(rep.wind_share - 2 / 3) <= 2 * step / 270 + 1e-12
+    f = totals(m)["L5"]
+    assert f[0] < 0 and abs(f[1]) < 1e-6 * abs(f[0]) and f[2] == 0
+    # the loaded nodes are the ones the rule names
+    phi = np.degrees(np.arctan2(m.nodes["y"], m.nodes["x"])) % 360
+    loads = m.tables["loads"]
+    hit = np.isin(m.nodes["id"], loads["node"][loads["case"] == "L5"])
+    clear = (phi <= 90 - step) | (phi >= 270 + step) | (np.abs(phi - 180) <= 45 - step)
+    shade = ((phi >= 90 + step) & (phi <= 135 - step)) | ((phi >= 225 + step) & (phi <= 270 - step))
+    assert hit[clear].all() and not hit[shade].any()
+    # a wider opening (60 deg): share pi / (2 pi - 2 pi/3) = 3/4
+    rep = L.generate(c_wall(opening=60.0, n=96), LAW, L.LoadSettings(span_fit=True), "law")
+    assert abs(rep.wind_share - 3 / 4) <= 2 * (240.0 / 96) / 240 + 1e-12
 
 
 def test_combinations_are_the_factored_sums():

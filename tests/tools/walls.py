@@ -37,3 +37,37 @@ def flat_wall(width: float = 10.0, height: float = 4.0, nx: int = 5, nz: int = 2
     m = Model.from_arrays(ids, xyz, lines, cells=ids[quads], tags=tags)
     m.meta["space"] = "3d"
     return m
+
+
+def c_wall(
+    radius: float = 20.0, opening: float = 45.0, height: float = 4.0, n: int = 108, nz: int = 2
+) -> Model:
+    """A C-shaped wall in plan: a vertical circular arc about the z axis from ``opening``
+    to 360 - ``opening`` degrees (the opening, 2 x ``opening`` wide, looks to +x), of n x nz
+    quadrilateral cells with the nodes on the circle. The first column is tagged left, the
+    last right, z = 0 bottom and z = height top."""
+    a = np.radians(np.linspace(opening, 360.0 - opening, n + 1))
+    zs = np.linspace(0, height, nz + 1)
+    A, Z = np.meshgrid(a, zs, indexing="ij")
+    xyz = np.column_stack([radius * np.cos(A.ravel()), radius * np.sin(A.ravel()), Z.ravel()])
+    idx = np.arange(A.size).reshape(n + 1, nz + 1)
+    ids = idx.ravel() + 1
+    h = np.column_stack([idx[:-1, :].ravel(), idx[1:, :].ravel()])
+    v = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()])
+    lines = ids[np.vstack([h, v])]
+    quads = np.column_stack(
+        [idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()]
+    )
+    tags = np.full(len(ids), "", dtype=object).astype(str)
+    col = np.repeat(np.arange(n + 1), nz + 1)
+    z = xyz[:, 2]
+    for name, mask in (
+        ("bottom", z == 0),
+        ("top", z == height),
+        ("left", col == 0),
+        ("right", col == n),
+    ):
+        tags = add_tag(tags, mask, name)
+    m = Model.from_arrays(ids, xyz, lines, cells=ids[quads], tags=tags)
+    m.meta["space"] = "3d"
+    return m

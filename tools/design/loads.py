@@ -2,9 +2,13 @@
 
 - L1 self-weight: gravity on every line (the solver integrates A x density x g).
 - L2/L3 roof dead/live load at the top-edge nodes: V = share x Q x span x tributary length.
-- L4 glass weight: thickness = largest cell span / 150, density 25 kN/m3, facade area per
-  node from the cells (or the thesis's 1.3 L^2 approximation).
-- L5 wind: pressure x facade area per node, horizontal, on the windward side.
+- L4 glass weight: thickness = edge length L / 150 (the wall's nominal element length, its
+  mean line length unless given; or the longest cell span, or a given thickness), density
+  25 kN/m3, facade area per node from the cells or by the thesis's regular-hexagon rule
+  A = 3 sqrt(3)/4 L^2 ~ 1.3 L^2.
+- L5 wind: pressure x facade area per node, horizontal, in one direction (by default into
+  the opening of the wall's plan, :func:`opening_direction`), on the faces the wind meets
+  (:func:`exposed_nodes`); no suction.
 - SLS = L1+L2+L3+L4+L5; ULS = 1.2 L1 + 1.2 L2 + 1.35 L3 + 1.2 L4 + 1.35 L5.
 
 Forces in kN, lengths in m, pressures in kN/m2.
@@ -45,12 +49,21 @@ class LoadSettings:
     roof_share: float = 0.5  # part of the roof span carried by this wall
     glass_density: float = 25.0  # kN/m3
     glass_ratio: float = 150.0  # maximum unsupported span / thickness
-    glass_span: str = "edge"  # edge: longest cell edge; diameter: longest vertex distance
-    glass_area: str = "cells"  # cells: actual cells; hex: 1.3 L^2 per node
-    glass_thickness: float | None = None  # m; None = from the largest cell span
+    # nominal: L / ratio with L the edge length (given, else the mean line length);
+    # edge: the longest cell edge; diameter: the longest vertex distance of any cell
+    glass_span: str = "nominal"
+    edge_length: float | None = None  # m; the nominal element/edge length L, None = mean line
+    # cells: actual cells; hex: 3 sqrt(3)/4 L^2 per node with the nominal L (thesis 7.4);
+    # hex-local: the same with L the mean length of the lines at each node
+    glass_area: str = "cells"
+    glass_thickness: float | None = None  # m; None = from the span rule
     wind_pressure: float = 1.0  # kN/m2
-    wind_direction: float = 90.0  # degrees in plan from +x, the direction the wind blows to
-    wind_all: bool = False  # load every node, not only the windward side
+    # degrees in plan from +x, the direction the wind blows to; None: into the opening
+    wind_direction: float | None = None
+    # exposed: the nodes whose upwind ray leaves the wall unobstructed (the faces the wind
+    # meets); normal: the nodes whose outward normal looks against the wind
+    wind_faces: str = "exposed"
+    wind_all: bool = False  # load every node, whatever the rule
     span_fit: bool = False  # stretch the span law's length axis to the top edge length
     combinations: dict[str, dict[str, float]] = field(
         default_factory=lambda: {"SLS": dict(SLS), "ULS": dict(ULS)}
@@ -65,6 +78,13 @@ class LoadReport:
     top_length: float
     top_nodes: int
     roof_area: float
+    edge_length: float = float("nan")  # m, the nominal L of the glass rules
+    glass_rule: str = ""
+    wind_direction: float = float("nan")  # degrees from +x, the direction the wind blows to
+    wind_direction_rule: str = ""
+    wind_nodes: int = 0
+    wind_share: float = float("nan")  # loaded facade area / facade area
+    facade_area: float = float("nan")  # m2, the sum of the facade areas per node
 
 
 def span_law_from_table(table: Table, source: str) -> tuple[np.ndarray, np.ndarray]:
@@ -163,22 +183,148 @@ def roof_loads(
     return dead, live, total, float(area.sum())
 
 
+def nominal_edge_length(model: Model, s: LoadSettings) -> float:
+    """The wall's nominal element/edge length L (m): the given one, else the mean line
+    length (the thesis's "average length" of the beam elements, 7.5.1)."""
+    if s.edge_length is not None:
+        return float(s.edge_length)
+    ends = model.line_nodes()
+    if len(ends) == 0:
+        raise InputError("the model has no lines to measure an edge length: give --edge-length")
+    xyz = model.xyz
+    return float(np.linalg.norm(xyz[ends[:, 1]] - xyz[ends[:, 0]], axis=1).mean())
+
+
 def glass_thickness(model: Model, s: LoadSettings) -> tuple[float, float]:
-    """One glass thickness for the model (m) and the largest cell span (m) it follows."""
-    cells = model.cells["nodes"]
-    rows = model.node_index(cells.values)
-    f = cell_edge_spans if s.glass_span == "edge" else cell_diameters
-    span = float(f(model.xyz, cells, rows).max())
+    """One glass thickness for the model (m) and the span (m) it follows.
+
+    Thesis 7.4: thickness = span / 150. ``glass_span`` 'nominal' takes the span as the
+    nominal edge length L (the input the thesis lists, and its design cases' 4.0 m / 150 =
+    26.7 mm); 'edge' / 'diameter' take the largest cell span ("estimation should be done
+    by the largest cell span"). A given ``glass_thickness`` wins over both.
+    """
+    if s.glass_span == "nominal":
+        span = nominal_edge_length(model, s)
+    else:
+        cells = model.cells["nodes"]
+        rows = model.node_index(cells.values)
+        f = cell_edge_spans if s.glass_span == "edge" else cell_diameters
+        span = float(f(model.xyz, cells, rows).max())
     if s.glass_thickness is not None:
         return s.glass_thickness, span
     return span / s.glass_ratio, span
 
 
+HEX_AREA = 3 * np.sqrt(3) / 4  # per node of a regular hexagon grid, x L^2 (~1.3)
+
+
 def facade_areas(model: Model, s: LoadSettings) -> np.ndarray:
-    """Facade area per node (m2), by the cells or by the thesis's 1.3 L^2."""
+    """Facade area per node (m2): the cells shared among their vertices, or the thesis's
+    regular-hexagon rule A = 3 sqrt(3)/4 L^2 ~ 1.3 L^2 (7.4) with the nominal L ('hex')
+    or the mean length of the lines at the node ('hex-local')."""
     if s.glass_area == "hex":
-        return 3 * np.sqrt(3) / 4 * node_mean_line_length(model) ** 2
+        return np.full(len(model.nodes), HEX_AREA * nominal_edge_length(model, s) ** 2)
+    if s.glass_area == "hex-local":
+        return HEX_AREA * node_mean_line_length(model) ** 2
     return node_facade_areas(model)
+
+
+def wall_ends(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """Plan positions (x, y) of the wall's two ends: the mean of the nodes tagged left and
+    right, else the two ends of the bottom edge."""
+    xy = model.xyz[:, :2]
+    left, right = model.has_tag("left"), model.has_tag("right")
+    if left.any() and right.any():
+        return xy[left].mean(axis=0), xy[right].mean(axis=0)
+    bottom = model.has_tag("bottom")
+    if bottom.sum() < 2:
+        raise InputError("the wall's ends are unknown (no nodes tagged left/right or bottom)")
+    rows = order_along_edge(model, bottom)
+    return xy[rows[0]], xy[rows[-1]]
+
+
+def opening_direction(model: Model, area: np.ndarray) -> tuple[float, str]:
+    """Default wind direction (degrees from +x, the direction the wind blows to) into the
+    opening of the wall's plan, and how it was found.
+
+    The wall's plan is a curve between its two ends; the opening is the chord between
+    them. The wind blows from outside through the opening onto the wall: from the chord's
+    midpoint towards the facade's centroid (nodes weighted by their facade area). For a
+    C-shaped plan this is along the axis of the C, into its concave side. For a wall with
+    no opening (centroid on the chord), the chord rotated by +90 degrees, with a warning.
+    """
+    import warnings
+
+    a, b = wall_ends(model)
+    mid = 0.5 * (a + b)
+    w = area if area.sum() > 0 else np.ones(len(area))
+    centre = (model.xyz[:, :2] * w[:, None]).sum(axis=0) / w.sum()
+    d = centre - mid
+    chord = float(np.linalg.norm(b - a))
+    scale = max(chord, float(np.ptp(model.xyz[:, :2], axis=0).max()), 1e-12)
+    if np.linalg.norm(d) > 1e-6 * scale:
+        ang = float(np.degrees(np.arctan2(d[1], d[0])))
+        return ang, "into the opening (chord midpoint -> facade centroid)"
+    c = b - a
+    ang = float(np.degrees(np.arctan2(c[0], -c[1])))  # the chord rotated by +90 degrees
+    warnings.warn(
+        f"the wall's plan has no opening (its centroid lies on the chord between its ends): "
+        f"wind assumed perpendicular to the chord, towards {ang:.1f} degrees",
+        stacklevel=2,
+    )
+    return ang, "perpendicular to the chord (no opening)"
+
+
+def _fan_triangles(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles (t, 3) of node rows fanning every cell from its first vertex, and the
+    cell row of each."""
+    cells = model.cells["nodes"]
+    rows = model.node_index(cells.values)
+    per = np.maximum(cells.counts - 2, 0)  # triangles per cell
+    cell = np.repeat(np.arange(len(per)), per)
+    j = np.arange(len(cell)) - np.repeat(np.cumsum(per) - per, per)  # 0..per-1 in a cell
+    first = cells.offsets[:-1][cell]
+    tri = np.column_stack([rows[first], rows[first + j + 1], rows[first + j + 2]])
+    return tri, cell
+
+
+def exposed_nodes(model: Model, direction: np.ndarray, chunk: int = 256) -> np.ndarray:
+    """Mask of the nodes the wind meets: the ray from the node against the wind
+    (``-direction``, a unit vector) leaves without crossing a cell of the wall other than
+    the node's own cells (Moller-Trumbore on the cells' fan triangles). On a single flat
+    or convex wall every node is met on one of its faces; on a C-shaped plan the parts
+    behind the arms (seen from the wind) are in their shade."""
+    from scipy.sparse import csr_matrix
+
+    tri, cell = _fan_triangles(model)
+    n = len(model.nodes)
+    if len(tri) == 0:
+        return np.ones(n, bool)
+    cells = model.cells["nodes"]
+    rows = model.node_index(cells.values)
+    inc = csr_matrix((np.ones(len(rows), bool), (rows, cells.row_ids())), shape=(n, len(cells)))
+    x = model.xyz
+    a = x[tri[:, 0]]
+    e1 = x[tri[:, 1]] - a
+    e2 = x[tri[:, 2]] - a
+    w = -np.asarray(direction, float)
+    h = np.cross(w, e2)
+    det = (e1 * h).sum(axis=1)
+    ok = np.abs(det) > 1e-12 * (np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1) + 1e-300)
+    a, e1, e2, h, det, tcell = a[ok], e1[ok], e2[ok], h[ok], det[ok], cell[ok]
+    scale = float(np.ptp(x, axis=0).max()) or 1.0
+    out = np.ones(n, bool)
+    for s0 in range(0, n, chunk):
+        p = x[s0 : s0 + chunk]
+        sv = p[:, None, :] - a[None]  # (c, t, 3)
+        u = (sv * h[None]).sum(-1) / det
+        q = np.cross(sv, e1[None])
+        v = (q @ w) / det
+        t = (q * e2[None]).sum(-1) / det
+        hit = (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-9 * scale)
+        own = inc[s0 : s0 + chunk][:, tcell].toarray()
+        out[s0 : s0 + chunk] = ~(hit & ~own).any(axis=1)
+    return out
 
 
 def generate(model: Model, law: tuple[np.ndarray, np.ndarray], s: LoadSettings, law_source: str):
@@ -189,18 +335,29 @@ def generate(model: Model, law: tuple[np.ndarray, np.ndarray], s: LoadSettings, 
     n = len(model.nodes)
     ids = model.nodes["id"]
     dead, live, top_len, roof_area = roof_loads(model, law, s, law_source)
-    t_glass, span = glass_thickness(model, s) if len(model.cells) else (s.glass_thickness, 0.0)
+    if len(model.cells) or s.glass_span == "nominal":
+        t_glass, span = glass_thickness(model, s)
+    else:
+        t_glass, span = s.glass_thickness, 0.0
     if t_glass is None:
         raise InputError("no cells to size the glass: give --glass-thickness")
     area = facade_areas(model, s)
     glass = area * t_glass * s.glass_density
-    a = np.radians(s.wind_direction)
+    if s.wind_direction is None:
+        wang, wrule = opening_direction(model, area)
+    else:
+        wang, wrule = float(s.wind_direction), "given"
+    a = np.radians(wang)
     wdir = np.array([np.cos(a), np.sin(a), 0.0])
     if s.wind_all:
         windward = np.ones(n, bool)
-    else:
+    elif s.wind_faces == "normal":
         normals = _normals(model)
         windward = normals @ wdir < 0  # the face looks against the wind
+    else:
+        if len(model.cells) == 0:
+            raise InputError("the exposed faces need the model's cells (or --wind-faces normal)")
+        windward = exposed_nodes(model, wdir)
     wind = np.where(windward, s.wind_pressure * area, 0.0)
 
     cases = ["L1", "L2", "L3", "L4", "L5"]
@@ -233,8 +390,21 @@ def generate(model: Model, law: tuple[np.ndarray, np.ndarray], s: LoadSettings, 
     set_combinations(model, s.combinations)
     model.meta["glass_thickness"] = repr(float(t_glass))
     totals = case_totals(model)
+    total_area = float(area.sum())
     return LoadReport(
-        totals, float(t_glass), span, top_len, int(model.has_tag("top").sum()), roof_area
+        totals,
+        float(t_glass),
+        span,
+        top_len,
+        int(model.has_tag("top").sum()),
+        roof_area,
+        edge_length=nominal_edge_length(model, s) if len(model.lines) else float("nan"),
+        glass_rule=s.glass_span,
+        wind_direction=wang,
+        wind_direction_rule=wrule,
+        wind_nodes=int(windward.sum()),
+        wind_share=float(area[windward].sum() / total_area) if total_area > 0 else float("nan"),
+        facade_area=total_area,
     )
 
 
@@ -253,6 +423,15 @@ def _check_settings(s: LoadSettings) -> None:
         raise InputError(f"--glass-ratio must be > 0, got {s.glass_ratio}")
     if s.glass_thickness is not None and not s.glass_thickness > 0:
         raise InputError(f"--glass-thickness must be > 0, got {s.glass_thickness}")
+    if s.edge_length is not None and not (np.isfinite(s.edge_length) and s.edge_length > 0):
+        raise InputError(f"--edge-length must be > 0, got {s.edge_length}")
+    for name, v, allowed in (
+        ("--glass-span", s.glass_span, ("nominal", "edge", "diameter")),
+        ("--glass-area", s.glass_area, ("cells", "hex", "hex-local")),
+        ("--wind-faces", s.wind_faces, ("exposed", "normal")),
+    ):
+        if v not in allowed:
+            raise InputError(f"{name} must be one of {', '.join(allowed)}, got {v!r}")
 
 
 def set_combinations(model: Model, combos: dict[str, dict[str, float]]) -> None:
