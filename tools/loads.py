@@ -16,13 +16,16 @@ HELP = """Write the load cases and combinations of thesis 7.4 into a mapped wall
 L1 self-weight   gravity on every line (from its section; the solver integrates it)
 L2 roof dead     V = share x Qd x span x tributary length at the top-edge nodes
 L3 roof live     V = share x Ql x span x tributary length
-L4 glass weight  thickness = largest cell span / 150, x density x facade area per node
-L5 wind          pressure x facade area per node, horizontal, windward side only
+L4 glass weight  thickness = edge length L / 150 (L: --edge-length, else the mean line
+                 length), x density x facade area per node (cells, or 1.3 L^2)
+L5 wind          pressure x facade area per node, horizontal, one direction (default:
+                 into the opening of the wall's plan), on the faces it meets, no suction
 SLS = L1+L2+L3+L4+L5     ULS = 1.2 L1 + 1.2 L2 + 1.35 L3 + 1.2 L4 + 1.35 L5
 
 The roof span law (span against length along the top edge) comes from --span-law, else
 the model's roof_span table (written by cw-loft), else the built-in SNHM law. Prints the
-total force of every case (kN) on stderr. Units: m, kN, kN/m2."""
+total force of every case (kN), the glass rule and the wind's direction and loaded share
+of the facade on stderr. Units: m, kN, kN/m2."""
 
 
 @app.command(help=HELP)
@@ -52,23 +55,46 @@ def loads(
     ] = 150.0,
     glass_span: Annotated[
         str,
-        typer.Option(help="Cell span: 'edge' (longest cell edge) or 'diameter'."),
-    ] = "edge",
+        typer.Option(
+            help="Span of the glass rule: 'nominal' (the edge length L), 'edge' (longest "
+            "cell edge of the wall) or 'diameter' (largest cell diameter). Default nominal."
+        ),
+    ] = "nominal",
+    edge_length: Annotated[
+        float | None,
+        typer.Option(
+            help="Nominal element/edge length L of the wall (m), for the glass and the "
+            "1.3 L^2 rule; default: the mean line length."
+        ),
+    ] = None,
     glass_area: Annotated[
         str,
-        typer.Option(help="Facade area per node: 'cells' (actual cells) or 'hex' (1.3 L^2)."),
+        typer.Option(
+            help="Facade area per node: 'cells' (actual cells), 'hex' (thesis 7.4: "
+            "3 sqrt(3)/4 L^2 = 1.3 L^2, L nominal) or 'hex-local' (L = mean length of the "
+            "node's lines). Default cells."
+        ),
     ] = "cells",
     glass_thickness: Annotated[
         float | None, typer.Option(help="Impose the glass thickness (m).")
     ] = None,
     wind_pressure: Annotated[float, typer.Option(help="Wind pressure (kN/m2).")] = 1.0,
     wind_direction: Annotated[
-        float,
-        typer.Option(help="Direction the wind blows towards, in plan, degrees from +x."),
-    ] = 90.0,
-    wind_all: Annotated[
-        bool, typer.Option(help="Load every node, not only those facing the wind.")
-    ] = False,
+        float | None,
+        typer.Option(
+            help="Direction the wind blows towards, in plan, degrees from +x; default: into "
+            "the opening (from the midpoint between the wall's ends to the facade centroid)."
+        ),
+    ] = None,
+    wind_faces: Annotated[
+        str,
+        typer.Option(
+            help="Nodes the wind loads: 'exposed' (its upwind ray leaves the wall "
+            "unobstructed: the faces it meets) or 'normal' (outward normal against the "
+            "wind). Default exposed."
+        ),
+    ] = "exposed",
+    wind_all: Annotated[bool, typer.Option(help="Load every node, whatever --wind-faces.")] = False,
     combination: Annotated[
         list[str] | None,
         typer.Option(
@@ -85,15 +111,12 @@ def loads(
     version: cli.VersionOpt = None,
 ) -> None:
     cli.setup(quiet, verbose)
-    from cellwall.formats.errors import InputError
+    import warnings
 
-    from .design import loads as L
     from cellwall.formats.sections import SectionSpec, resolve
 
-    for name, v in (("--glass-span", glass_span), ("--glass-area", glass_area)):
-        allowed = ("edge", "diameter") if name == "--glass-span" else ("cells", "hex")
-        if v not in allowed:
-            raise InputError(f"{name} must be one of {', '.join(allowed)}, got {v!r}")
+    from .design import loads as L
+
     settings = L.LoadSettings(
         roof_dead=roof_dead,
         roof_live=roof_live,
@@ -101,10 +124,12 @@ def loads(
         glass_density=glass_density,
         glass_ratio=glass_ratio,
         glass_span=glass_span,
+        edge_length=edge_length,
         glass_area=glass_area,
         glass_thickness=glass_thickness,
         wind_pressure=wind_pressure,
         wind_direction=wind_direction,
+        wind_faces=wind_faces,
         wind_all=wind_all,
         span_fit=span_fit,
     )
@@ -112,7 +137,11 @@ def loads(
     settings.combinations.update(extra)
     model = cli.read_input(input, from_)
     law, law_source = _span_law(model, span_law)
-    rep = L.generate(model, law, settings, law_source)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        rep = L.generate(model, law, settings, law_source)
+    for w in caught:
+        cli.warn(str(w.message))
     specs, index = resolve(model, SectionSpec(name="RHS600x20"))
     area = _areas(specs)[index]
     sw = L.self_weight_total(model, area, 7850.0)
@@ -120,7 +149,17 @@ def loads(
     cli.info(
         f"top edge {rep.top_length:.2f} m, {rep.top_nodes} nodes, loaded roof area "
         f"{rep.roof_area:.1f} m2; glass {rep.glass_thickness * 1000:.1f} mm "
-        f"(largest cell span {rep.largest_span:.2f} m)"
+        + (
+            "(given)"
+            if glass_thickness is not None
+            else f"(span {rep.largest_span:.2f} m / {glass_ratio:g}, rule {glass_span})"
+        )
+        + f"; facade {rep.facade_area:.1f} m2 ({glass_area})"
+    )
+    cli.info(
+        f"wind {wind_pressure:g} kN/m2 towards {rep.wind_direction:.1f} deg "
+        f"({rep.wind_direction_rule}), on {rep.wind_nodes} of {len(model.nodes)} nodes: "
+        f"{100 * rep.wind_share:.1f} % of the facade loaded"
     )
     table = _totals_rows(model, totals)
     cli.info("load totals (kN):\n" + _format(table))

@@ -234,3 +234,13 @@ def test_domain_models_are_refused():
     m.meta["space"] = "domain"
     with pytest.raises(InputError, match="cw-uvmap"):
         L.generate(m, LAW, L.LoadSettings(), "law")
+
+
+def test_cli_prints_the_glass_rule_and_the_loaded_share():
+    r = run(["-", "--span-fit", "--edge-length", "4"], dumps(c_wall(opening=45.0, n=108)))
+    assert r.returncode == 0, r.stderr
+    assert "glass 26.7 mm (span 4.00 m / 150, rule nominal)" in r.stderr
+    assert "towards 180.0 deg (into the opening" in r.stderr
+    assert "% of the facade loaded" in r.stderr
+    r = run(["-", "--wind-faces", "sideways"], dumps(c_wall()))
+    assert r.returncode == 2 and "--wind-faces must be one of" in r.stderr
