@@ -51,13 +51,45 @@ def away_from_top(xy, lines, margin):
 
 
 def test_rounded_size_and_rows(snhm):
+    # thesis 6.2.1: "the distances between different cutting curves were defined by L",
+    # rounded to whole divisions of the height: 33 m / round(33 / 10) = 11 m
     g = tri_grid(snhm, 10.0)
     assert g.size == pytest.approx(165.0 / round(16.5))
     bottom = np.sort(g.xy[np.abs(g.xy[:, 1]) < 1e-9, 0])
     assert np.allclose(np.diff(bottom), g.size)
     low = (g.xy[:, 0] > 120) & (g.xy[:, 1] < 20)
     rows = np.unique(np.round(g.xy[low, 1], 9))
+    assert np.allclose(rows, np.arange(2) * 33 / round(33 / 10))
+    assert g.info["row_height"] == pytest.approx(11.0)
+    # equilateral rows on request
+    g = tri_grid(snhm, 10.0, rows="equilateral")
+    low = (g.xy[:, 0] > 120) & (g.xy[:, 1] < 20)
+    rows = np.unique(np.round(g.xy[low, 1], 9))
     assert np.allclose(rows, np.arange(3) * g.size * np.sqrt(3) / 2)
+
+
+@pytest.mark.parametrize("L", [11.0, 8.0, 6.5])
+def test_rows_are_L_apart_and_points_offset_by_half(snhm, L):
+    # thesis 6.2.1: rows L apart (whole divisions of the height), points L apart (whole
+    # divisions of the length), offset by size/2 between even and odd rows
+    g = tri_grid(snhm, L, edge_solution=False)
+    h = 33 / round(33 / L)
+    s = 165 / round(165 / L)
+    assert g.info["row_height"] == pytest.approx(h)
+    right = np.unique(np.round(g.xy[np.isclose(g.xy[:, 0], 165.0), 1], 9))
+    assert np.allclose(right, np.arange(len(right)) * h)
+    for k in (0, 1):
+        row = np.sort(g.xy[np.isclose(g.xy[:, 1], k * h) & (g.xy[:, 0] > 118), 0])
+        row = row[row < 165 - 1e-9]
+        assert np.allclose(np.diff(row), s)
+        r = (row - 0.5 * s * k) / s  # whole numbers: offset by s/2 on odd rows
+        assert np.allclose(r, np.round(r), atol=1e-9)
+    # interior lines: the row segments s and the slanted sides sqrt(h^2 + s^2/4)
+    far = away_from_top(g.xy, g.lines, L)
+    ln = lengths(g.xy, g.lines)[far]
+    side = np.hypot(h, s / 2)
+    assert np.all(np.isclose(ln, s) | np.isclose(ln, side))
+    assert g.info["mean_line"] == pytest.approx(lengths(g.xy, g.lines).mean())
 
 
 def test_edge_solution(snhm):
@@ -76,7 +108,7 @@ def test_edge_solution(snhm):
 
 def test_hex_members_are_third_of_L(snhm):
     L = 11.0
-    g = tri_grid(snhm, L)
+    g = tri_grid(snhm, L, rows="equilateral")
     hm = hexagons(g.xy, g.cells.reshape(-1, 3))
     far = away_from_top(hm.xy, hm.lines, L)
     rel = np.abs(lengths(hm.xy, hm.lines)[far] / (L / 3) - 1)
@@ -101,7 +133,7 @@ def test_hex_on_mapped_triangles_is_planar(snhm):
 
 def test_hex_with_randomness_keeps_lengths(snhm):
     L = 11.0
-    g = tri_grid(snhm, L, rsc=0.1, seed=4)
+    g = tri_grid(snhm, L, rsc=0.1, seed=4, rows="equilateral")
     hm = hexagons(g.xy, g.cells.reshape(-1, 3))
     far = away_from_top(hm.xy, hm.lines, L)
     r = lengths(hm.xy, hm.lines)[far] / (L / 3)
@@ -141,7 +173,7 @@ def test_rect_grid_members(snhm):
 
 
 def test_brick_grid_offsets(snhm):
-    g = brick_grid(snhm, 5.0, 2.5)
+    g = brick_grid(snhm, 5.0, 2.5, continuous="rows")
     sv = g.info["size_v"]
     vert = np.abs(g.xy[g.lines[:, 0], 0] - g.xy[g.lines[:, 1], 0]) < 1e-9
     lo = np.minimum(g.xy[g.lines[:, 0], 1], g.xy[g.lines[:, 1], 1])
@@ -151,6 +183,40 @@ def test_brick_grid_offsets(snhm):
     frac = np.mod(u / 5.0 - 0.5 * (course % 2), 1.0)
     inner = (u > 1e-9) & (u < 165 - 1e-9)
     assert np.allclose(np.minimum(frac, 1 - frac)[inner], 0, atol=1e-9)
+    from cellwall.tools.patterns.graph import polygon_areas
+
+    assert polygon_areas(g.xy, g.offsets, g.cells).sum() == pytest.approx(snhm.area)
+
+
+def test_brick_grid_is_the_beam_column_grid_with_offset_beams(snhm):
+    # thesis 7.7: the brick-like model breaks "the continuity of the horizontal
+    # components" of the beam-column grid, at the same cell size (4 m)
+    g = brick_grid(snhm, 4.0, 4.0)
+    su, sv = g.info["size_u"], g.info["size_v"]
+    assert su == pytest.approx(165 / round(165 / 4)) and sv == pytest.approx(33 / round(33 / 4))
+    a, b = g.xy[g.lines[:, 0]], g.xy[g.lines[:, 1]]
+    horiz = np.abs(a[:, 1] - b[:, 1]) < 1e-9
+    vert = np.abs(a[:, 0] - b[:, 0]) < 1e-9
+    mid_u = 0.5 * (a[:, 0] + b[:, 0])
+    bay = np.floor(mid_u / su + 1e-9).astype(int)
+    # columns stand on whole multiples of su (continuous), beams span one bay
+    assert np.allclose(np.mod(a[vert, 0] / su + 0.5, 1) - 0.5, 0, atol=1e-9)
+    interior = horiz & (a[:, 1] > 1e-9) & (a[:, 1] < top(mid_u) - sv / 3)
+    span = np.abs(a[interior, 0] - b[interior, 0])
+    assert np.allclose(span, su)
+    # beams at whole rows in even bays, half a row up in odd bays
+    r = (a[interior, 1] - 0.5 * sv * (bay[interior] % 2)) / sv
+    assert np.allclose(r, np.round(r), atol=1e-9)
+    assert (bay[interior] % 2 == 1).any() and (bay[interior] % 2 == 0).any()
+    # no beam runs on across an interior column: its ends are T-joints, not crosses
+    deg = np.bincount(g.lines.ravel(), minlength=len(g.xy))
+    inner = (g.xy[:, 0] > 1e-9) & (g.xy[:, 0] < 165 - 1e-9) & (g.xy[:, 1] > 1e-9)
+    inner &= top(g.xy[:, 0]) - g.xy[:, 1] > sv
+    assert inner.sum() > 50 and (deg[inner] == 3).all()
+    # member length: about that of the beam-column grid of the same cells
+    rect = rect_grid(snhm, 4.0, 4.0)
+    ratio = lengths(g.xy, g.lines).sum() / lengths(rect.xy, rect.lines).sum()
+    assert 0.97 < ratio < 1.03
     from cellwall.tools.patterns.graph import polygon_areas
 
     assert polygon_areas(g.xy, g.offsets, g.cells).sum() == pytest.approx(snhm.area)
@@ -177,7 +243,7 @@ def test_boundary_tags(snhm):
 
 def test_lean_adds_divisions_with_height(snhm):
     L, lean = 11.0, 0.01
-    g = tri_grid(snhm, L, lean=lean, edge_solution=False)
+    g = tri_grid(snhm, L, lean=lean, edge_solution=False, rows="equilateral")
     h = (165 / 15) * np.sqrt(3) / 2
     for k in (0, 2):  # even rows start on the left edge and end on the right edge
         row = np.sort(g.xy[np.isclose(g.xy[:, 1], k * h) & (g.xy[:, 0] > 118 - 1e-9), 0])
@@ -187,7 +253,7 @@ def test_lean_adds_divisions_with_height(snhm):
 
 
 def test_fit_height_divides_the_height(snhm):
-    g = tri_grid(snhm, 11.0, fit_height=True, edge_solution=False)
+    g = tri_grid(snhm, 11.0, fit_height=True, edge_solution=False, rows="equilateral")
     right = np.unique(np.round(g.xy[np.isclose(g.xy[:, 0], 165.0), 1], 9))
     rows = round(33 / (11 * np.sqrt(3) / 2))
     assert np.allclose(right, np.linspace(0, 33, rows + 1))

@@ -1,9 +1,13 @@
 """Structured grids in the unfolded domain (thesis 6.2, 7.7).
 
 - :func:`tri_grid`: the triangular grid of 6.2.1 (grid size rounded to whole divisions,
-  alternate rows offset by half a size, optional height increment for the wall's lean),
+  rows ("cutting curves") L apart rounded to whole divisions of the height, or
+  equilateral rows; alternate rows offset by half a size, optional height increment for
+  the wall's lean),
   the edge solution of 6.2.3 and the randomness RSc of 6.2.4.
-- :func:`rect_grid`, :func:`brick_grid`: the 'beam-column' and brick-like grids of 7.7.
+- :func:`rect_grid`, :func:`brick_grid`: the 'beam-column' and brick-like grids of 7.7
+  (the brick-like grid: the beam-column grid with its beams offset between neighbouring
+  bays).
 
 All lengths in metres.
 """
@@ -42,12 +46,15 @@ def tri_grid(
     lean: float = 0.0,
     fit_height: bool = False,
     edge_solution: bool = True,
+    rows: str = "L",
 ) -> Grid:
     """Structured triangular grid of size ``size`` (m) over ``domain``.
 
     The length is divided into round(W/size) equal parts (the size is recalculated from
-    them); rows are s*sqrt(3)/2 apart so the triangles are equilateral, or the height is
-    also divided into whole rows with ``fit_height``. ``lean`` (1/m) is the height
+    them). ``rows`` 'L' (thesis 6.2.1: "the distances between different cutting curves
+    were defined by L", rounded to whole divisions of the height): rows H/round(H/size)
+    apart, isosceles triangles; 'equilateral': rows s*sqrt(3)/2 apart, or the height
+    divided into whole rows of about that with ``fit_height``. ``lean`` (1/m) is the height
     increment: row k gets round(W (1 + lean v_k) / size) divisions. Points within s/3 of
     the upper edge are projected onto it, points between s/3 and s/1.5 are moved down by
     s/3, and the boundary gaps are filled with points about s apart. ``rsc`` moves every
@@ -57,10 +64,16 @@ def tri_grid(
     w, hgt = u1 - u0, v1 - v0
     if not size > 0 or not np.isfinite(size):
         raise ValueError("grid size must be > 0")
+    if rows not in ("L", "equilateral"):
+        raise ValueError(f"rows must be 'L' or 'equilateral', got {rows!r}")
+    row_rule = rows
     s = w / max(1, round(w / size))
-    h = s * np.sqrt(3.0) / 2.0
-    if fit_height:
-        h = hgt / max(1, round(hgt / h))
+    if row_rule == "L":
+        h = hgt / max(1, round(hgt / size))
+    else:
+        h = s * np.sqrt(3.0) / 2.0
+        if fit_height:
+            h = hgt / max(1, round(hgt / h))
     nrows = int(np.ceil(hgt / h + 1e-9)) + 1
     pts, rowid = [], []
     for k in range(nrows + 1):
@@ -107,8 +120,17 @@ def tri_grid(
         ok = ~on_b & domain.contains(new)
         xy = np.where(ok[:, None], new, xy)
     off = np.arange(0, 3 * len(tris) + 1, 3, dtype=np.int64)
-    info = {"size": s, "row_height": h, "projected": projected, "moved_down": moved_down}
-    return Grid(xy, triangle_edges(tris), off, tris.ravel(), s, info)
+    lines = triangle_edges(tris)
+    mean = float(np.linalg.norm(xy[lines[:, 0]] - xy[lines[:, 1]], axis=1).mean())
+    info = {
+        "size": s,
+        "row_height": h,
+        "rows": row_rule,
+        "mean_line": mean,
+        "projected": projected,
+        "moved_down": moved_down,
+    }
+    return Grid(xy, lines, off, tris.ravel(), s, info)
 
 
 def structured_triangles(xy, rows, regular, size, domain: Domain) -> np.ndarray:
@@ -305,9 +327,23 @@ def rect_grid(domain: Domain, size_u: float = 5.0, size_v: float = 5.0) -> Grid:
     return _line_grid(domain, segs, lattice, on, min(su, sv), {"size_u": su, "size_v": sv})
 
 
-def brick_grid(domain: Domain, size_u: float = 5.0, size_v: float = 2.5) -> Grid:
-    """Brick-like grid (7.7): continuous rows, vertical members of each course offset by
-    half a brick from the course below."""
+def brick_grid(
+    domain: Domain, size_u: float = 5.0, size_v: float = 2.5, continuous: str = "columns"
+) -> Grid:
+    """Brick-like grid (7.7: a "discontinue rectangular grid", "breaking the continuity of
+    the horizontal components").
+
+    ``continuous`` 'columns' (the thesis's reading): the beam-column grid of
+    :func:`rect_grid` with continuous columns ``size_u`` apart and, in every bay between
+    two columns, beams ``size_v`` apart, those of neighbouring bays offset by half a row,
+    so no horizontal member runs on across a column. 'rows': continuous rows ``size_v``
+    apart with the vertical members of each course offset by half a brick from the course
+    below (a masonry bond).
+    """
+    if continuous not in ("columns", "rows"):
+        raise ValueError(f"continuous must be 'columns' or 'rows', got {continuous!r}")
+    if continuous == "columns":
+        return _brick_columns(domain, size_u, size_v)
     u0, v0, u1, v1 = domain.bounds
     su = (u1 - u0) / max(1, round((u1 - u0) / size_u))
     sv = (v1 - v0) / max(1, round((v1 - v0) / size_v))
@@ -334,7 +370,40 @@ def brick_grid(domain: Domain, size_u: float = 5.0, size_v: float = 2.5) -> Grid
         np.vstack(lat),
         [np.concatenate(on_row), np.concatenate(on_seg)],
         min(su, sv),
-        {"size_u": su, "size_v": sv},
+        {"size_u": su, "size_v": sv, "continuous": "rows"},
+    )
+
+
+def _brick_columns(domain: Domain, size_u: float, size_v: float) -> Grid:
+    """Continuous columns; the beams of odd bays half a row above those of even bays."""
+    u0, v0, u1, v1 = domain.bounds
+    su = (u1 - u0) / max(1, round((u1 - u0) / size_u))
+    sv = (v1 - v0) / max(1, round((v1 - v0) / size_v))
+    us = u0 + su * np.arange(round((u1 - u0) / su) + 1)
+    big = domain.scale
+    cols = np.column_stack([us, np.full(len(us), v0 - big), us, np.full(len(us), v1 + big)])
+    segs, lat, on_col, on_seg = [cols], [], [], []
+    nseg = len(us)
+    nv = round((v1 - v0) / sv)
+    for k in range(len(us) - 1):
+        off = 0.5 * sv * (k % 2)
+        v = v0 + off + sv * np.arange(nv + 1)
+        v = v[v <= v1 + 1e-9 * domain.scale]
+        n = len(v)
+        segs.append(np.column_stack([np.full(n, us[k]), v, np.full(n, us[k + 1]), v]))
+        ids = nseg + np.arange(n)
+        nseg += n
+        for kk in (k, k + 1):
+            lat.append(np.column_stack([np.full(n, us[kk]), v]))
+            on_col.append(np.full(n, kk))
+            on_seg.append(ids)
+    return _line_grid(
+        domain,
+        np.vstack(segs),
+        np.vstack(lat),
+        [np.concatenate(on_col), np.concatenate(on_seg)],
+        min(su, sv),
+        {"size_u": su, "size_v": sv, "continuous": "columns"},
     )
 
 
