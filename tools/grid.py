@@ -126,8 +126,19 @@ def tri(
     lean: Annotated[
         float, typer.Option("--lean", help="Height increment of the row divisions (1/m).")
     ] = 0.0,
+    rows: Annotated[
+        str,
+        typer.Option(
+            "--rows",
+            help="Row spacing: 'L' (thesis 6.2.1: the cutting curves L apart, rounded to "
+            "whole divisions of the height) or 'equilateral' (L*sqrt(3)/2). Default L.",
+        ),
+    ] = "L",
     fit_height: Annotated[
-        bool, typer.Option("--fit-height", help="Also divide the height into whole rows.")
+        bool,
+        typer.Option(
+            "--fit-height", help="With --rows equilateral: divide the height into whole rows."
+        ),
     ] = False,
     no_edge: Annotated[
         bool, typer.Option("--no-edge-solution", help="Trim at the top edge instead.")
@@ -149,7 +160,11 @@ def tri(
     from cellwall.tools.patterns.structured import tri_grid
 
     src, dom = _domain(input)
-    g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge)
+    if rows not in ("L", "equilateral"):
+        from cellwall.formats.errors import InputError
+
+        raise InputError(f"--rows must be L or equilateral, got {rows!r}")
+    g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge, rows=rows)
     m = pattern_model(
         dom,
         g.xy,
@@ -157,13 +172,18 @@ def tri(
         g.offsets,
         g.cells,
         src,
-        meta={"pattern": "tri", "grid_size": repr(g.size)},
+        meta={
+            "pattern": "tri",
+            "grid_size": repr(g.size),
+            "row_height": repr(g.info["row_height"]),
+        },
     )
     _finish(
         m,
         output,
         to,
-        f"tri grid L = {g.size:.6g} m (rounded from {size:g}), {len(g.xy)} points, "
+        f"tri grid L = {g.size:.6g} m (rounded from {size:g}), rows {g.info['row_height']:.6g} m "
+        f"apart ({rows}), mean line {g.info['mean_line']:.4g} m, {len(g.xy)} points, "
         f"{g.info['projected']} projected to / {g.info['moved_down']} moved down from the top edge",
     )
 
@@ -189,7 +209,18 @@ def rect(
 def brick(
     input: DomainArg = None,
     size_u: Annotated[float, typer.Option("--size-u", help="Brick length (m).")] = 5.0,
-    size_v: Annotated[float, typer.Option("--size-v", help="Course height (m).")] = 2.5,
+    size_v: Annotated[
+        float, typer.Option("--size-v", help="Beam spacing in a bay, or course height (m).")
+    ] = 2.5,
+    continuous: Annotated[
+        str,
+        typer.Option(
+            "--continuous",
+            help="'columns' (thesis 7.7: the beam-column grid with the beams of "
+            "neighbouring bays offset by half --size-v) or 'rows' (continuous rows, "
+            "verticals offset by half --size-u). Default columns.",
+        ),
+    ] = "columns",
     output: cli.OutputOpt = None,
     to: cli.ToOpt = None,
     quiet: cli.QuietOpt = False,
@@ -197,10 +228,14 @@ def brick(
     version: cli.VersionOpt = None,
 ) -> None:
     cli.setup(quiet, verbose)
-    _rectangular("brick", input, size_u, size_v, output, to)
+    if continuous not in ("columns", "rows"):
+        from cellwall.formats.errors import InputError
+
+        raise InputError(f"--continuous must be columns or rows, got {continuous!r}")
+    _rectangular("brick", input, size_u, size_v, output, to, continuous=continuous)
 
 
-def _rectangular(pattern: str, input, size_u: float, size_v: float, output, to) -> None:
+def _rectangular(pattern: str, input, size_u: float, size_v: float, output, to, **kw) -> None:
     """The rect and brick grids: build, wrap as a pattern model, write."""
     _check_positive("--size-u", size_u)
     _check_positive("--size-v", size_v)
@@ -208,13 +243,15 @@ def _rectangular(pattern: str, input, size_u: float, size_v: float, output, to) 
     from cellwall.tools.patterns.model_io import pattern_model
 
     src, dom = _domain(input)
-    g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v)
+    g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v, **kw)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": pattern})
     _finish(
         m,
         output,
         to,
-        f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
+        f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m"
+        + (f" (continuous {kw['continuous']})" if "continuous" in kw else "")
+        + f", {len(g.xy)} points",
     )
 
 

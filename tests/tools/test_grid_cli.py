@@ -120,3 +120,16 @@ def test_help_is_fast():
     )
     assert r.returncode == 0
     assert "numpy" not in r.stderr and "scipy" not in r.stderr
+
+
+def test_tri_reports_the_row_spacing_and_mean_line(tmp_path):
+    # thesis 6.2.1: rows L apart, rounded to whole divisions of the 33 m height
+    out = tmp_path / "g.txt"
+    r = run("tri", "--size", "8", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert f"rows {33 / round(33 / 8):.6g} m apart (L)" in r.stderr
+    assert "mean line" in r.stderr
+    r = run("tri", "--size", "8", "--rows", "equilateral", "-o", str(out))
+    assert r.returncode == 0 and "(equilateral)" in r.stderr
+    r = run("tri", "--rows", "square", "-o", str(out))
+    assert r.returncode == 2 and "--rows must be" in r.stderr

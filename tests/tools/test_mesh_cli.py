@@ -105,7 +105,7 @@ def test_clean_removes_short_lines(tmp_path, cvt_model):
 
 def test_insert_triangles_closed_form(tmp_path, wall):
     tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "9", wall, "-o", tri, prog="grid")
+    ok("tri", "--size", "9", "--rows", "equilateral", wall, "-o", tri, prog="grid")
     hexo = tmp_path / "hex.txt"
     ok("hex", tri, "-o", hexo)
     m = loads(hexo.read_text())
@@ -131,7 +131,7 @@ def test_insert_triangles_closed_form(tmp_path, wall):
 
 def test_double_up_closed_form(tmp_path, wall):
     tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "11", wall, "-o", tri, prog="grid")
+    ok("tri", "--size", "11", "--rows", "equilateral", wall, "-o", tri, prog="grid")
     hexo = tmp_path / "hex.txt"
     ok("hex", tri, "-o", hexo)
     m = loads(hexo.read_text())
