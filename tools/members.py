@@ -175,7 +175,7 @@ def members(
         ),
     )
     out = A.write_results(an, crit)
-    groups = group_table(an, thickness)
+    groups = group_table(an, thickness, case)
     out.tables["member_groups"] = groups
     cli.info("groups:\n" + groups_text(groups))
     cli.info("summary:\n" + summary_text(out.tables["summary"]))
@@ -194,7 +194,9 @@ def _uniform_start(model, default):
     return specs[0] if len(specs) == 1 else default
 
 
-def group_table(an, thickness):
+def group_table(an, thickness, case="ULS"):
+    """One row per wall thickness: lines, length (m), steel (t) and the largest von Mises
+    stress (MPa) of its lines under ``case`` (the design case, ULS by default)."""
     import numpy as np
 
     from cellwall.formats.model import Table
@@ -204,7 +206,7 @@ def group_table(an, thickness):
     length = np.linalg.norm(x[e[:, 1]] - x[e[:, 0]], axis=1)
     A_ = an.frame.section_properties()["A"]
     mass = A_ * length * an.frame.material.density / 1000
-    vm = an.stresses[next(iter(an.stresses))].max
+    vm = an.stresses[case].max
     uniq = np.unique(thickness)[::-1]
     rows = {"t_mm": [], "lines": [], "length_m": [], "steel_t": [], "max_von_mises": []}
     for t in uniq:

@@ -93,6 +93,12 @@ def test_cli_members_and_report(tmp_path):
     g = out.tables["member_groups"]
     assert g["lines"].sum() == len(out.lines)
     assert "member design" in r.stderr and "groups" in r.stderr
+    # the groups' "max von Mises" is the design case's (ULS), not the first load case's
+    st = out.tables["stresses"]
+    uls = st["von_mises"][st["case"] == "ULS"]
+    l1 = st["von_mises"][st["case"] == "L1"]
+    assert g["max_von_mises"].max() == pytest.approx(uls.max(), rel=1e-9)
+    assert uls.max() > 1.5 * l1.max()
     import ezdxf
     from openpyxl import load_workbook
 
