@@ -154,3 +154,12 @@ def test_cli_match_weight(tmp_path):
     ref_w = loads(ref.read_text()).tables["summary"]["steel_t"][0]
     assert out.tables["summary"]["steel_t"][0] == pytest.approx(ref_w, rel=1e-9)
     assert out.tables["sections"]["t"][0] == pytest.approx(0.012, rel=1e-9)
+
+
+def test_without_the_start_candidate_only_the_given_thicknesses_are_used():
+    # thesis 7.6.3: four groups t = 24/18/14/8 mm by local beam stress; the start 20 mm
+    # is no group of its own
+    s = M.SizingSettings(allowable=60.0, start_candidate=False)
+    res = M.size_members(wall(), START, s)
+    assert set(np.unique(res.thickness).tolist()) <= {0.024, 0.018, 0.014, 0.008}
+    assert np.nanmax(res.analysis.stresses["ULS"].max) <= 60.0

@@ -41,6 +41,9 @@ class SizingSettings:
     n_modes: int = 2
     stations: int = 5
     convention: str = "thin_walled"
+    # the uniform start thickness is a candidate too (sizing never goes above it); off:
+    # only the given candidates (the thesis's groups 24/18/14/8 or 22/14/8 mm, 7.6.3)
+    start_candidate: bool = True
 
 
 @dataclass
@@ -144,7 +147,8 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
     start_weight = _weight(an)
     start_passes = _passes(an, s)
     # the uniform start is a candidate too: sizing never needs to go above it
-    cands = sorted(set(cands) | set(np.unique(t_start).tolist()))
+    if s.start_candidate:
+        cands = sorted(set(cands) | set(np.unique(t_start).tolist()))
     res = SizingResult(an, t_start, start_weight=start_weight, start_passes=start_passes)
     res.iterations.append(
         Iteration(
@@ -192,7 +196,7 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
         history = [t]
         res.note = f"buckling governs: thinnest candidate raised to {cands[lowest] * 1000:g} mm"
     res.analysis, res.thickness = an, history[-1]
-    if start_passes and _weight(an) > start_weight:
+    if s.start_candidate and start_passes and _weight(an) > start_weight:
         res.note = "the uniform start passes and is lighter: kept"
         res.analysis = _analyse(model, start.specs, start.section_index, s)
         res.thickness = t_start
