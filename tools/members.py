@@ -55,6 +55,14 @@ def members(
     stress: Annotated[str, typer.Option(help="Stress convention: thin-walled or gsa.")] = (
         "thin-walled"
     ),
+    start_candidate: Annotated[
+        bool,
+        typer.Option(
+            help="Keep the start thickness (--t or the model's) as a candidate, so a "
+            "passing uniform start never gets heavier; --no-start-candidate: only "
+            "--thicknesses (the thesis's groups). Default on.",
+        ),
+    ] = True,
     match_weight: Annotated[
         str | None,
         typer.Option(
@@ -106,6 +114,7 @@ def members(
         regions=regions,
         region_axis=region_axis,
         convention="gsa" if stress == "gsa" else "thin_walled",
+        start_candidate=start_candidate,
     )
     model = cli.read_input(input, from_)
     prepare_supports(model, None)
