@@ -12,9 +12,10 @@ app = cli.make_app("cw-compare")
 
 HELP = """Collect solved models into one comparison table: one row per model with its
 pattern and parameters (from the model's provenance), node and line counts, mean line
-length, glass thickness, load totals L1..L5, max |U| and |Uz| under ULS, max von Mises,
-buckling factor and steel weight. Writes CSV (-o, stdout when piped) and optionally a
-markdown table (--md). Units: m, kN, MPa, t."""
+length, glass thickness, load totals L1..L5, max |U|, |Uz| and horizontal |Uh| =
+sqrt(Ux^2 + Uy^2) under ULS (each the largest over the nodes, not necessarily at one
+node), max von Mises, buckling factor and steel weight. Writes CSV (-o, stdout when
+piped) and optionally a markdown table (--md). Units: m, kN, MPa, t."""
 
 SKIP = ("-o", "--output", "-q", "--quiet", "-v", "--verbose", "-")
 
@@ -33,6 +34,7 @@ COLUMNS = [
     ("L5_kN", "kN"),
     ("max_U_mm", "mm"),
     ("max_Uz_mm", "mm"),
+    ("max_Uh_mm", "mm"),
     ("max_vm_MPa", "MPa"),
     ("buckling", ""),
     ("steel_t", "t"),
@@ -86,6 +88,12 @@ def row(model, name: str, case: str = "ULS") -> dict[str, object]:
             k = cases.index(case)
             r["max_U_mm"] = round(float(s["max_u"][k]) * 1000, 2)
             r["max_Uz_mm"] = round(float(s["max_uz"][k]) * 1000, 2)
+            d = model.tables.get("displacements")
+            if d is not None and len(d):
+                sel = d["case"] == case
+                if sel.any():
+                    uh = np.hypot(d["ux"][sel], d["uy"][sel])
+                    r["max_Uh_mm"] = round(float(uh.max()) * 1000, 2)
             r["max_vm_MPa"] = round(float(s["max_von_mises"][k]), 1)
             b = float(s["buckling_factor"][k])
             r["buckling"] = round(b, 3) if np.isfinite(b) else ""

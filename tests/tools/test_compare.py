@@ -40,4 +40,7 @@ def test_rows_come_from_the_summary_and_provenance(tmp_path):
     assert float(row["mean_line_m"]) == 2.0
     assert float(row["glass_mm"]) == round(2 / 150 * 1000, 2)
     assert row["sections"] == "RHS600x20"
+    # the largest |U| is bounded by the largest horizontal and vertical parts
+    u, uh, uz = (float(row[c]) for c in ("max_U_mm", "max_Uh_mm", "max_Uz_mm"))
+    assert max(uh, uz) <= u + 0.01 and u <= np.hypot(uh, uz) + 0.01
     assert (tmp_path / "t.md").read_text().startswith("| model |")
