@@ -11,8 +11,17 @@
   its dual Voronoi edge, so no lines cross.
 - :func:`collapse_short`: collapse lines shorter than a fraction of the local size.
 
-All take and return plain arrays (points (n, 2), lines (m, 2) rows); the cells are traced
-again from the lines (:func:`cellwall.tools.patterns.graph.faces`).
+All take and return plain arrays (points (n, d), lines (m, 2) rows); the cells are traced
+again from the lines (:func:`cellwall.tools.patterns.graph.faces`). The first two columns
+of the points are the plan of the pattern (the domain's u, v), which orders and orients;
+further columns (the mapped x, y, z) are carried along: every new point is an affine
+combination of points of one planar face (a point on a line, a cell centroid, thirds of
+fan triangles, a site in its cell's plane), so a mapped wall whose cells are planar keeps
+them planar.
+
+:func:`added_length_insert`, :func:`added_length_double` and :func:`select_by_budget`
+size a selection by the member length it adds (the equal-weight wall thickness follows
+from it: t_eq ~ t x L / (L + added), thesis 7.5.2).
 """
 
 from __future__ import annotations
@@ -80,7 +89,13 @@ def _compact(xy, lines, keep):
 
 
 def double_up(xy, lines, offsets, cells, selected: np.ndarray, tol: float):
-    """Subdivide the selected cells (rows of ``offsets``) into hexagons of a third size."""
+    """Subdivide the selected cells (rows of ``offsets``) into hexagons of a third size.
+
+    In the plan (2 columns) the fans of neighbouring selected cells are one triangle mesh,
+    so a hexagon closes around a vertex the cells share. With mapped columns (more than 2)
+    every cell is subdivided on its own (its corners close in its own plane), so a planar
+    cell gives planar pieces.
+    """
     from .graph import select_rows
     from .hexagons import hexagons
 
@@ -90,13 +105,19 @@ def double_up(xy, lines, offsets, cells, selected: np.ndarray, tol: float):
     ab, row = cell_edges(off, vals)
     counts = np.diff(off)
     sums = np.column_stack(
-        [np.bincount(row, weights=xy[vals, 0]), np.bincount(row, weights=xy[vals, 1])]
+        [np.bincount(row, weights=xy[vals, k], minlength=len(counts)) for k in range(xy.shape[1])]
     )
     cen = sums / counts[:, None]
-    base = len(xy)
-    pts = np.vstack([xy, cen])
-    tris = np.column_stack([base + row, ab[:, 0], ab[:, 1]])
-    # counter-clockwise fans
+    if xy.shape[1] > 2:  # each cell with its own copies of its vertices
+        own, _ = cell_edges(off, np.arange(len(vals)))
+        base = len(vals)
+        pts = np.vstack([xy[vals], cen])
+        tris = np.column_stack([base + row, own[:, 0], own[:, 1]])
+    else:
+        base = len(xy)
+        pts = np.vstack([xy, cen])
+        tris = np.column_stack([base + row, ab[:, 0], ab[:, 1]])
+    # counter-clockwise fans in the plan
     p0, p1, p2 = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
     cr = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (
         p2[:, 0] - p0[:, 0]
@@ -111,8 +132,9 @@ def double_up(xy, lines, offsets, cells, selected: np.ndarray, tol: float):
 
 
 def combine(xy, lines, offsets, cells, sites: np.ndarray, selected: np.ndarray, on_boundary):
-    """Add the Delaunay segments between adjacent selected cells' ``sites`` (k, 2), each
-    split at its crossing with the shared Voronoi edge. Returns (xy, lines, skipped)."""
+    """Add the Delaunay segments between adjacent selected cells' ``sites`` (k, d: the
+    plan u, v first, as ``xy``), each split at its crossing with the shared Voronoi edge
+    (the crossing found in the plan, placed on the edge). Returns (xy, lines, skipped)."""
     keep = np.zeros(len(offsets) - 1, bool)
     keep[selected] = True
     keep &= ~on_boundary
@@ -125,8 +147,8 @@ def combine(xy, lines, offsets, cells, sites: np.ndarray, selected: np.ndarray, 
     pair = np.flatnonzero((key[1:] == key[:-1]).all(axis=1))
     e = key[pair]
     ra, rb = row[pair], row[pair + 1]
-    sa, sb = sites[ra], sites[rb]
-    p, q = xy[e[:, 0]], xy[e[:, 1]]
+    sa, sb = sites[ra, :2], sites[rb, :2]
+    p, q = xy[e[:, 0], :2], xy[e[:, 1], :2]
     r, s = sb - sa, q - p
     den = r[:, 0] * s[:, 1] - r[:, 1] * s[:, 0]
     qp = p - sa
@@ -134,8 +156,10 @@ def combine(xy, lines, offsets, cells, sites: np.ndarray, selected: np.ndarray, 
         t = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / den
         w = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / den
     ok = (np.abs(den) > 1e-15) & (t > 1e-9) & (t < 1 - 1e-9) & (w > 1e-9) & (w < 1 - 1e-9)
-    e, ra, rb, t = e[ok], ra[ok], rb[ok], t[ok]
-    x = sites[ra] + t[:, None] * (sites[rb] - sites[ra])
+    e, ra, rb, w = e[ok], ra[ok], rb[ok], w[ok]
+    # on the shared edge (a line of both cells; the same point as on the site segment in
+    # the plan)
+    x = xy[e[:, 0]] + w[:, None] * (xy[e[:, 1]] - xy[e[:, 0]])
     n = len(xy)
     used_sites = np.unique(np.concatenate([ra, rb]))
     site_node = np.full(len(offsets) - 1, -1, np.int64)
@@ -153,6 +177,105 @@ def combine(xy, lines, offsets, cells, sites: np.ndarray, selected: np.ndarray, 
         ]
     )
     return allxy, unique_edges(new), int((~ok).sum())
+
+
+def sites_in_cell_planes(
+    xyz: np.ndarray, uv: np.ndarray, offsets, cells, site_uv: np.ndarray
+) -> np.ndarray:
+    """3-D positions (k, 3) of the cells' sites given in the plan (k, 2): the affine map
+    from the cell's vertex plan coordinates to their 3-D positions (least squares) applied
+    to the site, then projected onto the cell's plane (through its vertex mean, normal its
+    vector area), so a site lies in the plane of a planar cell."""
+    from .graph import cell_edges
+
+    counts = np.diff(offsets)
+    row = np.repeat(np.arange(len(counts)), counts)
+    a = np.column_stack([uv[cells], np.ones(len(cells))])  # (v, 3)
+    ata = np.zeros((len(counts), 3, 3))
+    atx = np.zeros((len(counts), 3, 3))
+    np.add.at(ata, row, a[:, :, None] * a[:, None, :])
+    np.add.at(atx, row, a[:, :, None] * xyz[cells][:, None, :])
+    ata += 1e-12 * np.trace(ata, axis1=1, axis2=2)[:, None, None] * np.eye(3)
+    coef = np.linalg.solve(ata, atx)  # (c, 3, 3): [u v 1] -> xyz
+    s = np.column_stack([site_uv, np.ones(len(site_uv))])
+    p = np.einsum("ck,ckj->cj", s, coef)
+    mean = np.zeros((len(counts), 3))
+    np.add.at(mean, row, xyz[cells])
+    mean /= counts[:, None]
+    ab, erow = cell_edges(offsets, cells)
+    va = np.zeros((len(counts), 3))
+    np.add.at(va, erow, np.cross(xyz[ab[:, 0]], xyz[ab[:, 1]]))
+    n = va / np.maximum(np.linalg.norm(va, axis=1, keepdims=True), 1e-300)
+    return p - ((p - mean) * n).sum(axis=1, keepdims=True) * n
+
+
+def added_length_insert(xy, lines, nodes: np.ndarray, cut: float = 1.0 / 3.0) -> np.ndarray:
+    """Member length (m) that cutting out each of ``nodes`` adds: the polygon of points
+    ``cut`` along its lines (in angle order in the plan) less ``cut`` of every line."""
+    lines = np.asarray(lines, np.int64)
+    ends = np.concatenate([lines[:, 0], lines[:, 1]])
+    other = np.concatenate([lines[:, 1], lines[:, 0]])
+    pos = np.full(len(xy), -1)
+    pos[nodes] = np.arange(len(nodes))
+    hit = pos[ends] >= 0
+    s, o = ends[hit], other[hit]
+    d = xy[o] - xy[s]
+    cutlen = cut * np.linalg.norm(d, axis=1)
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    order = np.lexsort((ang, s))
+    ss, pts = s[order], (xy[s] + cut * d)[order]
+    first = np.r_[True, ss[1:] != ss[:-1]]
+    start = np.maximum.accumulate(np.where(first, np.arange(len(ss)), 0))
+    last = np.r_[ss[1:] != ss[:-1], True]
+    nxt = np.where(last, start, np.arange(len(ss)) + 1)
+    side = np.linalg.norm(pts[nxt] - pts, axis=1)
+    counts = np.bincount(ss, minlength=len(xy))
+    side[counts[ss] < 3] = 0.0
+    out = np.bincount(pos[ss], weights=side, minlength=len(nodes))
+    out -= np.bincount(pos[s], weights=cutlen, minlength=len(nodes))
+    return out
+
+
+def added_length_double(xy, offsets, cells, selected: np.ndarray) -> np.ndarray:
+    """Member length (m) that doubling up each selected cell adds: a third of its outline
+    (the corner cuts of the fan triangles) plus the spokes from its centroid to its
+    vertices (their middle thirds and the cuts beside them); 8 a for a regular hexagon of
+    edge a."""
+    from .graph import cell_edges, select_rows
+
+    keep = np.zeros(len(offsets) - 1, bool)
+    keep[selected] = True
+    off, vals = select_rows(offsets, cells, keep)
+    counts = np.diff(off)
+    row = np.repeat(np.arange(len(counts)), counts)
+    cen = (
+        np.column_stack(
+            [
+                np.bincount(row, weights=xy[vals, k], minlength=len(counts))
+                for k in range(xy.shape[1])
+            ]
+        )
+        / counts[:, None]
+    )
+    ab, erow = cell_edges(off, vals)
+    outline = np.bincount(erow, np.linalg.norm(xy[ab[:, 1]] - xy[ab[:, 0]], axis=1), len(counts))
+    spokes = np.bincount(row, np.linalg.norm(xy[vals] - cen[row], axis=1), len(counts))
+    return outline / 3.0 + spokes
+
+
+def select_by_budget(score: np.ndarray, added: np.ndarray, budget: float) -> np.ndarray:
+    """Mask of the items of highest ``score`` whose ``added`` lengths (m) sum to
+    ``budget`` (m): in order of score, items are taken while the sum stays within the
+    budget or is nearer to it with the item than without."""
+    order = np.argsort(-score, kind="stable")
+    total = np.cumsum(added[order])
+    before = total - added[order]
+    take = (total <= budget) | (np.abs(total - budget) < np.abs(before - budget))
+    # a prefix: stop at the first item not taken
+    n = int(np.argmin(take)) if not take.all() else len(take)
+    mask = np.zeros(len(score), bool)
+    mask[order[:n]] = True
+    return mask
 
 
 def collapse_short(
