@@ -28,7 +28,7 @@ def wall(roof_dead: float = 24.0):
 START = SectionSpec(name="RHS600x20", D=0.6, B=0.6, t=0.02)
 
 
-@pytest.mark.parametrize("method", ["stress", "region", "line"])
+@pytest.mark.parametrize("method", ["stress", "region", "line", "zone"])
 def test_sizing_converges_and_every_group_meets_the_criteria(method):
     s = M.SizingSettings(method=method, allowable=60.0, buckling_min=6.0, regions=2)
     res = M.size_members(wall(), START, s)
@@ -163,3 +163,16 @@ def test_without_the_start_candidate_only_the_given_thicknesses_are_used():
     res = M.size_members(wall(), START, s)
     assert set(np.unique(res.thickness).tolist()) <= {0.024, 0.018, 0.014, 0.008}
     assert np.nanmax(res.analysis.stresses["ULS"].max) <= 60.0
+
+
+def test_zones_cover_the_lines_next_to_a_demanding_line():
+    # method zone: a line takes the thickest need among the lines sharing a node with it
+    s = M.SizingSettings(method="stress", allowable=60.0, start_candidate=False, max_iter=1)
+    an = M.size_members(wall(), START, s).analysis
+    cands = sorted(s.candidates)
+    need = M._choose(an, cands, s)
+    zone = M._choose(an, cands, M.SizingSettings(method="zone", allowable=60.0))
+    e = an.frame.elements
+    for k in range(len(e)):
+        touch = np.isin(e[:, 0], e[k]) | np.isin(e[:, 1], e[k])
+        assert zone[k] == need[touch].max()

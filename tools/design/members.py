@@ -2,8 +2,10 @@
 
 Sizing keeps the RHS outer size (D, B) and chooses the wall thickness t from a candidate
 list, lightest sufficient first (as a cross-section optimiser does): with the internal
-forces of the current analysis, each line (method ``line`` / ``stress``) or each region
-(method ``region``) takes the thinnest candidate whose von Mises stress stays within the
+forces of the current analysis, each line (method ``line`` / ``stress``), each band of the
+wall (method ``region``) or each zone around the demanding lines (method ``zone``: a
+line's need spread over ``zone_rings`` rings of its neighbours, the thesis's "uniform
+regions" of 7.6.3) takes the thinnest candidate whose von Mises stress stays within the
 allowable; the wall is re-analysed and the choice repeated until no line changes, an
 assignment repeats (oscillation: the thicker of the cycling choices is kept), or the
 iteration cap is reached. Then the buckling factor is checked; while it is below the
@@ -44,6 +46,7 @@ class SizingSettings:
     # the uniform start thickness is a candidate too (sizing never goes above it); off:
     # only the given candidates (the thesis's groups 24/18/14/8 or 22/14/8 mm, 7.6.3)
     start_candidate: bool = True
+    zone_rings: int = 1  # method zone: rings of neighbouring lines a demand spreads over
 
 
 @dataclass
@@ -129,8 +132,8 @@ def _buckling(an: A.Analysis, case: str) -> float:
 
 def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None) -> SizingResult:
     """Choose wall thicknesses by groups (see the module docstring)."""
-    if s.method not in ("stress", "line", "region"):
-        raise InputError(f"--method must be stress, line or region, got {s.method!r}")
+    if s.method not in ("stress", "line", "region", "zone"):
+        raise InputError(f"--method must be stress, line, region or zone, got {s.method!r}")
     cands = sorted({float(t) for t in s.candidates})
     if not cands or min(cands) <= 0:
         raise InputError("candidate thicknesses must be > 0")
@@ -219,7 +222,24 @@ def _choose(an: A.Analysis, cands: list[float], s: SizingSettings) -> np.ndarray
             ok_region[:, r] = ok[:, label == r].all(axis=1) if (label == r).any() else True
         ok = ok_region[:, label]
     first = np.where(ok.any(axis=0), ok.argmax(axis=0), len(cands) - 1)
+    if s.method == "zone":
+        first = _grow_zones(an, first, s.zone_rings)
     return np.asarray(cands)[first].reshape(m)
+
+
+def _grow_zones(an: A.Analysis, index: np.ndarray, rings: int) -> np.ndarray:
+    """Every line takes the largest candidate index of the lines within ``rings`` rings
+    of shared nodes: the lines of each profile form regions of the wall around the
+    demanding lines (a line never gets less than it needs)."""
+    e = an.frame.elements
+    n = len(an.frame.nodes)
+    out = index.copy()
+    for _ in range(rings):
+        node = np.zeros(n, out.dtype)
+        np.maximum.at(node, e[:, 0], out)
+        np.maximum.at(node, e[:, 1], out)
+        out = np.maximum(node[e[:, 0]], node[e[:, 1]])
+    return out
 
 
 def region_labels(an: A.Analysis, n: int, axis: str) -> np.ndarray:
