@@ -18,6 +18,8 @@ smallest uniform section that still passes (the design principle of thesis 7.7).
                  within the allowable (groups by stress range), iterated with re-analysis
 --method region  the wall is cut into --regions bands along --region-axis; each band
                  takes the thinnest candidate sufficient for all its lines
+--method zone    as stress, then every line takes the thickest need of the lines sharing
+                 a node with it: regions of one profile around the demanding lines
 --method line    as stress, from a 1 mm ladder between the thinnest and thickest candidate
 --uniform        scale the uniform section (D/t fixed) down until a criterion fails
 
@@ -35,7 +37,9 @@ def members(
     output: cli.OutputOpt = None,
     from_: cli.FromOpt = None,
     to: cli.ToOpt = None,
-    method: Annotated[str, typer.Option(help="stress, region or line.")] = "stress",
+    method: Annotated[
+        str, typer.Option(help="stress, region, zone or line (see above). Default stress.")
+    ] = "stress",
     thicknesses: Annotated[
         str, typer.Option(help="Candidate wall thicknesses in mm, comma separated.")
     ] = "24,18,14,8",
