@@ -46,7 +46,7 @@ while [ "$k" -lt "$ITER" ]; do
     step "it$k-mesh" cw-mesh cvt "it${k}_grid.txt" -o "it${k}_pattern.txt"
     step "it$k-clean" cw-mesh clean "it${k}_pattern.txt" -o "it${k}_pattern.txt"
     step "it$k-map" cw-uvmap "it${k}_pattern.txt" --surface 0_surface.txt -o "it${k}_wall.txt"
-    step "it$k-loads" cw-loads "it${k}_wall.txt" -o "it${k}_loaded.txt"
+    step "it$k-loads" cw-loads "it${k}_wall.txt" "${LOADS[@]}" -o "it${k}_loaded.txt"
     step "it$k-solve" cw-solve "it${k}_loaded.txt" -o "it${k}_solved.txt"
     step "it$k-design" cw-members "it${k}_loaded.txt" -o "it${k}_designed.txt"
     w=$(weights "it${k}_designed.txt")

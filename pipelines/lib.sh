@@ -38,6 +38,12 @@ finish() {
     fi
 }
 
+# The load options of the thesis's studies (7.4): glass = nominal edge length / 150 (the
+# default of cw-loads), facade area per node by the regular-hexagon rule 1.3 L^2, wind
+# into the opening on the faces it meets. A study may set LOADS before calling chain,
+# e.g. LOADS=(--glass-thickness 0.0267 --glass-area cells) for one glass for all models.
+LOADS=(--glass-area hex)
+
 # chain NAME GRID_ARGS... -- MESH_ARGS... : surface 0_surface.txt must exist in the folder;
 # writes NAME_pattern.txt, NAME_wall.txt, NAME_loaded.txt (mesh step skipped when empty).
 # Hexagons are built on the mapped triangles (planar); other patterns are made in the
@@ -55,7 +61,7 @@ chain() {
         step "$name-map" cw-uvmap "${name}_grid.txt" --surface 0_surface.txt -o "${name}_tri.txt"
         step "$name-mesh" cw-mesh hex "${name}_tri.txt" "${mesh[@]:1}" -o "${name}_wall.txt"
         cp "${name}_wall.txt" "${name}_pattern.txt"
-        step "$name-loads" cw-loads "${name}_wall.txt" -o "${name}_loaded.txt"
+        step "$name-loads" cw-loads "${name}_wall.txt" "${LOADS[@]}" -o "${name}_loaded.txt"
         return
     fi
     if [ ${#mesh[@]} -gt 0 ]; then
@@ -68,5 +74,5 @@ chain() {
         cp "${name}_grid.txt" "${name}_pattern.txt"
     fi
     step "$name-map" cw-uvmap "${name}_pattern.txt" --surface 0_surface.txt -o "${name}_wall.txt"
-    step "$name-loads" cw-loads "${name}_wall.txt" -o "${name}_loaded.txt"
+    step "$name-loads" cw-loads "${name}_wall.txt" "${LOADS[@]}" -o "${name}_loaded.txt"
 }

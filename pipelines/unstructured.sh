@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Thesis 7.5.3: unstructured Voronoi walls from a region size field:
+# Thesis 7.5.3: unstructured Voronoi walls from a region size field (loads of 7.4 with
+# each model's nominal edge length, facade 1.3 L^2 per node):
 #   pattern 1: cell size 8 m, 6 m in the high central part (D = 6-8 m);
 #   pattern 2: cell size 7 m, 5 m in the high central part (D = 5-7 m),
 #     2a with the self-weight of pattern 1, 2b with the RHS wall reduced to 16 mm.
