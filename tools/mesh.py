@@ -37,6 +37,16 @@ SelField = Annotated[
         "--select-field", metavar="EXPR", help="Select by a results field: 'vm>300' (MPa)."
     ),
 ]
+SelTop = Annotated[
+    str | None,
+    typer.Option(
+        "--select-top",
+        metavar="FIELD:FRACTION",
+        help="Select by a results field, highest first, until the modification adds "
+        "FRACTION of the model's member length: 'vm:0.08' (thesis 7.5.2: the "
+        "equal-weight wall thickness is then about t / (1 + FRACTION)).",
+    ),
+]
 SelResults = Annotated[
     str | None,
     typer.Option(
@@ -437,6 +447,8 @@ def _select(model, input, what, region, ids, field, results):
     if sum(given) != 1:
         raise InputError("give one selection: --select-region, --select-ids or --select-field")
     xy, _, off, cells, _ = _arrays(model)
+    if _mapped(model) and "u" in model.nodes and "v" in model.nodes:  # regions are in u v
+        xy = np.column_stack([model.nodes["u"], model.nodes["v"]]).astype(float)
     if what == "cells":
         pts = polygon_centroids(xy[:, :2], off, cells)
         table = model.cells
@@ -483,12 +495,85 @@ def _select(model, input, what, region, ids, field, results):
     return mask
 
 
+def _mapped(model) -> bool:
+    """A model on the wall surface (3-D, not the unfolded domain)."""
+    import numpy as np
+
+    return model.meta.get("space", "domain") != "domain" and not np.allclose(model.xyz[:, 2], 0)
+
+
+def _coords(model, input, what):
+    """The points the modifications work on: the plan (u, v) first, then x y z for a
+    mapped model (its u v columns, as cw-uvmap and cw-mesh hex keep them)."""
+    import numpy as np
+
+    from cellwall.formats.errors import InputError
+
+    if not _mapped(model):
+        return model.xyz[:, :2].copy()
+    if "u" not in model.nodes or "v" not in model.nodes:
+        raise InputError(
+            f"{what} on a mapped model needs its domain coordinates (node columns u v, "
+            "kept by cw-uvmap and cw-mesh hex)",
+            input,
+        )
+    uv = np.column_stack([model.nodes["u"], model.nodes["v"]]).astype(float)
+    return np.column_stack([uv, model.xyz])
+
+
 def _rebuild(model, input, dom, xy, lines, summary, output, to):
     from cellwall.tools.patterns.graph import faces
 
-    off, cells = faces(xy, lines)
-    m = _pattern(dom, xy, lines, off, cells, model)
+    off, cells = faces(xy[:, :2], lines)
+    if xy.shape[1] == 2:
+        m = _pattern(dom, xy, lines, off, cells, model)
+    else:  # mapped: the 3-D points, the plan kept as u v
+        m = _pattern(
+            dom,
+            xy[:, 2:5],
+            lines,
+            off,
+            cells,
+            model,
+            tags=dom.tags(xy[:, :2]),
+            node_cols={"u": xy[:, 0], "v": xy[:, 1]},
+        )
+        m.meta["space"] = model.meta.get("space", "surface")
     _write(m, output, to, summary)
+
+
+def _top_spec(text):
+    from cellwall.formats.errors import InputError
+
+    key, _, frac = text.partition(":")
+    try:
+        f = float(frac)
+    except ValueError:
+        f = float("nan")
+    if not key or not (0 < f < 10):
+        raise InputError(f"--select-top: expected FIELD:FRACTION such as 'vm:0.08', got {text!r}")
+    return key, f
+
+
+def _top_scores(model, key, results, what, off, cells):
+    """The results field per node (what='nodes') or per cell (its largest vertex value)."""
+    import numpy as np
+
+    from cellwall.formats.errors import InputError
+    from cellwall.formats.model import lookup
+    from cellwall.tools.patterns.model_io import node_values
+
+    if results is None:
+        raise InputError("--select-top needs --results FILE (the analysis results)")
+    res = cli.read_input(results)
+    v = node_values(res, key, results)
+    idx, ok = lookup(np.asarray(res.nodes["id"]), np.asarray(model.nodes["id"]))
+    nv = np.where(ok, v[idx], -np.inf)
+    if what == "nodes":
+        return nv
+    out = np.full(len(off) - 1, -np.inf)
+    np.maximum.at(out, np.repeat(np.arange(len(off) - 1), np.diff(off)), nv[cells])
+    return out
 
 
 @app.command(
@@ -500,6 +585,7 @@ def insert_triangles(
     select_region: SelRegion = None,
     select_ids: SelIds = None,
     select_field: SelField = None,
+    select_top: SelTop = None,
     results: SelResults = None,
     cut: Annotated[float, typer.Option("--cut", help="Fraction of each line cut off (0..0.5).")] = 1
     / 3,
@@ -517,18 +603,55 @@ def insert_triangles(
 
     if not 0 < cut <= 0.5:
         raise InputError(f"--cut must be in (0, 0.5], got {cut:g}")
+    from cellwall.tools.patterns.modify import added_length_insert, select_by_budget
+
     model = _read(input)
-    _need_domain_space(model, input, "insert-triangles")
+    xy = _coords(model, input, "insert-triangles")
     dom = _domain_of(model, input)
-    mask = _select(model, input, "nodes", select_region, select_ids, select_field, results)
-    xy, lines, _, _, boundary = _arrays(model)
-    sel = np.flatnonzero(mask & ~boundary)
+    _, lines, off, cells, boundary = _arrays(model)
+    # candidates: interior nodes that are no corner of a triangle already inserted
+    counts = np.diff(off)
+    in_tri = np.zeros(len(xy), bool)
+    in_tri[cells[np.repeat(counts == 3, counts)]] = True
+    eligible = ~boundary & ~in_tri
+    if select_top is not None:
+        if any(x is not None for x in (select_region, select_ids, select_field)):
+            raise InputError("give one selection: --select-top or another --select-*")
+        key, frac = _top_spec(select_top)
+        score = _top_scores(model, key, results, "nodes", off, cells)
+        cand = np.flatnonzero(eligible)
+        added = added_length_insert(xy[:, 2:] if xy.shape[1] > 2 else xy, lines, cand, cut)
+        total = _total_length(xy, lines)
+        pick = select_by_budget(score[cand], added, frac * total)
+        sel = cand[pick]
+        if len(sel) == 0:
+            raise InputError(f"--select-top {select_top}: no node fits the length budget", input)
+        note = f" (highest {key}, adding {100 * added[pick].sum() / total:.1f} % member length)"
+    else:
+        mask = _select(model, input, "nodes", select_region, select_ids, select_field, results)
+        sel = np.flatnonzero(mask & eligible)
+        note = ""
     if len(sel) == 0:
         raise InputError("the selection has no interior nodes", input)
     xy2, lines2 = run(xy, lines, sel, cut)
     _rebuild(
-        model, input, dom, xy2, lines2, f"insert-triangles: {len(sel)} nodes cut out", output, to
+        model,
+        input,
+        dom,
+        xy2,
+        lines2,
+        f"insert-triangles: {len(sel)} nodes cut out{note}",
+        output,
+        to,
     )
+
+
+def _total_length(xy, lines):
+    """Total member length (m): in 3-D for a mapped model (columns 2..4), else the plan."""
+    import numpy as np
+
+    p = xy[:, 2:5] if xy.shape[1] > 2 else xy
+    return float(np.linalg.norm(p[lines[:, 0]] - p[lines[:, 1]], axis=1).sum())
 
 
 @app.command(
@@ -540,6 +663,7 @@ def double_up(
     select_region: SelRegion = None,
     select_ids: SelIds = None,
     select_field: SelField = None,
+    select_top: SelTop = None,
     results: SelResults = None,
     output: cli.OutputOpt = None,
     to: cli.ToOpt = None,
@@ -550,16 +674,44 @@ def double_up(
     cli.setup(quiet, verbose)
     import numpy as np
 
+    from cellwall.formats.errors import InputError
+    from cellwall.tools.patterns.graph import polygon_areas
+    from cellwall.tools.patterns.modify import added_length_double, select_by_budget
     from cellwall.tools.patterns.modify import double_up as run
 
     model = _read(input)
-    _need_domain_space(model, input, "double-up")
+    xy = _coords(model, input, "double-up")
     dom = _domain_of(model, input)
-    mask = _select(model, input, "cells", select_region, select_ids, select_field, results)
-    xy, lines, off, cells, _ = _arrays(model)
+    _, lines, off, cells, _ = _arrays(model)
+    note = ""
+    if select_top is not None:
+        if any(x is not None for x in (select_region, select_ids, select_field)):
+            raise InputError("give one selection: --select-top or another --select-*")
+        key, frac = _top_spec(select_top)
+        score = _top_scores(model, key, results, "cells", off, cells)
+        # candidates: cells not doubled up already (those have a ninth of the area)
+        area = polygon_areas(xy[:, :2], off, cells)
+        cand = np.flatnonzero(area >= np.median(area) / 3)
+        added = added_length_double(xy[:, 2:] if xy.shape[1] > 2 else xy, off, cells, cand)
+        total = _total_length(xy, lines)
+        pick = select_by_budget(score[cand], added, frac * total)
+        mask = np.zeros(len(off) - 1, bool)
+        mask[cand[pick]] = True
+        if not mask.any():
+            raise InputError(f"--select-top {select_top}: no cell fits the length budget", input)
+        note = f" (highest {key}, adding {100 * added[pick].sum() / total:.1f} % member length)"
+    else:
+        mask = _select(model, input, "cells", select_region, select_ids, select_field, results)
     xy2, lines2 = run(xy, lines, off, cells, np.flatnonzero(mask), 1e-7 * dom.scale)
     _rebuild(
-        model, input, dom, xy2, lines2, f"double-up: {int(mask.sum())} cells subdivided", output, to
+        model,
+        input,
+        dom,
+        xy2,
+        lines2,
+        f"double-up: {int(mask.sum())} cells subdivided{note}",
+        output,
+        to,
     )
 
 
@@ -584,18 +736,23 @@ def combine(
 
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns.modify import combine as run
+    from cellwall.tools.patterns.modify import sites_in_cell_planes
 
     model = _read(input)
-    _need_domain_space(model, input, "combine")
+    xy = _coords(model, input, "combine")
     if "site_x" not in model.cells:
         raise InputError(
             "combine needs the Voronoi cells of cw-mesh voronoi/cvt (cells column site_x)", input
         )
     dom = _domain_of(model, input)
     mask = _select(model, input, "cells", select_region, select_ids, select_field, results)
-    xy, lines, off, cells, _ = _arrays(model)
+    _, lines, off, cells, _ = _arrays(model)
     sites = np.column_stack([model.cells["site_x"], model.cells["site_y"]]).astype(float)
     on_b = dom.near_boundary(sites, 1e-7 * dom.scale)
+    if xy.shape[1] > 2:  # the sites in their cells' planes on the mapped wall
+        sites = np.column_stack(
+            [sites, sites_in_cell_planes(xy[:, 2:5], xy[:, :2], off, cells, sites)]
+        )
     xy2, lines2, skipped = run(xy, lines, off, cells, sites, np.flatnonzero(mask), on_b)
     if len(lines2) == len(lines):
         raise InputError("the selection has no two neighbouring interior cells to connect", input)

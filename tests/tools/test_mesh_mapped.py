@@ -35,3 +35,69 @@ def test_hex_on_mapped_triangles_carries_domain_coordinates_and_normals(tmp_path
     a = np.round(uv, 9)
     b = np.round(flat.xyz[:, :2], 9)
     np.testing.assert_allclose(a[np.lexsort(a.T)], b[np.lexsort(b.T)], atol=1e-8)
+
+
+def _planar(m, tol=1e-6):
+    rag = m.cells["nodes"]
+    dev = []
+    for k in range(len(rag)):
+        p = m.xyz[m.node_index(rag[k])]
+        c = p - p.mean(axis=0)
+        dev.append(np.abs(c @ np.linalg.svd(c)[2][-1]).max())
+    return np.array(dev) < tol
+
+
+def _length(m):
+    ij = m.line_nodes()
+    return float(np.linalg.norm(m.xyz[ij[:, 1]] - m.xyz[ij[:, 0]], axis=1).sum())
+
+
+def test_modifications_on_the_mapped_wall_keep_the_glass_panels_planar(tmp_path):
+    def run(*args):
+        r = subprocess.run(list(args), capture_output=True, text=True, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+        return r
+
+    run("cw-grid", "tri", "-L", "11", "--rsc", "0.2", "--seed", "1", "-o", "g.txt")
+    run("cw-uvmap", "g.txt", "-o", "t.txt")
+    run("cw-mesh", "hex", "t.txt", "-o", "h.txt")
+    run("cw-loads", "h.txt", "-o", "l.txt", "-q")
+    run("cw-solve", "l.txt", "--buckling", "none", "-o", "s.txt", "-q")
+    base = read_model(str(tmp_path / "h.txt"))
+    n_planar = int(_planar(base).sum())
+    assert n_planar >= int((base.cells["kind"] == "tri").sum())
+    # inserted triangles at the most stressed nodes, adding ~8 % member length (18.5 mm
+    # at the weight of 20 mm, thesis 7.5.2): every planar panel stays planar
+    r = run(
+        "cw-mesh",
+        "insert-triangles",
+        "h.txt",
+        "--select-top",
+        "vm:0.078",
+        "--results",
+        "s.txt",
+        "-o",
+        "i.txt",
+    )
+    m = read_model(str(tmp_path / "i.txt"))
+    assert m.meta["space"] != "domain" and {"u", "v"} <= set(m.nodes.names)
+    tri = int((m.cells["nodes"].counts == 3).sum()) - int((base.cells["nodes"].counts == 3).sum())
+    assert tri > 10 and int(_planar(m).sum()) == n_planar + tri
+    added = _length(m) / _length(base) - 1
+    assert abs(added - 0.078) < 0.01
+    assert f"adding {100 * added:.1f} % member length" in r.stderr
+    # doubled-up hexagons: the new member length as budgeted
+    run(
+        "cw-mesh",
+        "double-up",
+        "h.txt",
+        "--select-top",
+        "vm:0.24",
+        "--results",
+        "s.txt",
+        "-o",
+        "d.txt",
+    )
+    d = read_model(str(tmp_path / "d.txt"))
+    assert abs(_length(d) / _length(base) - 1.24) < 0.05
+    assert int(_planar(d).sum()) > n_planar
