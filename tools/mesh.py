@@ -535,11 +535,41 @@ def _rebuild(model, input, dom, xy, lines, summary, output, to):
             off,
             cells,
             model,
-            tags=dom.tags(xy[:, :2]),
+            tags=_mapped_tags(model, xy[:, 2:5], dom.scale),
             node_cols={"u": xy[:, 0], "v": xy[:, 1]},
         )
         m.meta["space"] = model.meta.get("space", "surface")
     _write(m, output, to, summary)
+
+
+def _mapped_tags(model, xyz, scale):
+    """Tags of the nodes of a modified mapped wall: a node at an original node keeps its
+    tags; a node on an original line gets the tags both ends share (a boundary member's
+    points stay on that boundary: the top edge keeps its roof load and support); any
+    other node is interior. (The domain's own test would miss the points on a chord of
+    a curved edge.)"""
+    import numpy as np
+    from scipy.spatial import cKDTree
+
+    old = model.xyz
+    tags = np.asarray(model.nodes["tags"], str)
+    tol = 1e-7 * scale
+    d, k = cKDTree(old).query(xyz)
+    out = np.where(d <= tol, tags[k], "interior").astype(object)
+    new = np.flatnonzero(d > tol)
+    ij = model.line_nodes()
+    a, b = old[ij[:, 0]], old[ij[:, 1]]
+    ab = b - a
+    for r in new:  # a few hundred new nodes against the original lines
+        t = np.clip(((xyz[r] - a) * ab).sum(1) / np.maximum((ab * ab).sum(1), 1e-300), 0, 1)
+        dist = np.linalg.norm(a + t[:, None] * ab - xyz[r], axis=1)
+        j = int(np.argmin(dist))
+        if dist[j] <= tol * 10:
+            ta = tags[ij[j, 0]].split(",")
+            tb = set(tags[ij[j, 1]].split(","))
+            common = [x for x in ta if x in tb and x not in ("", "interior")]
+            out[r] = ",".join(common) or "interior"
+    return out.astype(str)
 
 
 def _top_spec(text):

@@ -83,6 +83,9 @@ def test_modifications_on_the_mapped_wall_keep_the_glass_panels_planar(tmp_path)
     assert m.meta["space"] != "domain" and {"u", "v"} <= set(m.nodes.names)
     tri = int((m.cells["nodes"].counts == 3).sum()) - int((base.cells["nodes"].counts == 3).sum())
     assert tri > 10 and int(_planar(m).sum()) == n_planar + tri
+    # the boundaries keep their nodes (the top edge its roof load and support)
+    for t in ("top", "bottom", "left", "right"):
+        assert int(m.has_tag(t).sum()) == int(base.has_tag(t).sum()), t
     added = _length(m) / _length(base) - 1
     assert abs(added - 0.078) < 0.01
     assert f"adding {100 * added:.1f} % member length" in r.stderr
@@ -101,3 +104,5 @@ def test_modifications_on_the_mapped_wall_keep_the_glass_panels_planar(tmp_path)
     d = read_model(str(tmp_path / "d.txt"))
     assert abs(_length(d) / _length(base) - 1.24) < 0.05
     assert int(_planar(d).sum()) > n_planar
+    for t in ("top", "bottom", "left", "right"):
+        assert int(d.has_tag(t).sum()) >= int(base.has_tag(t).sum()), t
