@@ -177,6 +177,13 @@ def test_empty_selection(tmp_path, cvt_model):
     assert "no cell with id" in bad(tmp_path, "double-up", cvt_model, "--select-ids", "999999")
 
 
+def test_bad_select_top(tmp_path, cvt_model):
+    assert "FIELD:FRACTION" in bad(tmp_path, "double-up", cvt_model, "--select-top", "vm")
+    assert "--results" in bad(tmp_path, "double-up", cvt_model, "--select-top", "vm:0.1")
+    both = bad(tmp_path, "double-up", cvt_model, "--select-top", "vm:0.1", "--select-ids", "1")
+    assert "one selection" in both
+
+
 def test_bad_model_file(tmp_path):
     p = tmp_path / "broken.txt"
     p.write_text("cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n")
