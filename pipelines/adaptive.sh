@@ -17,15 +17,18 @@ TOL=${TOL:-0.005}
 RULE=${RULE:-vm:100:8,350:4.5}
 GRADE=${GRADE:-0.3}
 SIZE=${SIZE:-6.35}
+# the thickness candidates (mm): the thesis's 24/18/14/8 and 30 for the peaks that the
+# loads of 7.4 (wind into the opening, 1.3 L^2 per node) raise beyond what 24 mm carries
+DESIGN=(--thicknesses 30,24,18,14,8)
 begin "${1:?usage: pipelines/adaptive.sh OUTDIR}"
 step loft cw-loft -o 0_surface.txt
 # reference: the structured hex wall of the same mean cell size, member-designed
 chain hex tri -L 11 --rsc 0.2 --seed 1 -- hex
-step hex-design cw-members hex_loaded.txt -o hex_designed.txt
+step hex-design cw-members hex_loaded.txt "${DESIGN[@]}" -o hex_designed.txt
 # iteration 0: the uniform unstructured pattern
 chain it0 springs --size "$SIZE" --seed 1 -- cvt
 step it0-solve cw-solve it0_loaded.txt -o it0_solved.txt
-step it0-design cw-members it0_loaded.txt -o it0_designed.txt
+step it0-design cw-members it0_loaded.txt "${DESIGN[@]}" -o it0_designed.txt
 weights() {  # the steel weight of each designed model, one per line
     cw-compare "$@" -o - | python3 -c '
 import csv, sys
@@ -48,7 +51,7 @@ while [ "$k" -lt "$ITER" ]; do
     step "it$k-map" cw-uvmap "it${k}_pattern.txt" --surface 0_surface.txt -o "it${k}_wall.txt"
     step "it$k-loads" cw-loads "it${k}_wall.txt" "${LOADS[@]}" -o "it${k}_loaded.txt"
     step "it$k-solve" cw-solve "it${k}_loaded.txt" -o "it${k}_solved.txt"
-    step "it$k-design" cw-members "it${k}_loaded.txt" -o "it${k}_designed.txt"
+    step "it$k-design" cw-members "it${k}_loaded.txt" "${DESIGN[@]}" -o "it${k}_designed.txt"
     w=$(weights "it${k}_designed.txt")
     if python3 -c "import sys; sys.exit(0 if $w < $best else 1)"; then
         best=$w best_it=$k
