@@ -17,7 +17,8 @@ app.info.help = (
     "Lines and cells from the points of cw-grid, in the unfolded domain (thesis 6.2.2, "
     "6.3, 6.4.2, 7.5, 8.1.3): delaunay, voronoi (clipped to the domain), cvt (centroidal "
     "Voronoi), hex (hexagons at the thirds of triangles); insert-triangles, double-up, "
-    "combine on a selection; clean; check (quality report)."
+    "combine on a selection (in the domain, or on a mapped 3-D model with its u v columns, "
+    "keeping planar cells planar); clean; check (quality report)."
 )
 
 ModelArg = Annotated[str, typer.Argument(help="Input model (path, or - for stdin).")]
