@@ -14,9 +14,11 @@ app = cli.make_app("cw-compare")
 HELP = """Collect solved models into one comparison table: one row per model with its
 pattern and parameters (the effective values the commands recorded in the model's meta;
 for older files, the command lines of its provenance), node and line counts, mean line
-length, glass thickness, load totals L1..L5, max |U| and |Uz| under ULS, max von Mises,
-buckling factor and steel weight. Writes the table (-o: .csv, .tsv, .md or .xlsx by the
-extension; CSV to stdout when piped) and optionally a markdown table (--md).
+length, glass thickness, load totals L1..L5, max |U|, |Uz| and horizontal |Uh| =
+sqrt(Ux^2 + Uy^2) under ULS (each the largest over the nodes, not necessarily at one
+node), max von Mises, buckling factor and steel weight. Writes the table (-o: .csv,
+.tsv, .md or .xlsx by the extension; CSV to stdout when piped) and optionally a markdown
+table (--md).
 Units: m, kN, MPa, t."""
 
 TABLE_FORMATS = (".csv", ".tsv", ".md", ".xlsx")

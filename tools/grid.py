@@ -34,6 +34,15 @@ Height = Annotated[
         help="Row spacing / course height (m); default: --size for rect, --size/2 for brick.",
     ),
 ]
+Continuous = opt.option(
+    "--continuous",
+    "columns|rows",
+    "Brick only: 'columns' (thesis 7.7: the beam-column grid with the beams of neighbouring "
+    "bays offset by half --height) or 'rows' (continuous rows, verticals offset by half "
+    "--size).",
+    str,
+    opt.choice("columns", "rows"),
+)
 OldSizeU = Annotated[float | None, typer.Option("--size-u", hidden=True)]
 OldSizeV = Annotated[float | None, typer.Option("--size-v", hidden=True)]
 
@@ -63,8 +72,16 @@ def tri(
         opt.check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
     ) = 0.0,
     lean: opt.option("--lean", "1/M", "Height increment of the row divisions (1/m).", float) = 0.0,
+    rows: opt.option(
+        "--rows",
+        "L|equilateral",
+        "Row spacing: 'L' (thesis 6.2.1: the cutting curves L apart, rounded to whole "
+        "divisions of the height) or 'equilateral' (L*sqrt(3)/2).",
+        str,
+        opt.choice("L", "equilateral"),
+    ) = "L",
     fit_height: opt.option(
-        "--fit-height", None, "Also divide the height into whole rows.", bool
+        "--fit-height", None, "With --rows equilateral: divide the height into whole rows.", bool
     ) = False,
     no_edge: opt.option("--no-edge-solution", None, "Trim at the top edge instead.", bool) = False,
     seed: opt.Seed = 0,
@@ -75,14 +92,24 @@ def tri(
     from cellwall.tools.patterns.structured import tri_grid
 
     src, dom = _domain(input, from_)
-    g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge)
+    g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge, rows=rows)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "tri"})
-    cli.record(m, "tri", size=float(g.size), rsc=rsc, seed=seed, lean=lean or None)
+    cli.record(
+        m,
+        "tri",
+        size=float(g.size),
+        rows=rows,
+        row_height=float(g.info["row_height"]),
+        rsc=rsc,
+        seed=seed,
+        lean=lean or None,
+    )
     _finish(
         m,
         output,
         to,
-        f"tri grid L = {g.size:.6g} m (rounded from {size:g}), {len(g.xy)} points, "
+        f"tri grid L = {g.size:.6g} m (rounded from {size:g}), rows {g.info['row_height']:.6g} m "
+        f"apart ({rows}), mean line {g.info['mean_line']:.4g} m, {len(g.xy)} points, "
         f"{g.info['projected']} projected to / {g.info['moved_down']} moved down from the top edge",
         input,
     )
@@ -95,12 +122,14 @@ def _rectangular_command(pattern: str, help: str, size_help: str, height_of) -> 
         input: DomainArg = None,
         size: float = 5.0,
         height: Height = None,
+        continuous: Continuous = "columns",
         io: dict = opt.IO,
         size_u: OldSizeU = None,
         size_v: OldSizeV = None,
     ) -> None:
         u = size_u or size
-        _rectangular(pattern, input, io, u, size_v or height or height_of(u))
+        kw = {"continuous": continuous} if pattern == "brick" else {}
+        _rectangular(pattern, input, io, u, size_v or height or height_of(u), **kw)
 
     # the size's help differs by pattern: an annotation object, not a string to evaluate
     command.__annotations__["size"] = opt.option("--size -L", "M", size_help, float, opt.positive)
@@ -121,7 +150,7 @@ _rectangular_command(
 )
 
 
-def _rectangular(pattern: str, input, io, size_u: float, size_v: float) -> None:
+def _rectangular(pattern: str, input, io, size_u: float, size_v: float, **kw) -> None:
     """The rect and brick grids: build, wrap as a pattern model, write."""
     from cellwall.formats.errors import InputError
     from cellwall.tools.patterns import structured
@@ -131,14 +160,16 @@ def _rectangular(pattern: str, input, io, size_u: float, size_v: float) -> None:
         if not v > 0:
             raise InputError(f"{name} must be a number > 0, got {v:g}")
     src, dom = _domain(input, io["from_"])
-    g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v)
+    g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v, **kw)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": pattern})
-    cli.record(m, pattern, size=float(g.info["size_u"]), height=float(g.info["size_v"]))
+    cli.record(m, pattern, size=float(g.info["size_u"]), height=float(g.info["size_v"]), **kw)
     _finish(
         m,
         io["output"],
         io["to"],
-        f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m, {len(g.xy)} points",
+        f"{pattern} grid {g.info['size_u']:.6g} x {g.info['size_v']:.6g} m"
+        + (f" (continuous {kw['continuous']})" if kw else "")
+        + f", {len(g.xy)} points",
         input,
     )
 

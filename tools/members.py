@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Annotated
-
-import typer
-
 from . import cli
 from . import options as opt
 
@@ -19,6 +15,8 @@ smallest uniform section that still passes (the design principle of thesis 7.7).
                  within the allowable (groups by stress range), iterated with re-analysis
 --method region  the wall is cut into --regions bands along --region-axis; each band
                  takes the thinnest candidate sufficient for all its lines
+--method zone    as stress, then every line takes the thickest need of the lines sharing
+                 a node with it: regions of one profile around the demanding lines
 --method line    as stress, from a 1 mm ladder between the thinnest and thickest candidate
 --uniform        scale the uniform section (D/t fixed) down until a criterion fails
 
@@ -35,10 +33,13 @@ iterations; --dxf a drawing with a layer and colour per thickness group."""
 def members(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    method: Annotated[
+    method: opt.option(
+        "--method",
+        "stress|region|zone|line",
+        "How lines are grouped (see above).",
         str,
-        typer.Option(metavar="stress|region|line", callback=opt.choice("stress", "region", "line")),
-    ] = "stress",
+        opt.choice("stress", "region", "zone", "line"),
+    ) = "stress",
     thicknesses: opt.option(
         "--thicknesses", "MM,...", "Candidate wall thicknesses in mm, comma separated.", str
     ) = "24,18,14,8",
@@ -69,6 +70,14 @@ def members(
         opt.choice("z", "u", "x", "y"),
     ) = "z",
     stress: opt.Stress = "thin-walled",
+    start_candidate: opt.option(
+        "--start-candidate/--no-start-candidate",
+        None,
+        "Keep the start thickness (--t or the model's) as a candidate, so a passing uniform "
+        "start never gets heavier; --no-start-candidate: only --thicknesses (the thesis's "
+        "groups).",
+        bool,
+    ) = True,
     match_weight: opt.option(
         "--match-weight",
         "MODEL",
@@ -111,6 +120,7 @@ def members(
         region_axis=region_axis,
         convention="gsa" if stress == "gsa" else "thin_walled",
         criteria=chosen,
+        start_candidate=start_candidate,
     )
     cli.check_outputs(cli.resolve_output(output), report, dxf)
     model = cli.read_input(input, from_)

@@ -15,7 +15,8 @@ app = cli.make_app(
     "Lines and cells from the points of cw-grid, in the unfolded domain (thesis 6.2.2, "
     "6.3, 6.4.2, 7.5, 8.1.3): delaunay, voronoi (clipped to the domain), cvt (centroidal "
     "Voronoi), hex (hexagons at the thirds of triangles); insert-triangles, double-up, "
-    "combine on a selection; clean; check (quality report).",
+    "combine on a selection (in the domain, or on a mapped 3-D model with its u v columns, "
+    "keeping planar cells planar); clean; check (quality report).",
 )
 cli.add_group_version(app)
 
@@ -106,15 +107,13 @@ def cvt(
     _write(m, output, to, summary)
 
 
-def _modify(step, what, input, io, selection, **kw) -> None:
+def _modify(step, input, io, selection, **kw) -> None:
     from cellwall.tools.patterns import selection as S
 
     model, source = _read(input, io["from_"])
     results = selection["results"]
     res = cli.read_input(results) if results is not None else None
-    sel = {k: selection[k] for k in ("region", "ids", "field")}
-    mask = S.select(model, source, what, **sel, results=res, results_source=results)
-    m, summary = getattr(S, step)(model, source, mask, **kw)
+    m, summary = getattr(S, step)(model, source, selection, res, **kw)
     cli.record(m, step.removesuffix("_step").replace("_", "-"))
     _write(m, io["output"], io["to"], summary)
 
@@ -134,7 +133,7 @@ def insert_triangles(
     ) = 1 / 3,
     io: dict = opt.IO,
 ) -> None:
-    _modify("insert_triangles_step", "nodes", input, io, selection, cut=cut)
+    _modify("insert_triangles_step", input, io, selection, cut=cut)
 
 
 @cli.command(
@@ -145,7 +144,7 @@ def double_up(
     selection: dict = opt.SELECTION,
     io: dict = opt.IO,
 ) -> None:
-    _modify("double_up_step", "cells", input, io, selection)
+    _modify("double_up_step", input, io, selection)
 
 
 @cli.command(
@@ -156,7 +155,7 @@ def combine(
     selection: dict = opt.SELECTION,
     io: dict = opt.IO,
 ) -> None:
-    _modify("combine_step", "cells", input, io, selection)
+    _modify("combine_step", input, io, selection)
 
 
 @cli.command(app, "Merge coincident nodes, drop repeated/zero-length lines, collapse short lines.")

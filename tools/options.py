@@ -150,8 +150,20 @@ SELECTION = Group(
         None,
     ),
     (
+        "top",
+        option(
+            "--select-top",
+            "FIELD:FRACTION",
+            "Select by a results field, highest first, until the modification adds FRACTION "
+            "of the model's member length: 'vm:0.08' (thesis 7.5.2: the equal-weight wall "
+            "thickness is then about t / (1 + FRACTION)).",
+            Str,
+        ),
+        None,
+    ),
+    (
         "results",
-        option("--results", "PATH", "Results model (same node ids) for --select-field.", Str),
+        option("--results", "PATH", "Results model (same node ids) for --select-field/-top.", Str),
         None,
     ),
 )

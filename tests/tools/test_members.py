@@ -28,7 +28,7 @@ def wall(roof_dead: float = 24.0):
 START = SectionSpec(name="RHS600x20", D=0.6, B=0.6, t=0.02)
 
 
-@pytest.mark.parametrize("method", ["stress", "region", "line"])
+@pytest.mark.parametrize("method", ["stress", "region", "line", "zone"])
 def test_sizing_converges_and_every_group_meets_the_criteria(method):
     s = M.SizingSettings(method=method, allowable=60.0, buckling_min=6.0, regions=2)
     res = M.size_members(wall(), START, s)
@@ -93,6 +93,12 @@ def test_cli_members_and_report(tmp_path):
     g = out.tables["member_groups"]
     assert g["lines"].sum() == len(out.lines)
     assert "member design" in r.stderr and "groups" in r.stderr
+    # the groups' "max von Mises" is the design case's (ULS), not the first load case's
+    st = out.tables["stresses"]
+    uls = st["von_mises"][st["case"] == "ULS"]
+    l1 = st["von_mises"][st["case"] == "L1"]
+    assert g["max_von_mises"].max() == pytest.approx(uls.max(), rel=1e-9)
+    assert uls.max() > 1.5 * l1.max()
     import ezdxf
     from openpyxl import load_workbook
 
@@ -148,3 +154,25 @@ def test_cli_match_weight(tmp_path):
     ref_w = loads(ref.read_text()).tables["summary"]["steel_t"][0]
     assert out.tables["summary"]["steel_t"][0] == pytest.approx(ref_w, rel=1e-9)
     assert out.tables["sections"]["t"][0] == pytest.approx(0.012, rel=1e-9)
+
+
+def test_without_the_start_candidate_only_the_given_thicknesses_are_used():
+    # thesis 7.6.3: four groups t = 24/18/14/8 mm by local beam stress; the start 20 mm
+    # is no group of its own
+    s = M.SizingSettings(allowable=60.0, start_candidate=False)
+    res = M.size_members(wall(), START, s)
+    assert set(np.unique(res.thickness).tolist()) <= {0.024, 0.018, 0.014, 0.008}
+    assert np.nanmax(res.analysis.stresses["ULS"].max) <= 60.0
+
+
+def test_zones_cover_the_lines_next_to_a_demanding_line():
+    # method zone: a line takes the thickest need among the lines sharing a node with it
+    s = M.SizingSettings(method="stress", allowable=60.0, start_candidate=False, max_iter=1)
+    an = M.size_members(wall(), START, s).analysis
+    cands = sorted(s.candidates)
+    need = M._choose(an, cands, s)
+    zone = M._choose(an, cands, M.SizingSettings(method="zone", allowable=60.0))
+    e = an.frame.elements
+    for k in range(len(e)):
+        touch = np.isin(e[:, 0], e[k]) | np.isin(e[:, 1], e[k])
+        assert zone[k] == need[touch].max()

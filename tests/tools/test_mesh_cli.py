@@ -105,7 +105,7 @@ def test_clean_removes_short_lines(tmp_path, cvt_model):
 
 def test_insert_triangles_closed_form(tmp_path, wall):
     tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "9", wall, "-o", tri, prog="grid")
+    ok("tri", "--size", "9", "--rows", "equilateral", wall, "-o", tri, prog="grid")
     hexo = tmp_path / "hex.txt"
     ok("hex", tri, "-o", hexo)
     m = loads(hexo.read_text())
@@ -131,7 +131,7 @@ def test_insert_triangles_closed_form(tmp_path, wall):
 
 def test_double_up_closed_form(tmp_path, wall):
     tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "11", wall, "-o", tri, prog="grid")
+    ok("tri", "--size", "11", "--rows", "equilateral", wall, "-o", tri, prog="grid")
     hexo = tmp_path / "hex.txt"
     ok("hex", tri, "-o", hexo)
     m = loads(hexo.read_text())
@@ -175,6 +175,13 @@ def test_empty_selection(tmp_path, cvt_model):
     region.write_text("500 500\n510 500\n510 510\n")
     assert "empty" in bad(tmp_path, "double-up", cvt_model, "--select-region", region)
     assert "no cell with id" in bad(tmp_path, "double-up", cvt_model, "--select-ids", "999999")
+
+
+def test_bad_select_top(tmp_path, cvt_model):
+    assert "FIELD:FRACTION" in bad(tmp_path, "double-up", cvt_model, "--select-top", "vm")
+    assert "--results" in bad(tmp_path, "double-up", cvt_model, "--select-top", "vm:0.1")
+    both = bad(tmp_path, "double-up", cvt_model, "--select-top", "vm:0.1", "--select-ids", "1")
+    assert "one selection" in both
 
 
 def test_bad_model_file(tmp_path):

@@ -21,6 +21,7 @@ COLUMNS = [
     ("L5_kN", "kN"),
     ("max_U_mm", "mm"),
     ("max_Uz_mm", "mm"),
+    ("max_Uh_mm", "mm"),
     ("max_vm_MPa", "MPa"),
     ("buckling", ""),
     ("steel_t", "t"),
@@ -73,6 +74,12 @@ def row(model, name: str, case: str = "ULS") -> dict[str, object]:
             k = cases.index(case)
             r["max_U_mm"] = round(float(s["max_u"][k]) * 1000, 2)
             r["max_Uz_mm"] = round(float(s["max_uz"][k]) * 1000, 2)
+            d = model.tables.get("displacements")
+            if d is not None and len(d):
+                sel = d["case"] == case
+                if sel.any():
+                    uh = np.hypot(d["ux"][sel], d["uy"][sel])
+                    r["max_Uh_mm"] = round(float(uh.max()) * 1000, 2)
             r["max_vm_MPa"] = round(float(s["max_von_mises"][k]), 1)
             b = float(s["buckling_factor"][k])
             r["buckling"] = round(b, 3) if np.isfinite(b) else ""
