@@ -36,7 +36,7 @@ step() {
     shift
     printf '%s: %-14s %s\n' "$prog" "$name" "$*" >&2
     # in the background, so that a signal reaches the traps at once, not after the step
-    "$@" 2>"$work/$name.log" &
+    "$@" <&0 2>"$work/$name.log" &  # stdin kept (a here-document step)
     child=$!
     local rc=0
     wait "$child" || rc=$?

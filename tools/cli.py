@@ -45,6 +45,7 @@ if hasattr(typer.core, "TyperArgument"):  # an argument's METAVAR says what it i
 class _State:
     level = 1  # 0 quiet, 1 normal, 2 verbose
     prog = "cw"
+    pending: list[str] = []  # library warnings not yet shown (dropped if the command fails)
 
 
 state = _State()
@@ -60,8 +61,16 @@ def prog() -> str:
     return state.prog
 
 
+def flush_warnings() -> None:
+    """Show the library warnings collected so far, in order."""
+    pending, state.pending = state.pending, []
+    for msg in pending:
+        warn(msg)
+
+
 def info(msg: str) -> None:
-    """A summary line on stderr (silenced by ``-q``)."""
+    """A summary line on stderr (silenced by ``-q``); pending warnings come first."""
+    flush_warnings()
     if state.level >= 1:
         print(f"{state.prog}: {msg}", file=sys.stderr)
 
@@ -92,7 +101,9 @@ def quiet() -> bool:
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    warn(" ".join(str(message).split()))
+    """Library warnings wait until the next summary line or the end of the command, so a
+    command that fails prints its one error line only."""
+    state.pending.append(" ".join(str(message).split()))
 
 
 class Progress:
@@ -271,11 +282,17 @@ def guarded(fn, command=None):
         from cellwall.formats.errors import InputError
 
         state.prog = prog_name  # the command's own name, whatever modules it imports later
+        state.pending = []
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("default")
                 warnings.showwarning = _show_warning
-                return fn(*args, **kwargs)
+                result = fn(*args, **kwargs)
+            flush_warnings()
+            return result
+        except typer.Exit:
+            flush_warnings()
+            raise
         except InputError as e:
             fail(str(e))
         except FileNotFoundError as e:

@@ -19,12 +19,15 @@ from typing import Annotated
 
 import typer
 
-from .cli import Group
+from .cli import Group, click
+
+UsageError = click.exceptions.UsageError
 
 
 # -- value checks (callbacks) ----------------------------------------------------------------
 def check(test, what: str):
-    """A callback refusing values for which ``test`` is false: '<value> <what>'."""
+    """A callback refusing values for which ``test`` is false: '--name <what>, got <value>'
+    (one line, exit status 2)."""
 
     def cb(ctx: typer.Context, param: typer.CallbackParam, value):
         if value is None:
@@ -32,7 +35,8 @@ def check(test, what: str):
         values = value if isinstance(value, list | tuple) else [value]
         for v in values:
             if not test(v):
-                raise typer.BadParameter(f"{v!r} {what}", ctx=ctx, param=param)
+                name = max(param.opts, key=len) if param.opts else param.name
+                raise UsageError(f"{name} {what}, got {v!r}", ctx=ctx)
         return value
 
     return cb
@@ -40,7 +44,7 @@ def check(test, what: str):
 
 def choice(*allowed: str):
     """A callback accepting one of ``allowed``."""
-    return check(lambda v: v in allowed, f"is not one of {', '.join(allowed)}")
+    return check(lambda v: v in allowed, f"must be one of {', '.join(allowed)}")
 
 
 positive = check(lambda v: math.isfinite(v) and v > 0, "must be a number > 0")
