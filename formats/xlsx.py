@@ -10,10 +10,8 @@ Empty text cells are empty strings. Reading strips the units and ignores empty r
 
 from __future__ import annotations
 
-import math
 import re
 import warnings
-from contextlib import contextmanager
 
 import numpy as np
 
@@ -21,130 +19,93 @@ from ._convert import no_gc
 from .errors import InputError
 from .model import Model, Ragged, Table
 from .schema import TABLES, kind_of, missing_columns, unit_of
+from .workbook import Column, Workbook, col_letter
 
 TEXT_SHEETS = {"meta": ("key", "value"), "provenance": ("command",)}
+_BIG_INT = re.compile(r"-?[1-9][0-9]{15,}")  # integers written as text (beyond 2**53)
 _HEAD = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[[^\]]*\])?\s*$")
-_ILLEGAL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f]")
 
 
 def _col_letter(k: int) -> str:
-    from openpyxl.utils import get_column_letter
+    return col_letter(k)
 
-    return get_column_letter(k + 1)
+
+# Display formats of metre columns that hold small values (the cell keeps every digit).
+SMALL_LENGTHS = {"displacements", "modes"}
 
 
 # -- writing -------------------------------------------------------------------------------
 def write_xlsx(model: Model, path: str) -> None:
-    """Write ``model`` as a workbook at ``path`` (write-only mode: streamed, fast)."""
-    import openpyxl
-
-    wb = openpyxl.Workbook(write_only=True)
-    with _exact_floats(), no_gc():  # write-only sheets serialise rows as they are appended
-        for name, table in model.tables.items():
-            header, columns = _sheet_columns(name, table)
-            _write_sheet(wb, name, header, columns, len(table))
-        if model.meta:
-            keys = list(model.meta)
-            values = [model.meta[k] for k in keys]
-            _write_sheet(wb, "meta", ["key", "value"], [keys, values], len(keys))
-        if model.provenance:
-            p = model.provenance
-            _write_sheet(wb, "provenance", ["command"], [list(p)], len(p))
-        wb.save(path)
-
-
-@contextmanager
-def _exact_floats():
-    """Write floats with all 17 digits (openpyxl's ``%.16g`` loses the last bit)."""
-    import openpyxl.cell._writer as writer
-
-    plain = writer.safe_string
-
-    def exact(value):
-        return repr(value) if type(value) is float and math.isfinite(value) else plain(value)
-
-    writer.safe_string = exact
-    try:
-        yield
-    finally:
-        writer.safe_string = plain
+    """Write ``model`` as a workbook at ``path`` (streamed from the column arrays)."""
+    wb = Workbook()
+    names = [*model.tables]
+    for special in TEXT_SHEETS:
+        if (
+            special in names
+            and (special != "meta" or model.meta)
+            and (special != "provenance" or model.provenance)
+        ):
+            raise InputError(
+                f"a table named '{special}' would clash with the workbook's {special} sheet",
+                None,
+                f"table [{special}]",
+            )
+    for name, table in model.tables.items():
+        wb.add(name, _sheet_columns(name, table))
+    if model.meta:
+        keys = list(model.meta)
+        wb.add(
+            "meta",
+            [
+                Column("key", np.array(keys, dtype=str)),
+                Column("value", np.array([str(model.meta[k]) for k in keys], dtype=str)),
+            ],
+        )
+    if model.provenance:
+        wb.add("provenance", [Column("command", np.array(list(model.provenance), dtype=str))])
+    wb.save(path)
 
 
-def _sheet_columns(name: str, table: Table) -> tuple[list[str], list[list]]:
-    header, columns = [], []
+def _sheet_columns(name: str, table: Table) -> list[Column]:
+    out = []
     for c in table.names:
         v = table[c]
         kind = kind_of(name, c, v)
         if kind == "ragged":
-            rag: Ragged = v
-            width = int(rag.counts.max(initial=0))
-            header.append("n")
-            columns.append(rag.counts.tolist())
-            dense = np.full((len(rag), width), None, dtype=object)
-            if width:
-                rows = rag.row_ids()
-                pos = np.arange(len(rag.values)) - rag.offsets[rows]
-                dense[rows, pos] = rag.values.tolist()
-            for k in range(width):
-                header.append(f"v{k + 1}")
-                columns.append(dense[:, k].tolist())
+            out += _ragged_columns(v)
             continue
         unit = unit_of(name, c)
-        header.append(c if unit == "-" else f"{c} [{unit}]")
+        fmt = "0.000000" if unit == "m" and name in SMALL_LENGTHS else None
         if kind in ("str", "tags"):
-            columns.append(np.asarray(v, dtype=str).tolist())
+            v = np.asarray(v, dtype=str)
         elif kind == "int":
-            columns.append(np.asarray(v, dtype=np.int64).tolist())
+            v = np.asarray(v, dtype=np.int64)
         else:
-            a = np.asarray(v, dtype=float)
-            col = a.tolist()
-            for k in np.flatnonzero(~np.isfinite(a)).tolist():
-                col[k] = str(col[k])  # nan, inf, -inf as text; read back as such
-            columns.append(col)
-    return header, columns
-
-
-def _write_sheet(wb, name: str, header: list[str], columns: list[list], n: int) -> None:
-    from openpyxl.cell import WriteOnlyCell
-    from openpyxl.worksheet.table import Table as XTable
-    from openpyxl.worksheet.table import TableStyleInfo
-
-    ws = wb.create_sheet(name[:31])
-    ws.freeze_panes = "A2"
-    ws.append(header)
-    text_cols = [k for k, col in enumerate(columns) if any(isinstance(v, str) for v in col[:1])]
-    text_cols = [k for k in text_cols if all(isinstance(v, str) for v in columns[k])]
-    for k in text_cols:  # text stays text: no formulas from '=...', no illegal characters
-        col = columns[k]
-        cells = {}
-        for s in dict.fromkeys(col):
-            if _ILLEGAL.search(s):
-                raise InputError(
-                    f"column '{header[k]}' holds a control character, which xlsx cannot store",
-                    None,
-                    f"table [{name}]",
+            v = np.asarray(v, dtype=float)
+            if name not in TABLES and len(v) and not np.isfinite(v).any():
+                warnings.warn(
+                    f"table [{name}] column '{c}' holds no finite number: xlsx does not "
+                    "carry its kind, it reads back as text",
+                    stacklevel=3,
                 )
-            if s == "":
-                cells[s] = None
-            elif s[0] in "=+-@" or s.startswith(" ") or s != s.strip():
-                cell = WriteOnlyCell(ws, s)
-                cell.data_type = "s"
-                cells[s] = cell
-            else:
-                cells[s] = s
-        columns[k] = [cells[s] for s in col]
-    for row in zip(*columns, strict=True) if columns else ():
-        ws.append(row)
-    if header:
-        ref = f"A1:{_col_letter(len(header) - 1)}{max(n, 1) + 1}"
-        tab = XTable(displayName=f"T_{re.sub(r'[^A-Za-z0-9_]', '_', name)}", ref=ref)
-        tab._initialise_columns()
-        for col, h in zip(tab.tableColumns, header, strict=True):
-            col.name = h
-        tab.tableStyleInfo = TableStyleInfo(name="TableStyleLight9", showRowStripes=True)
-        with warnings.catch_warnings():  # the columns are set above
-            warnings.simplefilter("ignore", UserWarning)
-            ws.add_table(tab)
+        out.append(Column(c, v, unit, fmt))
+    return out
+
+
+def _ragged_columns(rag: Ragged) -> list[Column]:
+    """The vertex lists spread over ``n v1 v2 ...`` (count, then the node ids)."""
+    counts = rag.counts
+    width = int(counts.max(initial=0))
+    cols = [Column("n", counts.astype(np.int64))]
+    if width:
+        dense = np.zeros((len(rag), width), np.int64)
+        rows = rag.row_ids()
+        pos = np.arange(len(rag.values)) - rag.offsets[rows]
+        dense[rows, pos] = rag.values
+        used = np.arange(width)[None, :] < counts[:, None]
+        for k in range(width):
+            cols.append(Column(f"v{k + 1}", np.ma.array(dense[:, k], mask=~used[:, k])))
+    return cols
 
 
 # -- reading -------------------------------------------------------------------------------
@@ -260,10 +221,18 @@ def _known(sheet: str, name: str) -> bool:
 
 
 def _infer(col: list) -> str:
+    """The kind of a column of a table outside the schema, from its cells (the writer
+    puts integers beyond 2**53 and infinities as text into number columns)."""
     vals = [v for v in col if v is not None]
-    if vals and all(isinstance(v, int | bool) for v in vals):
+    if not vals:
+        return "str"
+    nums = [v for v in vals if type(v) in (int, float)]
+    texts = [v for v in vals if isinstance(v, str)]
+    if len(nums) + len(texts) != len(vals) or not nums:
+        return "str"
+    if all(type(v) is int for v in nums) and all(_BIG_INT.fullmatch(t) for t in texts):
         return "int"
-    if vals and all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals):
+    if any(type(v) is float for v in nums) and all(t in ("inf", "-inf") for t in texts):
         return "float"
     return "str"
 
@@ -280,30 +249,79 @@ def _convert(
                 out.append(str(int(v)))
             else:
                 out.append(str(v))
+        if sheet == "supports" and name == "dofs":
+            _dofs_typed_as_numbers(out, col, c, numbers, path)
         return np.array(out, dtype=str) if out else np.zeros(0, "<U1")
     dt = np.int64 if kind == "int" else float
     try:
-        a = np.array(col, dtype=dt) if col else np.zeros(0, dt)
-        ok = all(isinstance(v, int | float) and not isinstance(v, bool) for v in col)
-        finite = kind == "float" and (sheet != "nodes" or np.isfinite(a).all())
-        if ok and (finite or kind == "int" and _integral(col)):
-            return a
+        ok = all(type(v) in (int, float) for v in col)
+        if ok and kind == "float":
+            a = np.array(col, dtype=float) if col else np.zeros(0, float)
+            if sheet != "nodes" or np.isfinite(a).all():
+                return a
+        if ok and kind == "int" and _integral(col):
+            return np.array(col, dtype=np.int64) if col else np.zeros(0, np.int64)
     except (TypeError, ValueError, OverflowError):
         pass
+    out = []
     for k, v in enumerate(col):
         place = _place(sheet, c, numbers[k])
         if v is None:
+            if kind == "float" and sheet != "nodes":  # an empty cell is a missing value
+                out.append(np.nan)
+                continue
             raise InputError(f"column '{name}': empty cell where a number is needed", path, place)
         try:
-            if kind == "int" and isinstance(v, float) and not v.is_integer():
+            if isinstance(v, bool):
                 raise ValueError
-            x = float(v) if kind == "float" else int(float(v)) if _int_like(v) else int(v)
+            if kind == "float":
+                x = float(v)
+            elif isinstance(v, float):
+                if not v.is_integer():
+                    raise ValueError
+                x = int(v)
+            else:
+                x = int(v)  # an int, or the text of one (integers beyond 2**53)
+            if kind == "int" and not -(2**63) <= x < 2**63:
+                raise OverflowError
         except (TypeError, ValueError, OverflowError):
             what = "an integer" if kind == "int" else "a number"
             raise InputError(f"column '{name}' must be {what}, got {v!r}", path, place) from None
         if kind == "float" and not np.isfinite(x) and sheet == "nodes":
             raise InputError(f"column '{name}' must be finite, got {v!r}", path, place)
-    return np.array([float(v) if kind == "float" else int(float(v)) for v in col], dtype=dt)
+        out.append(x)
+    return np.array(out, dtype=dt) if out else np.zeros(0, dt)
+
+
+def _dofs_typed_as_numbers(out: list[str], col: list, c: int, numbers: list[int], path: str):
+    """Support DOFs are six 0/1 digits; a spreadsheet that took ``010000`` for the number
+    10000 dropped the leading zeros: put them back (said as a warning), or refuse."""
+    for k, v in enumerate(col):
+        if not isinstance(v, int | float) or isinstance(v, bool):
+            continue
+        place = _place("supports", c, numbers[k])
+        digits = out[k]
+        if (
+            not (isinstance(v, int) or v.is_integer())
+            or len(digits) > 6
+            or set(digits)
+            - {
+                "0",
+                "1",
+            }
+        ):
+            raise InputError(
+                f"column 'dofs' must be six 0/1 digits (ux uy uz rx ry rz), got the number {v!r}",
+                path,
+                place,
+            )
+        if len(digits) < 6:
+            out[k] = digits.zfill(6)
+            warnings.warn(
+                f"{path}: {place}: dofs {v!r} is a number (a spreadsheet dropped its leading "
+                f"zeros): read as {out[k]}",
+                stacklevel=2,
+            )
 
 
 def _int_like(v) -> bool:
