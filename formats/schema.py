@@ -88,6 +88,18 @@ TABLES: dict[str, list[Col]] = {
     ],
     "buckling": [Col("case", "str"), Col("mode", "int"), Col("factor", "float")],
     "modes": [Col("case", "str"), Col("mode", "int"), Col("node", "int"), *SIX_DISPL],
+    # written by cw-solve: one row per case/combination (columns optional for reading)
+    "summary": [Col("case", "str", "-", False)]
+    + _cols("applied_fx applied_fy applied_fz", "float", "kN", False)
+    + _cols("reaction_fx reaction_fy reaction_fz", "float", "kN", False)
+    + [Col("equilibrium_error", "float", "-", False)]
+    + _cols("max_u max_uz", "float", "m", False)
+    + [
+        Col("max_von_mises", "float", "MPa", False),
+        Col("max_vm_line", "int", "-", False),
+        Col("buckling_factor", "float", "-", False),
+        Col("steel_t", "float", "t", False),
+    ],
 }
 
 DTYPES = {"int": np.int64, "float": np.float64, "str": str, "tags": str}
