@@ -173,11 +173,23 @@ def read_input(path: str, fmt: str | None = None, **options):
 
 
 def save_workbook(wb, path: str) -> None:
-    """Save an openpyxl workbook atomically and say so."""
+    """Save a workbook (anything with ``save(path)``) atomically and say so."""
     from cellwall.formats.io import atomic_path
 
     with atomic_path(path) as tmp:
         wb.save(tmp)
+    info(f"wrote {path}")
+
+
+def save_tables(sheets, path: str, what: str) -> None:
+    """Write report tables (``formats.workbook.Sheet``) atomically in the format of the
+    extension: .xlsx, or .csv/.tsv for a single table; any other is refused."""
+    from cellwall.formats.io import atomic_path
+    from cellwall.formats.workbook import require_extension, write_tables
+
+    require_extension(path, len(sheets), what)
+    with atomic_path(path) as tmp:
+        write_tables(tmp, sheets, what)
     info(f"wrote {path}")
 
 
