@@ -102,6 +102,10 @@ def solve(
     for name, v in (("--modes", modes), ("--subdivide", subdivide), ("--stations", stations)):
         if v < 1:
             raise InputError(f"{name} must be >= 1, got {v}")
+    if xlsx:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(xlsx, 2, "the results workbook (--xlsx)")
     t0 = time.perf_counter()
     model = cli.read_input(input, from_)
     prepare_supports(model, support)
