@@ -800,23 +800,10 @@ def _write_report(r, output, per_cell=None):
     from cellwall.formats.io import atomic_path
 
     if Path(output).suffix.lower() == ".xlsx":
-        from openpyxl import Workbook
+        from cellwall.tools.patterns.quality import workbook
 
-        wb = Workbook()
-        ws = wb.active
-        ws.title = "quality"
-        ws.append(["measure", "value"])
-        for k, v in r.items():
-            ws.append([k, float(v)])
-        if per_cell is not None:
-            wc = wb.create_sheet("cells")
-            names = list(per_cell)
-            wc.append(names)
-            cols = [per_cell[k].tolist() for k in names]
-            for vals in zip(*cols, strict=True):
-                wc.append(list(vals))
         with atomic_path(output) as tmp:
-            wb.save(tmp)
+            workbook(r, per_cell).save(tmp)
     elif Path(output).suffix.lower() in (".txt", ".tsv", ".csv"):
         sep = "," if output.endswith(".csv") else "\t"
         with atomic_path(output) as tmp:

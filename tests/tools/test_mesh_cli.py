@@ -84,7 +84,7 @@ def test_check_and_fail_on(tmp_path, cvt_model):
     names = [c.value for c in wb["quality"]["A"]]
     assert "min_angle" in names
     cells = list(wb["cells"].values)
-    assert cells[0][:3] == ("cell", "sides", "min_angle")
+    assert cells[0][:3] == ("cell", "sides", "min_angle [deg]")
     m = loads(cvt_model.read_text())
     assert [r[1] for r in cells[1:]] == m.cells["nodes"].counts.tolist()
 

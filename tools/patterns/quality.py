@@ -160,3 +160,33 @@ def fidelity(xyz, lines, offsets, cells, boundary, node_size=None, cell_size=Non
         spacing = np.sqrt(2.0 * area / np.sqrt(3.0))
         return (spacing / cell_size - 1.0)[~on_b]
     return None
+
+
+def measure_unit(name: str) -> str:
+    """The unit of a quality measure of :func:`report` (``-`` for counts and ratios)."""
+    if name.startswith(("length_min", "length_mean", "length_max", "planarity")):
+        return "m"
+    if name.startswith("min_angle"):
+        return "deg"
+    return "-"
+
+
+def workbook(measures: dict[str, float], per_cell: dict[str, np.ndarray] | None = None):
+    """The quality report as a workbook: sheet ``quality`` (measure, value, unit) and,
+    given ``per_cell``, sheet ``cells`` (cell, sides, min_angle [deg], planarity [m], kind)."""
+    from cellwall.formats.workbook import Column, Workbook
+
+    names = list(measures)
+    wb = Workbook()
+    wb.add(
+        "quality",
+        [
+            Column("measure", np.array(names, dtype=str)),
+            Column("value", np.array([float(measures[k]) for k in names])),
+            Column("unit", np.array([measure_unit(k) for k in names], dtype=str)),
+        ],
+    )
+    if per_cell is not None:
+        units = {"min_angle": "deg", "planarity": "m"}
+        wb.add("cells", [Column(k, v, units.get(k, "-")) for k, v in per_cell.items()])
+    return wb
