@@ -63,7 +63,9 @@ def members(
             "MODEL (thesis 7.5: comparisons at equal self-weight); then re-analyse.",
         ),
     ] = None,
-    report: Annotated[str | None, typer.Option(help="Write the design report (.xlsx).")] = None,
+    report: Annotated[
+        str | None, typer.Option(help="Write the design report (.xlsx: several sheets).")
+    ] = None,
     dxf: Annotated[
         str | None, typer.Option(help="Write a DXF with a layer per thickness group.")
     ] = None,
@@ -96,6 +98,10 @@ def members(
         raise InputError(f"--region-axis must be z, u, x or y, got {region_axis!r}")
     if regions < 1 or max_iter < 1:
         raise InputError("--regions and --max-iter must be >= 1")
+    if report:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(report, 3, "the design report (--report)")
     settings = M.SizingSettings(
         method=method,
         candidates=cands,
@@ -235,43 +241,46 @@ def groups_text(t) -> str:
 
 def write_report(path, groups, iterations, an, case, allowable) -> None:
     import numpy as np
-    from openpyxl import Workbook
 
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "groups"
-    ws.append(["t [mm]", "lines", "length [m]", "steel [t]", "max von Mises [MPa]"])
-    for k in range(len(groups)):
-        ws.append([float(groups[c][k]) for c in groups.names])
-    ws.append(
-        [
-            "total",
-            int(groups["lines"].sum()),
-            float(groups["length_m"].sum()),
-            float(groups["steel_t"].sum()),
-        ]
-    )
-    ws.freeze_panes = "A2"
-    wi = wb.create_sheet("iterations")
-    wi.append(["iteration", "steel [t]", "max von Mises [MPa]", "buckling factor", "changed"])
-    for it in iterations:
-        wi.append(
-            [
-                it.number,
-                it.weight,
-                it.max_von_mises,
-                it.buckling if np.isfinite(it.buckling) else None,
-                it.changed,
-            ]
-        )
-    wu = wb.create_sheet("utilisation")
-    wu.append(["utilisation from", "to", "lines"])
+    from cellwall.formats.workbook import Column, Sheet
+
+    def total(c, v):
+        return [*np.asarray(groups[c]).tolist(), v]
+
     u = an.stresses[case].max / allowable
     edges = np.append(np.arange(0, 1.01, 0.1), np.inf)
     hist, _ = np.histogram(np.nan_to_num(u), bins=edges)
-    for lo, hi, n in zip(edges[:-1], edges[1:], hist, strict=True):
-        wu.append([float(lo), float(hi) if np.isfinite(hi) else "above", int(n)])
-    cli.save_workbook(wb, path)
+    sheets = [
+        Sheet(
+            "groups",
+            [
+                Column("t", total("t_mm", "total"), "mm"),
+                Column("lines", total("lines", int(groups["lines"].sum()))),
+                Column("length", total("length_m", float(groups["length_m"].sum())), "m"),
+                Column("steel", total("steel_t", float(groups["steel_t"].sum())), "t"),
+                Column("max_von_mises", total("max_von_mises", None), "MPa"),
+            ],
+        ),
+        Sheet(
+            "iterations",
+            [
+                Column("iteration", np.array([it.number for it in iterations], np.int64)),
+                Column("steel", np.array([it.weight for it in iterations], float), "t"),
+                Column("max_von_mises", np.array([it.max_von_mises for it in iterations]), "MPa"),
+                Column("buckling_factor", np.array([it.buckling for it in iterations], float)),
+                Column("changed", np.array([it.changed for it in iterations], np.int64)),
+            ],
+        ),
+        Sheet(
+            "utilisation",
+            [
+                Column("from", edges[:-1], format="0.0"),
+                Column("to", [float(h) if np.isfinite(h) else "above" for h in edges[1:]]),
+                Column("lines", hist.astype(np.int64)),
+            ],
+        ),
+    ]
+    cli.save_tables(sheets, path, "the design report (--report)")
 
 
 def write_group_dxf(model, thickness, path) -> None:
