@@ -13,8 +13,9 @@ app = cli.make_app("cw-compare")
 HELP = """Collect solved models into one comparison table: one row per model with its
 pattern and parameters (from the model's provenance), node and line counts, mean line
 length, glass thickness, load totals L1..L5, max |U| and |Uz| under ULS, max von Mises,
-buckling factor and steel weight. Writes CSV (-o, stdout when piped) and optionally a
-markdown table (--md). Units: m, kN, MPa, t."""
+buckling factor and steel weight. Writes the table (-o, stdout when piped) as CSV, or as
+a workbook when the name ends in .xlsx (.tsv: tab separated), and optionally a markdown
+table (--md). Units: m, kN, MPa, t."""
 
 SKIP = ("-o", "--output", "-q", "--quiet", "-v", "--verbose", "-")
 
@@ -137,6 +138,11 @@ def compare(
     from cellwall.formats.errors import InputError
     from cellwall.formats.io import atomic_path, read_model
 
+    target = cli.resolve_output(output)
+    if target != "-":
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(target, 1, "the comparison table (-o)")
     if name and len(name) != len(models):
         raise InputError(f"--name given {len(name)} times for {len(models)} models")
     rows = []
@@ -148,11 +154,13 @@ def compare(
         extra = join_params(rows, params)
         fields = fields[:1] + extra + fields[1:]
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
+    tsv = target.lower().endswith(".tsv")
+    w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n", delimiter="\t" if tsv else ",")
     w.writeheader()
     w.writerows(rows)
-    target = cli.resolve_output(output)
-    if target == "-":
+    if target.lower().endswith(".xlsx"):
+        cli.save_tables([sheet(rows, fields)], target, "the comparison table (-o)")
+    elif target == "-":
         print(buf.getvalue(), end="")
     else:
         with atomic_path(target) as tmp:
@@ -165,6 +173,31 @@ def compare(
     if png:
         plot_sweep(rows, png, x, series)
         cli.info(f"wrote {png}")
+
+
+def sheet(rows: list[dict[str, object]], fields: list[str]):
+    """The comparison rows as a workbook sheet: units in the headers (``L1 [kN]``),
+    numbers as numbers, missing values empty."""
+    from cellwall.formats.workbook import Column, Sheet
+
+    units = dict(COLUMNS)
+    cols = []
+    for f in fields:
+        unit = units.get(f, "") or "-"
+        base = f[: -len(unit) - 1] if unit != "-" and f.endswith("_" + unit) else f
+        cols.append(Column(base, [_cell(r.get(f, "")) for r in rows], unit))
+    return Sheet("comparison", cols)
+
+
+def _cell(v):
+    if v == "" or v is None:
+        return None
+    if isinstance(v, str):
+        try:
+            return int(v) if v.strip().lstrip("-").isdigit() else float(v)
+        except ValueError:
+            return v
+    return v
 
 
 def join_params(rows: list[dict[str, object]], path: str) -> list[str]:

@@ -78,7 +78,8 @@ def loads(
         ),
     ] = None,
     report: Annotated[
-        str | None, typer.Option(help="Also write the totals table to this .xlsx file.")
+        str | None,
+        typer.Option(help="Also write the totals table here (.xlsx, .csv or .tsv)."),
     ] = None,
     quiet: cli.QuietOpt = False,
     verbose: cli.VerboseOpt = False,
@@ -108,6 +109,10 @@ def loads(
         wind_all=wind_all,
         span_fit=span_fit,
     )
+    if report:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(report, 1, "the load totals (--report)")
     extra = dict(L.parse_combination(c) for c in (combination or []))
     settings.combinations.update(extra)
     model = cli.read_input(input, from_)
@@ -170,16 +175,20 @@ def _format(rows) -> str:
 
 
 def _write_report(path: str, rows) -> None:
-    from openpyxl import Workbook
+    import numpy as np
 
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "load totals"
-    ws.append(["case", "title", "Fx [kN]", "Fy [kN]", "Fz [kN]"])
-    for r in rows:
-        ws.append(list(r))
-    ws.freeze_panes = "A2"
-    cli.save_workbook(wb, path)
+    from cellwall.formats.workbook import Column, Sheet
+
+    cols = list(zip(*rows, strict=True)) if rows else [()] * 5
+    names, units = ("case", "title", "Fx", "Fy", "Fz"), ("-", "-", "kN", "kN", "kN")
+    sheet = Sheet(
+        "load totals",
+        [
+            Column(n, np.array(c, dtype=str if k < 2 else float), u)
+            for k, (n, u, c) in enumerate(zip(names, units, cols, strict=True))
+        ],
+    )
+    cli.save_tables([sheet], path, "the load totals (--report)")
 
 
 def main() -> None:

@@ -70,7 +70,8 @@ def loft(
         ),
     ] = None,
     segments_xlsx: Annotated[
-        str | None, typer.Option(metavar="PATH", help="Pieces to xlsx, one row per piece.")
+        str | None,
+        typer.Option(metavar="PATH", help="Pieces table, one row per piece (.xlsx, .csv, .tsv)."),
     ] = None,
     segments_dxf: Annotated[
         str | None, typer.Option(metavar="PATH", help="Pieces to DXF, one layer per piece.")
@@ -84,6 +85,10 @@ def loft(
 
     if segments is None and (segments_xlsx or segments_dxf):
         raise InputError("--segments-xlsx/--segments-dxf need --segments NU NV")
+    if segments_xlsx:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(segments_xlsx, 1, "the segments table (--segments-xlsx)")
     if segments is not None and min(segments) < 1:
         raise InputError("--segments NU NV must be positive integers")
     target = cli.resolve_output(output)

@@ -184,12 +184,12 @@ def test_drawing_and_segments(arcs, tmp_path):
     col = {name: k for k, name in enumerate(head)}
     slant = math.hypot(H, R2 - R1)
     frustum_area = PHI / 2 * (R1 + R2) * slant  # closed form, the whole surface
-    assert sum(r[col["area_m2"]] for r in body) == pytest.approx(frustum_area, rel=1e-6)
+    assert sum(r[col["area [m2]"]] for r in body) == pytest.approx(frustum_area, rel=1e-6)
     # equal pieces along the wall on a frustum: each v-strip has the same area
-    bottom_edges = [r[col["bottom_m"]] for r in body if r[col["iv"]] == 1]
+    bottom_edges = [r[col["bottom [m]"]] for r in body if r[col["iv"]] == 1]
     assert sum(bottom_edges) == pytest.approx(R1 * PHI, rel=1e-6)
     for r_ in body:  # left/right edges are rulings: half the slant each
-        assert r_[col["left_m"]] == pytest.approx(slant / 2, rel=1e-9)
+        assert r_[col["left [m]"]] == pytest.approx(slant / 2, rel=1e-9)
     seg_layers = {e.dxf.layer for e in ezdxf.readfile(sdxf).modelspace()}
     assert len(seg_layers) == 8
     table = read_model(str(out)).tables["segments"]  # for cw-plot and scripts

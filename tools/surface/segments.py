@@ -139,18 +139,30 @@ def rows(pieces: list[Piece]) -> list[list]:
     return out
 
 
+def segments_sheet(pieces: list[Piece]):
+    """The pieces as one report table: the ``COLUMNS`` with their units in the header."""
+    from cellwall.formats.workbook import Column, Sheet
+
+    data = list(zip(*rows(pieces), strict=True)) if pieces else [()] * len(COLUMNS)
+    cols = []
+    for k, (name, values) in enumerate(zip(COLUMNS, data, strict=True)):
+        base, unit = name, "-"
+        for suffix in ("_m2", "_m"):
+            if name.endswith(suffix):
+                base, unit = name[: -len(suffix)], suffix[1:]
+                break
+        kind = str if k == 0 else np.int64 if k < 3 else float
+        cols.append(Column(base, np.array(values, dtype=kind), unit))
+    return Sheet("segments", cols)
+
+
 def segments_xlsx(pieces: list[Piece], path: str) -> None:
     """One row per piece on sheet 'segments'; corners 1-4 counter-clockwise from
-    bottom-left (seen from the outer face when the curves run clockwise)."""
-    from openpyxl import Workbook
+    bottom-left (seen from the outer face when the curves run clockwise). The format
+    follows the extension (.xlsx, .csv, .tsv)."""
+    from cellwall.formats.workbook import write_tables
 
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "segments"
-    ws.append(COLUMNS)
-    for r in rows(pieces):
-        ws.append(r)
-    wb.save(path)
+    write_tables(path, [segments_sheet(pieces)], "the segments table (--segments-xlsx)")
 
 
 def segments_table(pieces: list[Piece]):
