@@ -78,6 +78,12 @@ def _sheet_columns(name: str, table: Table) -> list[Column]:
         fmt = "0.000000" if unit == "m" and name in SMALL_LENGTHS else None
         if kind in ("str", "tags"):
             v = np.asarray(v, dtype=str)
+            if name not in TABLES and len(v) and all(map(_BIG_INT.fullmatch, np.unique(v))):
+                warnings.warn(
+                    f"table [{name}] column '{c}' holds only integers of 16 digits or more as "
+                    "text: xlsx reads it back as integers",
+                    stacklevel=3,
+                )
         elif kind == "int":
             v = np.asarray(v, dtype=np.int64)
         else:
@@ -228,10 +234,12 @@ def _infer(col: list) -> str:
         return "str"
     nums = [v for v in vals if type(v) in (int, float)]
     texts = [v for v in vals if isinstance(v, str)]
-    if len(nums) + len(texts) != len(vals) or not nums:
+    if len(nums) + len(texts) != len(vals):
         return "str"
     if all(type(v) is int for v in nums) and all(_BIG_INT.fullmatch(t) for t in texts):
-        return "int"
+        return "int"  # a column of only such texts too (see the writer's warning)
+    if not nums:
+        return "str"
     if any(type(v) is float for v in nums) and all(t in ("inf", "-inf") for t in texts):
         return "float"
     return "str"
@@ -353,6 +361,8 @@ def _read_ragged(data: list[tuple], at: int, sheet: str, numbers: list[int], pat
                 _place(sheet, miss, numbers[k]),
             )
         for q, v in enumerate(vs):
+            if isinstance(v, str) and _BIG_INT.fullmatch(v):
+                vs[q] = v = int(v)  # beyond 2**53: written as text
             if not (isinstance(v, int) or _int_like(v)):
                 raise InputError(
                     f"node id must be an integer, got {v!r}",
