@@ -75,3 +75,87 @@ def test_a_failure_keeps_an_earlier_complete_result(tmp_path):
     r = subprocess.run(["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env)
     assert r.returncode != 0
     assert (out / "summary.md").read_text() == "earlier run"
+
+
+WORKBOOKS = {  # each workbook of the main job, with headers that must carry their unit
+    "segments.xlsx": {"segments": ["x1 [m]", "bottom [m]", "area [m2]"]},
+    "loads.xlsx": {"load totals": ["Fx [kN]", "Fz [kN]"]},
+    "results.xlsx": {
+        "nodes": ["x [m]", "y [m]", "z [m]"],
+        "displacements": ["ux [m]", "rx [rad]"],
+        "forces": ["N [kN]", "My [kNm]"],
+        "stresses": ["von_mises [MPa]"],
+        "summary": ["applied_fx [kN]", "max_u [m]", "max_von_mises [MPa]", "steel_t [t]"],
+    },
+    "members.xlsx": {"groups": ["t [mm]", "steel [t]", "max_von_mises [MPa]"]},
+    "quality.xlsx": {"quality": ["measure", "value", "unit"], "cells": ["min_angle [deg]"]},
+}
+ALLOWED_TEXT = {"total", "above", "inf", "-inf"}  # text in number columns, on purpose
+
+
+@pytest.mark.slow
+def test_workbooks_open_in_libreoffice(snhm_out, tmp_path):
+    """Every workbook of the main job, opened and re-saved by LibreOffice: fitted widths,
+    numbers as numbers, units in the headers, no 'nan' text; and the re-saved results
+    workbook still reads as a model."""
+    import re
+    import shutil
+
+    import numpy as np
+    from openpyxl import load_workbook
+
+    from cellwall.formats.io import read_model
+
+    soffice = shutil.which("soffice") or shutil.which("libreoffice")
+    if soffice is None:
+        pytest.skip("LibreOffice is not installed (apt-get install libreoffice-calc-nogui)")
+    out, _ = snhm_out
+    books = sorted(out.glob("*.xlsx"))
+    assert {b.name for b in books} == set(WORKBOOKS)
+    lo = tmp_path / "lo"
+    r = subprocess.run(
+        [soffice, f"-env:UserInstallation=file://{tmp_path}/profile", "--headless"]
+        + ["--convert-to", "xlsx:Calc MS Excel 2007 XML", "--outdir", str(lo)]
+        + [str(b) for b in books],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    head_style = re.compile(r"^[A-Za-z0-9_]+( \[[A-Za-z0-9/]+\])?$")
+    for book in books:
+        ours = load_workbook(book)
+        wb = load_workbook(lo / book.name)  # as LibreOffice saved it
+        assert wb.sheetnames == ours.sheetnames, book.name
+        for name in WORKBOOKS[book.name]:
+            head = [c.value for c in wb[name][1]]
+            assert set(WORKBOOKS[book.name][name]) <= set(head), (book.name, name, head)
+        for ws in wb:
+            assert ours[ws.title].freeze_panes == "A2", (book.name, ws.title)
+            assert len(ours[ws.title].tables) == 1, (book.name, ws.title)
+            rows = list(ws.iter_rows())
+            head = [c.value for c in rows[0]]
+            widths = {}  # LibreOffice groups equal neighbours: <col min=2 max=4 ...>
+            for d in ws.column_dimensions.values():
+                for c in range(d.min, d.max + 1):
+                    widths[c] = d.width
+            for k, h in enumerate(head):
+                where = (book.name, ws.title, h)
+                assert isinstance(h, str) and head_style.match(h), where
+                width = widths.get(k + 1, 0)
+                assert width >= len(h), (*where, width)  # fitted, not the default 8.43
+                cells = [row[k] for row in rows[1:] if k < len(row)]
+                texts = [c.value for c in cells if isinstance(c.value, str)]
+                assert not {t.strip().lower() for t in texts} & {"nan", "none", "null"}, where
+                if "[" in h and h.split(" [")[0] not in ("criterion",):
+                    assert set(texts) <= ALLOWED_TEXT, (*where, texts[:3])
+                    numbers = [c for c in cells if isinstance(c.value, int | float)]
+                    assert numbers and all(c.data_type == "n" for c in numbers), where
+                    text_width = max((len(str(round(c.value, 3))) for c in numbers), default=0)
+                    assert width >= min(text_width, 20), (*where, width)
+    m = read_model(str(out / "5_solved.txt"))
+    back = read_model(str(lo / "results.xlsx"))
+    assert list(back.tables) == list(m.tables)
+    np.testing.assert_allclose(back.xyz, m.xyz, rtol=1e-14, atol=1e-14)
+    assert back.lines["section"].tolist() == m.lines["section"].tolist()
+    assert np.array_equal(back.tables["supports"]["dofs"], m.tables["supports"]["dofs"])
