@@ -3,6 +3,11 @@
 Targets: native text read and write of a 200k-node / 600k-line model within 2 s each;
 ``cw-convert --help`` start-up under 0.25 s (median of 5 runs). Every other carrier is
 timed at 100k nodes (about 300k lines and 200k triangular cells).
+
+xlsx of a solved wall: the 19,682-node model of ``pipelines/snhm.sh``'s steps at
+``cw-grid tri -L 1.25`` (built once, kept in ``$CELLWALL_BENCH_CACHE`` or the temporary
+folder), written by ``formats.workbook`` and by the openpyxl writer it replaced
+(``old_xlsx_writer.py``, in the same run), and read back. ``--xlsx-only`` runs just that.
 """
 
 from __future__ import annotations
@@ -61,8 +66,54 @@ def cw_convert_help(runs: int = 5) -> float:
     return statistics.median(times)
 
 
+def solved_wall(cache: Path) -> Path:
+    """The solved 19,682-node wall (snhm.sh's steps at L = 1.25 m), built once."""
+    out = cache / "solved_L1.25.txt"
+    if out.exists():
+        return out
+    cache.mkdir(parents=True, exist_ok=True)
+    steps = [
+        "cw-loft -o s.txt",
+        "cw-grid tri s.txt -L 1.25 --rsc 0.1 --seed 1 -o g.txt",
+        "cw-uvmap g.txt --surface s.txt -o t.txt",
+        "cw-mesh hex t.txt -o w.txt",
+        "cw-loads w.txt -o l.txt",
+        f"cw-solve l.txt -o {out.name}",
+    ]
+    for cmd in steps:
+        subprocess.run(cmd, shell=True, cwd=cache, check=True, capture_output=True)
+    return out
+
+
+def xlsx_rows(tmp: str) -> list[tuple[str, str, str, str, str]]:
+    """Write/read of the solved wall: this writer against the openpyxl one it replaced."""
+    from old_xlsx_writer import write_xlsx as old_write
+
+    from cellwall.formats.xlsx import read_xlsx, write_xlsx
+
+    cache = Path(os.environ.get("CELLWALL_BENCH_CACHE", Path(tempfile.gettempdir()) / "cw-bench"))
+    m = read_model(str(solved_wall(cache)))
+    cells = sum(len(t) * len(t.names) for t in m.tables.values())
+    what = f"{len(m.nodes):,} nodes solved, {cells / 1e6:.1f}M cells"
+    rows = []
+    for name, write in (
+        ("xlsx (formats.workbook)", write_xlsx),
+        ("xlsx (old openpyxl)", old_write),
+    ):
+        p = os.path.join(tmp, "solved.xlsx")
+        w = timed(lambda p=p, write=write: write(m, p))
+        r = timed(lambda p=p: read_xlsx(p))
+        rows.append((name, what, w, r, f"{os.path.getsize(p) / 2**20:.0f} MiB"))
+    return rows
+
+
 def main() -> None:
     rows: list[tuple[str, str, str, str, str]] = []
+    if "--xlsx-only" in sys.argv:
+        with tempfile.TemporaryDirectory() as tmp:
+            rows += xlsx_rows(tmp)
+        print_table(rows)
+        return
     with tempfile.TemporaryDirectory() as tmp:
         big = grid_model(400, 500)  # 200k nodes, 598k lines
         big = Model({"nodes": big.nodes, "lines": big.lines})
@@ -86,7 +137,13 @@ def main() -> None:
             )
             name = {"nodes": "pair .nodes/.conn"}.get(ext, f".{ext}")
             rows.append((name, what, w, r, f"{size / 2**20:.0f} MiB"))
+        rows += xlsx_rows(tmp)
     start = cw_convert_help()
+    print_table(rows)
+    print(f"cw-convert --help start-up, median of 5: {start:.3f} s (target 0.25 s)")
+
+
+def print_table(rows) -> None:
     for ln in machine():
         print(ln)
     print()
@@ -99,7 +156,6 @@ def main() -> None:
         print(line.format(*row))
     print()
     print("times: best wall-clock seconds, in brackets the CPU seconds of this process")
-    print(f"cw-convert --help start-up, median of 5: {start:.3f} s (target 0.25 s)")
 
 
 if __name__ == "__main__":
