@@ -128,14 +128,7 @@ class Workbook:
         seen: set[str] = set()
         for s in self.sheets:
             _check_sheet_name(s.name, seen)
-            n = _rows(s)
-            if n + 1 > MAX_ROWS:
-                raise InputError(
-                    f"{n:,} rows: an xlsx sheet holds at most {MAX_ROWS - 1:,} rows below its "
-                    "header; write this model as native text (.txt) or a pair (.nodes) instead",
-                    None,
-                    f"table [{s.name}]",
-                )
+            check_rows(s.name, _rows(s))
             if len(s.columns) > MAX_COLS:
                 raise InputError(
                     f"{len(s.columns):,} columns: an xlsx sheet holds at most {MAX_COLS:,}",
@@ -152,6 +145,17 @@ class Workbook:
             for k, s in enumerate(self.sheets, start=1):
                 _write_sheet(zf, k, s, strings, styles)
             _write_parts(zf, self.sheets, strings, styles)
+
+
+def check_rows(name: str, n: int) -> None:
+    """Refuse a table of ``n`` rows that no xlsx sheet can hold."""
+    if n + 1 > MAX_ROWS:
+        raise InputError(
+            f"{n:,} rows: an xlsx sheet holds at most {MAX_ROWS - 1:,} rows below its "
+            "header; write this model as native text (.txt) or a pair (.nodes) instead",
+            None,
+            f"table [{name}]",
+        )
 
 
 def write_tables(path: str, sheets: list[Sheet], what: str = "the report") -> None:

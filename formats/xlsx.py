@@ -1,11 +1,15 @@
-"""Excel workbooks (openpyxl): one sheet per table, as in the thesis's workbook flow (App. B).
+"""Excel workbooks: one sheet per table, as in the thesis's workbook flow (App. B).
 
 Each table of the model becomes a sheet of the same name, in the model's order (nodes,
 lines, cells, then the others), followed by ``meta`` (key, value) and ``provenance``
-(command) when present. Row 1 is the header ``name [unit]`` (just ``name`` when the column
-has no unit), frozen, and every sheet is an Excel table (``T_<sheet>``). The ragged cell
-vertex list is spread over columns ``n v1 v2 ...`` (count, then the node ids).
-Empty text cells are empty strings. Reading strips the units and ignores empty rows.
+(command) when present. The layout (header ``name [unit]``, frozen, Excel table
+``T_<sheet>``, fitted widths, number formats by unit, NaN as an empty cell) and what
+xlsx cannot hold (refused) are :mod:`cellwall.formats.workbook`'s. The ragged cell vertex
+list is spread over columns ``n v1 v2 ...`` (count, then the node ids).
+
+Reading (openpyxl) strips the units, ignores empty rows, takes an empty text cell as an
+empty string and an empty number cell outside ``nodes`` as NaN, reads ``inf``/``-inf``
+and integers written as text, and gives support DOFs typed as numbers their zeros back.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ from ._convert import no_gc
 from .errors import InputError
 from .model import Model, Ragged, Table
 from .schema import TABLES, kind_of, missing_columns, unit_of
-from .workbook import Column, Workbook, col_letter
+from .workbook import Column, Workbook, check_rows, col_letter
 
 TEXT_SHEETS = {"meta": ("key", "value"), "provenance": ("command",)}
 _BIG_INT = re.compile(r"-?[1-9][0-9]{15,}")  # integers written as text (beyond 2**53)
@@ -37,6 +41,8 @@ SMALL_LENGTHS = {"displacements", "modes"}
 # -- writing -------------------------------------------------------------------------------
 def write_xlsx(model: Model, path: str) -> None:
     """Write ``model`` as a workbook at ``path`` (streamed from the column arrays)."""
+    for name, table in model.tables.items():  # at once, before any work
+        check_rows(name, len(table))
     wb = Workbook()
     names = [*model.tables]
     for special in TEXT_SHEETS:

@@ -313,3 +313,31 @@ def test_property_random_models_come_back_equal(tmp_path_factory, m):
                 assert np.asarray(a).dtype.kind == np.asarray(b).dtype.kind, (name, c)
     assert back.meta == m.meta
     assert back.provenance == m.provenance
+
+
+@pytest.mark.slow
+def test_cli_refuses_a_2m_line_model(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from cellwall.formats.native import dumps
+
+    n = 2_000_000
+    m = triangle()
+    m.tables["lines"] = Table(
+        {
+            "id": np.arange(n, dtype=np.int64),
+            "i": np.ones(n, np.int64),
+            "j": np.full(n, 2, np.int64),
+            "section": np.full(n, "S"),
+        }
+    )
+    (tmp_path / "big.txt").write_text(dumps(m))
+    exe = str(Path(sys.executable).with_name("cw-convert"))
+    r = subprocess.run([exe, "big.txt", "-o", "big.xlsx"], cwd=tmp_path, capture_output=True)
+    err = r.stderr.decode()
+    assert r.returncode == 2, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert "table [lines]: 2,000,000 rows" in err and "1,048,575" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["big.txt"]
