@@ -27,6 +27,7 @@ string formatting per row (no per-cell calls): memory stays bounded by one block
 
 from __future__ import annotations
 
+import codecs
 import itertools
 import math
 import re
@@ -310,8 +311,8 @@ class _Styles:
         )
         return _bytes(
             f'<styleSheet xmlns="{_NS}">'
-            f'<numFmts count="{len(custom)}">{num}</numFmts>'
-            '<fonts count="1"><font><sz val="11"/><name val="Calibri"/><family val="2"/>'
+            + (f'<numFmts count="{len(custom)}">{num}</numFmts>' if custom else "")
+            + '<fonts count="1"><font><sz val="11"/><name val="Calibri"/><family val="2"/>'
             "</font></fonts>"
             '<fills count="2"><fill><patternFill patternType="none"/></fill>'
             '<fill><patternFill patternType="gray125"/></fill></fills>'
@@ -624,13 +625,27 @@ def _write_parts(zf: zipfile.ZipFile, sheets: list[Sheet], strings: _Strings, st
         "_rels/.rels",
         _bytes(
             f'<Relationships xmlns="{_PKG}"><Relationship Id="rId1" '
-            f'Type="{_R}/officeDocument" Target="xl/workbook.xml"/></Relationships>'
+            f'Type="{_R}/officeDocument" Target="xl/workbook.xml"/>'
+            '<Relationship Id="rId2" Type="http://schemas.openxmlformats.org/officeDocument/'
+            '2006/relationships/extended-properties" Target="docProps/app.xml"/>'
+            "</Relationships>"
+        ),
+    )
+    zf.writestr(
+        "docProps/app.xml",
+        _bytes(
+            '<Properties xmlns="http://schemas.openxmlformats.org/officeDocument/2006/'
+            f'extended-properties"><Application>{APPLICATION}</Application></Properties>'
         ),
     )
     overrides += [
         ("/xl/workbook.xml", f"{_CT}.sheet.main+xml"),
         ("/xl/styles.xml", f"{_CT}.styles+xml"),
         ("/xl/sharedStrings.xml", f"{_CT}.sharedStrings+xml"),
+        (
+            "/docProps/app.xml",
+            "application/vnd.openxmlformats-officedocument.extended-properties+xml",
+        ),
     ]
     over = "".join(f'<Override PartName="{p}" ContentType="{t}"/>' for p, t in overrides)
     zf.writestr(
@@ -643,3 +658,106 @@ def _write_parts(zf: zipfile.ZipFile, sheets: list[Sheet], strings: _Strings, st
             f"{over}</Types>"
         ),
     )
+
+
+# -- reading back what this module wrote -----------------------------------------------------
+APPLICATION = "cellwall"
+_SHEET_ENTRY = re.compile(r'<sheet name="([^"]*)" sheetId="\d+" r:id="rId(\d+)"/>')
+_SI = re.compile(r'<si><t xml:space="preserve">([^<]*)</t></si>')
+_CELL = re.compile(
+    r'<c (?:t="(\w)" )?r="([A-Z]+)\d+"(?: s="\d+")?(?: t="(\w)")?><v>([^<]*)</v></c>|</row>'
+)
+_ENTITY = re.compile(r"&(amp|lt|gt|quot|#(\d+));")
+_ENTITIES = {"amp": "&", "lt": "<", "gt": ">", "quot": '"'}
+
+
+def _unescape(s: str) -> str:
+    if "&" in s:
+        s = _ENTITY.sub(lambda m: chr(int(m.group(2))) if m.group(2) else _ENTITIES[m.group(1)], s)
+    return s.replace("_x005F_", "_") if "_x005F_" in s else s
+
+
+class OwnWorkbook:
+    """A workbook written by :class:`Workbook`, read without openpyxl's per-cell objects:
+    ``sheetnames``, ``wb[name].iter_rows(values_only=True)`` (the same row tuples as
+    openpyxl's) and ``close()``. :func:`open_own` gives one only for such a file."""
+
+    def __init__(self, zf: zipfile.ZipFile) -> None:
+        self.zf = zf
+        book = zf.read("xl/workbook.xml").decode("utf-8")
+        entries = _SHEET_ENTRY.findall(book)
+        self.sheetnames = [_unescape(n) for n, _ in entries]
+        self._parts = {_unescape(n): f"xl/worksheets/sheet{k}.xml" for n, k in entries}
+        text = zf.read("xl/sharedStrings.xml").decode("utf-8")
+        self.strings = [_unescape(s) for s in _SI.findall(text)]
+
+    def __getitem__(self, name: str) -> _OwnSheet:
+        return _OwnSheet(self, self._parts[name])
+
+    def close(self) -> None:
+        self.zf.close()
+
+
+class _OwnSheet:
+    def __init__(self, book: OwnWorkbook, part: str) -> None:
+        self.book, self.part = book, part
+
+    def iter_rows(self, values_only: bool = True):
+        strings = self.book.strings
+        index: dict[str, int] = {}
+        row: list = []
+        decode = codecs.getincrementaldecoder("utf-8")("surrogatepass").decode
+        with self.book.zf.open(self.part) as f:
+            rest = ""
+            while True:
+                chunk = f.read(1 << 22)
+                text = rest + decode(chunk, final=not chunk)
+                cut = text.rfind("</row>") + 6 if chunk else len(text)
+                if cut < 6 and chunk:
+                    rest = text
+                    continue
+                body, rest = text[:cut], text[cut:]
+                for t1, letters, t2, v in _CELL.findall(body):
+                    if not letters:  # </row>
+                        yield tuple(row)
+                        row = []
+                        continue
+                    k = index.get(letters)
+                    if k is None:
+                        k = index[letters] = _col_index(letters)
+                    if len(row) < k:
+                        row.extend([None] * (k - len(row)))
+                    t = t1 or t2
+                    if t == "s":
+                        row.append(strings[int(v)])
+                    elif t == "b":
+                        row.append(v == "1")
+                    elif "." in v or "e" in v or "E" in v:
+                        row.append(float(v))
+                    else:
+                        row.append(int(v))
+                if not chunk:
+                    break
+
+
+def _col_index(letters: str) -> int:
+    k = 0
+    for ch in letters:
+        k = k * 26 + ord(ch) - 64
+    return k - 1
+
+
+def open_own(path: str) -> OwnWorkbook | None:
+    """The workbook at ``path`` if this module wrote it (and nothing re-saved it)."""
+    try:
+        zf = zipfile.ZipFile(path)
+    except (OSError, zipfile.BadZipFile, ValueError):
+        return None
+    try:
+        app = zf.read("docProps/app.xml").decode("utf-8", "replace")
+        if f"<Application>{APPLICATION}</Application>" in app:
+            return OwnWorkbook(zf)
+    except (KeyError, UnicodeDecodeError):
+        pass
+    zf.close()
+    return None

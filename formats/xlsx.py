@@ -125,6 +125,15 @@ def read_xlsx(path: str) -> Model:
     """Read a workbook written by :func:`write_xlsx` (or laid out the same way by hand)."""
     import zipfile
 
+    from .workbook import open_own
+
+    own = open_own(path)  # written by cellwall and not re-saved: parsed directly
+    if own is not None:
+        try:
+            with no_gc():
+                return _read_workbook(own, path)
+        finally:
+            own.close()
     import openpyxl
 
     try:

@@ -14,7 +14,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from cellwall.formats._samples import model_differences, results_model
+from cellwall.formats._samples import model_differences, results_model, tagged_model
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model, Ragged, Table
@@ -299,11 +299,68 @@ def models(draw) -> Model:
     return m
 
 
+def read_with_openpyxl(p: str) -> Model:
+    """The carrier's reader through openpyxl, as for a workbook another program saved."""
+    from unittest import mock
+
+    with mock.patch("cellwall.formats.workbook.open_own", return_value=None):
+        return read_model(p)
+
+
+def sheet_rows(wb) -> dict[str, list[tuple]]:
+    out = {}
+    for name in wb.sheetnames:
+        rows = []
+        for r in wb[name].iter_rows(values_only=True):
+            r = list(r)
+            while r and r[-1] is None:
+                r.pop()
+            rows.append(tuple(r))
+        out[name] = rows
+    return out
+
+
+@pytest.mark.parametrize("make", [results_model, tagged_model])
+def test_own_reader_gives_openpyxls_rows(tmp_path, make):
+    """Workbooks cellwall wrote are parsed directly; openpyxl must see the same cells."""
+    from cellwall.formats.workbook import open_own
+
+    m = make()
+    m.tables["odd"] = Table(
+        {
+            "s": np.array(["=1", "a&b<c>", "_x0041_", "é\r\n", ""]),
+            "big": np.array([2**60, 1, -2, 3, 4]),
+            "f": np.array([np.nan, np.inf, -0.0, 1e-300, 2.5]),
+        }
+    )
+    p = str(tmp_path / "m.xlsx")
+    write_model(m, p)
+    own = open_own(p)
+    assert own is not None
+    ours = sheet_rows(own)
+    own.close()
+    theirs = sheet_rows(openpyxl.load_workbook(p, read_only=True))
+    assert ours == theirs
+    assert model_differences(m, read_with_openpyxl(p)) == []
+
+
+def test_a_resaved_workbook_is_read_by_openpyxl(tmp_path):
+    from cellwall.formats.workbook import open_own
+
+    p = tmp_path / "m.xlsx"
+    write_model(tagged_model(), str(p))
+    wb = openpyxl.load_workbook(p)
+    wb.save(p)  # another program's save: no longer cellwall's own layout
+    assert open_own(str(p)) is None
+    assert model_differences(tagged_model(), read_model(str(p))) == []
+
+
 @given(models())
 def test_property_random_models_come_back_equal(tmp_path_factory, m):
     p = str(tmp_path_factory.mktemp("prop") / "m.xlsx")
     write_model(m, p)
     back = read_model(p)
+    assert model_differences(m, read_with_openpyxl(p)) == []  # the other reader agrees
     assert list(back.tables) == list(m.tables)
     assert model_differences(m, back) == []
     for name, t in m.tables.items():  # kinds too (model_differences takes int == float)
