@@ -129,9 +129,14 @@ def read_xlsx(path: str) -> Model:
 
     own = open_own(path)  # written by cellwall and not re-saved: parsed directly
     if own is not None:
+        import zlib
+
         try:
             with no_gc():
                 return _read_workbook(own, path)
+        except (zipfile.BadZipFile, zlib.error, EOFError, KeyError, IndexError) as e:
+            msg = " ".join(str(e).split()) or type(e).__name__
+            raise InputError(f"not an xlsx workbook ({msg})", path) from None
         finally:
             own.close()
     import openpyxl

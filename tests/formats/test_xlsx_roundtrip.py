@@ -398,3 +398,23 @@ def test_cli_refuses_a_2m_line_model(tmp_path):
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert "table [lines]: 2,000,000 rows" in err and "1,048,575" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["big.txt"]
+
+
+@pytest.mark.parametrize("damage", ["string-id", "lost-sheet"])
+def test_a_damaged_own_workbook_is_one_error(tmp_path, damage):
+    import zipfile
+
+    p = tmp_path / "m.xlsx"
+    write_model(tagged_model(), str(p))
+    bad = tmp_path / "bad.xlsx"
+    with zipfile.ZipFile(p) as src, zipfile.ZipFile(bad, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if damage == "string-id" and item.filename == "xl/worksheets/sheet1.xml":
+                data = data.replace(b'r="E2"><v>', b'r="E2"><v>9', 1)  # no such string
+            if damage == "lost-sheet" and item.filename == "xl/worksheets/sheet2.xml":
+                continue
+            dst.writestr(item, data)
+    with pytest.raises(InputError) as e:
+        read_model(str(bad))
+    assert str(e.value).startswith(f"{bad}: not an xlsx workbook")
