@@ -58,6 +58,14 @@ def write_xlsx(model: Model, path: str) -> None:
             )
     for name, table in model.tables.items():
         wb.add(name, _sheet_columns(name, table))
+    lost = [k for k, v in model.meta.items() if k == "" and str(v) == ""]
+    lost += [p for p in model.provenance if p == ""]
+    if lost:
+        warnings.warn(
+            "an empty meta entry or provenance line is an empty row, which xlsx does not "
+            "carry: it is left out",
+            stacklevel=2,
+        )
     if model.meta:
         keys = list(model.meta)
         wb.add(
@@ -171,7 +179,10 @@ def _read_workbook(wb, path: str) -> Model:
             body = [r for r in rows[1:] if any(v not in (None, "") for v in r)]
             if sheet == "meta":
                 model.meta = {
-                    str(r[0]): "" if len(r) < 2 or r[1] is None else str(r[1]) for r in body
+                    "" if r[0] is None else str(r[0]): ""
+                    if len(r) < 2 or r[1] is None
+                    else str(r[1])
+                    for r in body
                 }
             else:
                 model.provenance = [str(r[0]) for r in body if r and r[0] is not None]

@@ -418,3 +418,14 @@ def test_a_damaged_own_workbook_is_one_error(tmp_path, damage):
     with pytest.raises(InputError) as e:
         read_model(str(bad))
     assert str(e.value).startswith(f"{bad}: not an xlsx workbook")
+
+
+def test_empty_meta_key_and_provenance_line(tmp_path):
+    m = triangle()
+    m.meta = {"": "value of an empty key", "k": ""}
+    back = round_trip(m, tmp_path)
+    assert back.meta == m.meta
+    m.provenance = ["cw-a", "", "cw-b"]
+    with pytest.warns(UserWarning, match="empty row"):
+        write_model(m, str(tmp_path / "p.xlsx"))
+    assert read_model(str(tmp_path / "p.xlsx")).provenance == ["cw-a", "cw-b"]
