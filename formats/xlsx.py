@@ -1,19 +1,21 @@
-"""Excel workbooks (openpyxl): one sheet per table, as in the thesis's workbook flow (App. B).
+"""Excel workbooks: one sheet per table, as in the thesis's workbook flow (App. B).
 
 Each table of the model becomes a sheet of the same name, in the model's order (nodes,
 lines, cells, then the others), followed by ``meta`` (key, value) and ``provenance``
-(command) when present. Row 1 is the header ``name [unit]`` (just ``name`` when the column
-has no unit), frozen, and every sheet is an Excel table (``T_<sheet>``). The ragged cell
-vertex list is spread over columns ``n v1 v2 ...`` (count, then the node ids).
-Empty text cells are empty strings. Reading strips the units and ignores empty rows.
+(command) when present. The layout (header ``name [unit]``, frozen, Excel table
+``T_<sheet>``, fitted widths, number formats by unit, NaN as an empty cell) and what
+xlsx cannot hold (refused) are :mod:`cellwall.formats.workbook`'s. The ragged cell vertex
+list is spread over columns ``n v1 v2 ...`` (count, then the node ids).
+
+Reading (openpyxl) strips the units, ignores empty rows, takes an empty text cell as an
+empty string and an empty number cell outside ``nodes`` as NaN, reads ``inf``/``-inf``
+and integers written as text, and gives support DOFs typed as numbers their zeros back.
 """
 
 from __future__ import annotations
 
-import math
 import re
 import warnings
-from contextlib import contextmanager
 
 import numpy as np
 
@@ -21,130 +23,109 @@ from ._convert import no_gc
 from .errors import InputError
 from .model import Model, Ragged, Table
 from .schema import TABLES, kind_of, missing_columns, unit_of
+from .workbook import Column, Workbook, check_rows, col_letter
 
 TEXT_SHEETS = {"meta": ("key", "value"), "provenance": ("command",)}
+_BIG_INT = re.compile(r"-?[1-9][0-9]{15,}")  # integers written as text (beyond 2**53)
 _HEAD = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[[^\]]*\])?\s*$")
-_ILLEGAL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f]")
 
 
 def _col_letter(k: int) -> str:
-    from openpyxl.utils import get_column_letter
+    return col_letter(k)
 
-    return get_column_letter(k + 1)
+
+# Display formats of metre columns that hold small values (the cell keeps every digit).
+SMALL_LENGTHS = {"displacements", "modes"}
 
 
 # -- writing -------------------------------------------------------------------------------
 def write_xlsx(model: Model, path: str) -> None:
-    """Write ``model`` as a workbook at ``path`` (write-only mode: streamed, fast)."""
-    import openpyxl
+    """Write ``model`` as a workbook at ``path`` (streamed from the column arrays)."""
+    for name, table in model.tables.items():  # at once, before any work
+        check_rows(name, len(table))
+    wb = Workbook()
+    names = [*model.tables]
+    for special in TEXT_SHEETS:
+        if (
+            special in names
+            and (special != "meta" or model.meta)
+            and (special != "provenance" or model.provenance)
+        ):
+            raise InputError(
+                f"a table named '{special}' would clash with the workbook's {special} sheet",
+                None,
+                f"table [{special}]",
+            )
+    for name, table in model.tables.items():
+        wb.add(name, _sheet_columns(name, table))
+    lost = [k for k, v in model.meta.items() if k == "" and str(v) == ""]
+    lost += [p for p in model.provenance if p == ""]
+    if lost:
+        warnings.warn(
+            "an empty meta entry or provenance line is an empty row, which xlsx does not "
+            "carry: it is left out",
+            stacklevel=2,
+        )
+    if model.meta:
+        keys = list(model.meta)
+        wb.add(
+            "meta",
+            [
+                Column("key", np.array(keys, dtype=str)),
+                Column("value", np.array([str(model.meta[k]) for k in keys], dtype=str)),
+            ],
+        )
+    if model.provenance:
+        wb.add("provenance", [Column("command", np.array(list(model.provenance), dtype=str))])
+    wb.save(path)
 
-    wb = openpyxl.Workbook(write_only=True)
-    with _exact_floats(), no_gc():  # write-only sheets serialise rows as they are appended
-        for name, table in model.tables.items():
-            header, columns = _sheet_columns(name, table)
-            _write_sheet(wb, name, header, columns, len(table))
-        if model.meta:
-            keys = list(model.meta)
-            values = [model.meta[k] for k in keys]
-            _write_sheet(wb, "meta", ["key", "value"], [keys, values], len(keys))
-        if model.provenance:
-            p = model.provenance
-            _write_sheet(wb, "provenance", ["command"], [list(p)], len(p))
-        wb.save(path)
 
-
-@contextmanager
-def _exact_floats():
-    """Write floats with all 17 digits (openpyxl's ``%.16g`` loses the last bit)."""
-    import openpyxl.cell._writer as writer
-
-    plain = writer.safe_string
-
-    def exact(value):
-        return repr(value) if type(value) is float and math.isfinite(value) else plain(value)
-
-    writer.safe_string = exact
-    try:
-        yield
-    finally:
-        writer.safe_string = plain
-
-
-def _sheet_columns(name: str, table: Table) -> tuple[list[str], list[list]]:
-    header, columns = [], []
+def _sheet_columns(name: str, table: Table) -> list[Column]:
+    out = []
     for c in table.names:
         v = table[c]
         kind = kind_of(name, c, v)
         if kind == "ragged":
-            rag: Ragged = v
-            width = int(rag.counts.max(initial=0))
-            header.append("n")
-            columns.append(rag.counts.tolist())
-            dense = np.full((len(rag), width), None, dtype=object)
-            if width:
-                rows = rag.row_ids()
-                pos = np.arange(len(rag.values)) - rag.offsets[rows]
-                dense[rows, pos] = rag.values.tolist()
-            for k in range(width):
-                header.append(f"v{k + 1}")
-                columns.append(dense[:, k].tolist())
+            out += _ragged_columns(v)
             continue
         unit = unit_of(name, c)
-        header.append(c if unit == "-" else f"{c} [{unit}]")
+        fmt = "0.000000" if unit == "m" and name in SMALL_LENGTHS else None
         if kind in ("str", "tags"):
-            columns.append(np.asarray(v, dtype=str).tolist())
-        elif kind == "int":
-            columns.append(np.asarray(v, dtype=np.int64).tolist())
-        else:
-            a = np.asarray(v, dtype=float)
-            col = a.tolist()
-            for k in np.flatnonzero(~np.isfinite(a)).tolist():
-                col[k] = str(col[k])  # nan, inf, -inf as text; read back as such
-            columns.append(col)
-    return header, columns
-
-
-def _write_sheet(wb, name: str, header: list[str], columns: list[list], n: int) -> None:
-    from openpyxl.cell import WriteOnlyCell
-    from openpyxl.worksheet.table import Table as XTable
-    from openpyxl.worksheet.table import TableStyleInfo
-
-    ws = wb.create_sheet(name[:31])
-    ws.freeze_panes = "A2"
-    ws.append(header)
-    text_cols = [k for k, col in enumerate(columns) if any(isinstance(v, str) for v in col[:1])]
-    text_cols = [k for k in text_cols if all(isinstance(v, str) for v in columns[k])]
-    for k in text_cols:  # text stays text: no formulas from '=...', no illegal characters
-        col = columns[k]
-        cells = {}
-        for s in dict.fromkeys(col):
-            if _ILLEGAL.search(s):
-                raise InputError(
-                    f"column '{header[k]}' holds a control character, which xlsx cannot store",
-                    None,
-                    f"table [{name}]",
+            v = np.asarray(v, dtype=str)
+            if name not in TABLES and len(v) and all(map(_BIG_INT.fullmatch, np.unique(v))):
+                warnings.warn(
+                    f"table [{name}] column '{c}' holds only integers of 16 digits or more as "
+                    "text: xlsx reads it back as integers",
+                    stacklevel=3,
                 )
-            if s == "":
-                cells[s] = None
-            elif s[0] in "=+-@" or s.startswith(" ") or s != s.strip():
-                cell = WriteOnlyCell(ws, s)
-                cell.data_type = "s"
-                cells[s] = cell
-            else:
-                cells[s] = s
-        columns[k] = [cells[s] for s in col]
-    for row in zip(*columns, strict=True) if columns else ():
-        ws.append(row)
-    if header:
-        ref = f"A1:{_col_letter(len(header) - 1)}{max(n, 1) + 1}"
-        tab = XTable(displayName=f"T_{re.sub(r'[^A-Za-z0-9_]', '_', name)}", ref=ref)
-        tab._initialise_columns()
-        for col, h in zip(tab.tableColumns, header, strict=True):
-            col.name = h
-        tab.tableStyleInfo = TableStyleInfo(name="TableStyleLight9", showRowStripes=True)
-        with warnings.catch_warnings():  # the columns are set above
-            warnings.simplefilter("ignore", UserWarning)
-            ws.add_table(tab)
+        elif kind == "int":
+            v = np.asarray(v, dtype=np.int64)
+        else:
+            v = np.asarray(v, dtype=float)
+            if name not in TABLES and len(v) and not np.isfinite(v).any():
+                warnings.warn(
+                    f"table [{name}] column '{c}' holds no finite number: xlsx does not "
+                    "carry its kind, it reads back as text",
+                    stacklevel=3,
+                )
+        out.append(Column(c, v, unit, fmt))
+    return out
+
+
+def _ragged_columns(rag: Ragged) -> list[Column]:
+    """The vertex lists spread over ``n v1 v2 ...`` (count, then the node ids)."""
+    counts = rag.counts
+    width = int(counts.max(initial=0))
+    cols = [Column("n", counts.astype(np.int64))]
+    if width:
+        dense = np.zeros((len(rag), width), np.int64)
+        rows = rag.row_ids()
+        pos = np.arange(len(rag.values)) - rag.offsets[rows]
+        dense[rows, pos] = rag.values
+        used = np.arange(width)[None, :] < counts[:, None]
+        for k in range(width):
+            cols.append(Column(f"v{k + 1}", np.ma.array(dense[:, k], mask=~used[:, k])))
+    return cols
 
 
 # -- reading -------------------------------------------------------------------------------
@@ -152,6 +133,20 @@ def read_xlsx(path: str) -> Model:
     """Read a workbook written by :func:`write_xlsx` (or laid out the same way by hand)."""
     import zipfile
 
+    from .workbook import open_own
+
+    own = open_own(path)  # written by cellwall and not re-saved: parsed directly
+    if own is not None:
+        import zlib
+
+        try:
+            with no_gc():
+                return _read_workbook(own, path)
+        except (zipfile.BadZipFile, zlib.error, EOFError, KeyError, IndexError) as e:
+            msg = " ".join(str(e).split()) or type(e).__name__
+            raise InputError(f"not an xlsx workbook ({msg})", path) from None
+        finally:
+            own.close()
     import openpyxl
 
     try:
@@ -184,7 +179,10 @@ def _read_workbook(wb, path: str) -> Model:
             body = [r for r in rows[1:] if any(v not in (None, "") for v in r)]
             if sheet == "meta":
                 model.meta = {
-                    str(r[0]): "" if len(r) < 2 or r[1] is None else str(r[1]) for r in body
+                    "" if r[0] is None else str(r[0]): ""
+                    if len(r) < 2 or r[1] is None
+                    else str(r[1])
+                    for r in body
                 }
             else:
                 model.provenance = [str(r[0]) for r in body if r and r[0] is not None]
@@ -260,10 +258,20 @@ def _known(sheet: str, name: str) -> bool:
 
 
 def _infer(col: list) -> str:
+    """The kind of a column of a table outside the schema, from its cells (the writer
+    puts integers beyond 2**53 and infinities as text into number columns)."""
     vals = [v for v in col if v is not None]
-    if vals and all(isinstance(v, int | bool) for v in vals):
-        return "int"
-    if vals and all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals):
+    if not vals:
+        return "str"
+    nums = [v for v in vals if type(v) in (int, float)]
+    texts = [v for v in vals if isinstance(v, str)]
+    if len(nums) + len(texts) != len(vals):
+        return "str"
+    if all(type(v) is int for v in nums) and all(_BIG_INT.fullmatch(t) for t in texts):
+        return "int"  # a column of only such texts too (see the writer's warning)
+    if not nums:
+        return "str"
+    if any(type(v) is float for v in nums) and all(t in ("inf", "-inf") for t in texts):
         return "float"
     return "str"
 
@@ -280,30 +288,79 @@ def _convert(
                 out.append(str(int(v)))
             else:
                 out.append(str(v))
+        if sheet == "supports" and name == "dofs":
+            _dofs_typed_as_numbers(out, col, c, numbers, path)
         return np.array(out, dtype=str) if out else np.zeros(0, "<U1")
     dt = np.int64 if kind == "int" else float
     try:
-        a = np.array(col, dtype=dt) if col else np.zeros(0, dt)
-        ok = all(isinstance(v, int | float) and not isinstance(v, bool) for v in col)
-        finite = kind == "float" and (sheet != "nodes" or np.isfinite(a).all())
-        if ok and (finite or kind == "int" and _integral(col)):
-            return a
+        ok = all(type(v) in (int, float) for v in col)
+        if ok and kind == "float":
+            a = np.array(col, dtype=float) if col else np.zeros(0, float)
+            if sheet != "nodes" or np.isfinite(a).all():
+                return a
+        if ok and kind == "int" and _integral(col):
+            return np.array(col, dtype=np.int64) if col else np.zeros(0, np.int64)
     except (TypeError, ValueError, OverflowError):
         pass
+    out = []
     for k, v in enumerate(col):
         place = _place(sheet, c, numbers[k])
         if v is None:
+            if kind == "float" and sheet != "nodes":  # an empty cell is a missing value
+                out.append(np.nan)
+                continue
             raise InputError(f"column '{name}': empty cell where a number is needed", path, place)
         try:
-            if kind == "int" and isinstance(v, float) and not v.is_integer():
+            if isinstance(v, bool):
                 raise ValueError
-            x = float(v) if kind == "float" else int(float(v)) if _int_like(v) else int(v)
+            if kind == "float":
+                x = float(v)
+            elif isinstance(v, float):
+                if not v.is_integer():
+                    raise ValueError
+                x = int(v)
+            else:
+                x = int(v)  # an int, or the text of one (integers beyond 2**53)
+            if kind == "int" and not -(2**63) <= x < 2**63:
+                raise OverflowError
         except (TypeError, ValueError, OverflowError):
             what = "an integer" if kind == "int" else "a number"
             raise InputError(f"column '{name}' must be {what}, got {v!r}", path, place) from None
         if kind == "float" and not np.isfinite(x) and sheet == "nodes":
             raise InputError(f"column '{name}' must be finite, got {v!r}", path, place)
-    return np.array([float(v) if kind == "float" else int(float(v)) for v in col], dtype=dt)
+        out.append(x)
+    return np.array(out, dtype=dt) if out else np.zeros(0, dt)
+
+
+def _dofs_typed_as_numbers(out: list[str], col: list, c: int, numbers: list[int], path: str):
+    """Support DOFs are six 0/1 digits; a spreadsheet that took ``010000`` for the number
+    10000 dropped the leading zeros: put them back (said as a warning), or refuse."""
+    for k, v in enumerate(col):
+        if not isinstance(v, int | float) or isinstance(v, bool):
+            continue
+        place = _place("supports", c, numbers[k])
+        digits = out[k]
+        if (
+            not (isinstance(v, int) or v.is_integer())
+            or len(digits) > 6
+            or set(digits)
+            - {
+                "0",
+                "1",
+            }
+        ):
+            raise InputError(
+                f"column 'dofs' must be six 0/1 digits (ux uy uz rx ry rz), got the number {v!r}",
+                path,
+                place,
+            )
+        if len(digits) < 6:
+            out[k] = digits.zfill(6)
+            warnings.warn(
+                f"{path}: {place}: dofs {v!r} is a number (a spreadsheet dropped its leading "
+                f"zeros): read as {out[k]}",
+                stacklevel=2,
+            )
 
 
 def _int_like(v) -> bool:
@@ -335,6 +392,8 @@ def _read_ragged(data: list[tuple], at: int, sheet: str, numbers: list[int], pat
                 _place(sheet, miss, numbers[k]),
             )
         for q, v in enumerate(vs):
+            if isinstance(v, str) and _BIG_INT.fullmatch(v):
+                vs[q] = v = int(v)  # beyond 2**53: written as text
             if not (isinstance(v, int) or _int_like(v)):
                 raise InputError(
                     f"node id must be an integer, got {v!r}",

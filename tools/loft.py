@@ -66,7 +66,7 @@ def loft(
         tuple[int, int] | None,
     ) = None,
     report: opt.option(
-        "--report", "PATH", "The pieces to a workbook (.xlsx), one row each.", str | None
+        "--report", "PATH", "The pieces table, one row per piece (.xlsx, .csv, .tsv).", str | None
     ) = None,
     segments_dxf: opt.option(
         "--segments-dxf", "PATH", "Pieces to DXF, one layer per piece.", str | None
@@ -79,6 +79,10 @@ def loft(
     segments_xlsx = report or segments_xlsx  # --segments-xlsx: the old spelling
     if segments is None and (segments_xlsx or segments_dxf):
         raise InputError("--report/--segments-xlsx/--segments-dxf need --segments NU NV")
+    if segments_xlsx:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(segments_xlsx, 1, "the segments table (--report)")
     if segments is not None and min(segments) < 1:
         raise InputError("--segments NU NV must be positive integers")
     target = cli.resolve_output(output)

@@ -102,6 +102,10 @@ def members(
     from .design import report as R
     from .design.validity import check_model
 
+    if report:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(report, 3, "the design report (--report)")
     cands = _thicknesses(thicknesses)
     if method == "line":
         lo, hi = min(cands), max(cands)
@@ -178,7 +182,8 @@ def members(
     cli.info("summary:\n" + R.summary_text(out.tables["summary"]))
     cli.info("criteria:\n" + R.criteria_text(crit))
     if report:
-        cli.save_workbook(R.members_workbook(groups, iterations, an, case, allowable), report)
+        sheets = R.members_tables(groups, iterations, an, case, allowable)
+        cli.save_tables(sheets, report, "the design report (--report)")
     if dxf:
         R.write_group_dxf(out, thickness, dxf)
         cli.info(f"wrote {dxf}")

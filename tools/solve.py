@@ -117,6 +117,10 @@ def solve(
     from .design.validity import check_model
 
     report = report or xlsx  # --xlsx: the old spelling
+    if report:
+        from cellwall.formats.workbook import require_extension
+
+        require_extension(report, 2, "the results workbook (--report)")
     case = (case or []) + (buckling or [])
     cli.check_outputs(cli.resolve_output(output), report, vtu, dxf)
     t0 = time.perf_counter()

@@ -107,17 +107,10 @@ def write_table(rows: list[dict[str, object]], fields: list[str], path: str) -> 
 
     suffix = Path(path).suffix.lower() if path != "-" else ".csv"
     if suffix == ".xlsx":
-        from openpyxl import Workbook
+        from cellwall.formats.workbook import write_tables
 
-        wb = Workbook()
-        ws = wb.active
-        ws.title = "comparison"
-        ws.append(fields)
-        for r in rows:
-            ws.append([r[c] if r[c] != "" else None for c in fields])
-        ws.freeze_panes = "A2"
         with atomic_path(path) as tmp:
-            wb.save(tmp)
+            write_tables(tmp, [sheet(rows, fields)], "the comparison table")
         return
     if suffix == ".md":
         text = markdown(rows, fields)
@@ -198,3 +191,28 @@ def plot_sweep(rows, path: str, x: str, series: str) -> None:
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, format="png")
     plt.close(fig)
+
+
+def sheet(rows: list[dict[str, object]], fields: list[str]):
+    """The comparison rows as a workbook sheet: units in the headers (``L1 [kN]``),
+    numbers as numbers, missing values empty."""
+    from cellwall.formats.workbook import Column, Sheet
+
+    units = dict(COLUMNS)
+    cols = []
+    for f in fields:
+        unit = units.get(f, "") or "-"
+        base = f[: -len(unit) - 1] if unit != "-" and f.endswith("_" + unit) else f
+        cols.append(Column(base, [_cell(r.get(f, "")) for r in rows], unit))
+    return Sheet("comparison", cols)
+
+
+def _cell(v):
+    if v == "" or v is None:
+        return None
+    if isinstance(v, str):
+        try:
+            return int(v) if v.strip().lstrip("-").isdigit() else float(v)
+        except ValueError:
+            return v
+    return v

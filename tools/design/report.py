@@ -120,45 +120,47 @@ def groups_text(t: Table) -> str:
     return "\n".join(rows)
 
 
-def members_workbook(groups: Table, iterations, an, case: str, allowable: float):
-    """The member-design workbook: groups, iterations and the utilisation histogram."""
-    from openpyxl import Workbook
+def members_tables(groups: Table, iterations, an, case: str, allowable: float):
+    """The member-design report as sheets: groups (with a total row), iterations and the
+    utilisation histogram (``formats.workbook.Sheet``)."""
+    from cellwall.formats.workbook import Column, Sheet
 
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "groups"
-    ws.append(["t [mm]", "lines", "length [m]", "steel [t]", "max von Mises [MPa]"])
-    for k in range(len(groups)):
-        ws.append([float(groups[c][k]) for c in groups.names])
-    ws.append(
-        [
-            "total",
-            int(groups["lines"].sum()),
-            float(groups["length_m"].sum()),
-            float(groups["steel_t"].sum()),
-        ]
-    )
-    ws.freeze_panes = "A2"
-    wi = wb.create_sheet("iterations")
-    wi.append(["iteration", "steel [t]", "max von Mises [MPa]", "buckling factor", "changed"])
-    for it in iterations:
-        wi.append(
-            [
-                it.number,
-                it.weight,
-                it.max_von_mises,
-                it.buckling if np.isfinite(it.buckling) else None,
-                it.changed,
-            ]
-        )
-    wu = wb.create_sheet("utilisation")
-    wu.append(["utilisation from", "to", "lines"])
+    def total(c, v):
+        return [*np.asarray(groups[c]).tolist(), v]
+
     u = an.stresses[case].max / allowable
     edges = np.append(np.arange(0, 1.01, 0.1), np.inf)
     hist, _ = np.histogram(np.nan_to_num(u), bins=edges)
-    for lo, hi, n in zip(edges[:-1], edges[1:], hist, strict=True):
-        wu.append([float(lo), float(hi) if np.isfinite(hi) else "above", int(n)])
-    return wb
+    return [
+        Sheet(
+            "groups",
+            [
+                Column("t", total("t_mm", "total"), "mm"),
+                Column("lines", total("lines", int(groups["lines"].sum()))),
+                Column("length", total("length_m", float(groups["length_m"].sum())), "m"),
+                Column("steel", total("steel_t", float(groups["steel_t"].sum())), "t"),
+                Column("max_von_mises", total("max_von_mises", None), "MPa"),
+            ],
+        ),
+        Sheet(
+            "iterations",
+            [
+                Column("iteration", np.array([it.number for it in iterations], np.int64)),
+                Column("steel", np.array([it.weight for it in iterations], float), "t"),
+                Column("max_von_mises", np.array([it.max_von_mises for it in iterations]), "MPa"),
+                Column("buckling_factor", np.array([it.buckling for it in iterations], float)),
+                Column("changed", np.array([it.changed for it in iterations], np.int64)),
+            ],
+        ),
+        Sheet(
+            "utilisation",
+            [
+                Column("from", edges[:-1], format="0.0"),
+                Column("to", [float(h) if np.isfinite(h) else "above" for h in edges[1:]]),
+                Column("lines", hist.astype(np.int64)),
+            ],
+        ),
+    ]
 
 
 def write_group_dxf(model: Model, thickness: np.ndarray, path: str) -> None:

@@ -237,23 +237,8 @@ def write_report(r: dict[str, float], path: str, per_cell: dict | None = None) -
 
     suffix = Path(path).suffix.lower()
     if suffix == ".xlsx":
-        from openpyxl import Workbook
-
-        wb = Workbook()
-        ws = wb.active
-        ws.title = "quality"
-        ws.append(["measure", "value"])
-        for k, v in r.items():
-            ws.append([k, float(v)])
-        if per_cell is not None:
-            wc = wb.create_sheet("cells")
-            names = list(per_cell)
-            wc.append(names)
-            cols = [per_cell[k].tolist() for k in names]
-            for vals in zip(*cols, strict=True):
-                wc.append(list(vals))
         with atomic_path(path) as tmp:
-            wb.save(tmp)
+            workbook(r, per_cell).save(tmp)
     elif suffix in (".txt", ".tsv", ".csv"):
         sep = "," if suffix == ".csv" else "\t"
         text = f"measure{sep}value\n" + "".join(f"{k}{sep}{float(v)!r}\n" for k, v in r.items())
@@ -261,3 +246,33 @@ def write_report(r: dict[str, float], path: str, per_cell: dict | None = None) -
             Path(tmp).write_text(text, encoding="utf-8")
     else:
         raise InputError("the report goes to .xlsx, .csv, .tsv or .txt", path)
+
+
+def measure_unit(name: str) -> str:
+    """The unit of a quality measure of :func:`report` (``-`` for counts and ratios)."""
+    if name.startswith(("length_min", "length_mean", "length_max", "planarity")):
+        return "m"
+    if name.startswith("min_angle"):
+        return "deg"
+    return "-"
+
+
+def workbook(measures: dict[str, float], per_cell: dict[str, np.ndarray] | None = None):
+    """The quality report as a workbook: sheet ``quality`` (measure, value, unit) and,
+    given ``per_cell``, sheet ``cells`` (cell, sides, min_angle [deg], planarity [m], kind)."""
+    from cellwall.formats.workbook import Column, Workbook
+
+    names = list(measures)
+    wb = Workbook()
+    wb.add(
+        "quality",
+        [
+            Column("measure", np.array(names, dtype=str)),
+            Column("value", np.array([float(measures[k]) for k in names])),
+            Column("unit", np.array([measure_unit(k) for k in names], dtype=str)),
+        ],
+    )
+    if per_cell is not None:
+        units = {"min_angle": "deg", "planarity": "m"}
+        wb.add("cells", [Column(k, v, units.get(k, "-")) for k, v in per_cell.items()])
+    return wb
