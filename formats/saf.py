@@ -213,23 +213,15 @@ def quality(fy: float, name: str) -> str:
 
 # -- writing -------------------------------------------------------------------------------
 def write_saf(model: Model, path: str) -> None:
-    """Write ``model`` as a SAF workbook at ``path`` (openpyxl)."""
-    import openpyxl
+    """Write ``model`` as a SAF workbook at ``path`` (through :mod:`formats.workbook`:
+    floats with all their digits, text as text)."""
+    from .workbook import Column, Sheet, write_tables
 
-    from .xlsx import _exact_floats
-
-    sheets = saf_sheets(model)
-    wb = openpyxl.Workbook(write_only=True)
-    ws = wb.create_sheet("Model")
-    for row in MODEL_ROWS:
-        ws.append(list(row))
-    for name, (header, rows) in sheets.items():
-        ws = wb.create_sheet(name)
-        ws.append(header)
-        for r in rows:
-            ws.append(r)
-    with _exact_floats():
-        wb.save(path)
+    first, rest = MODEL_ROWS[0], MODEL_ROWS[1:]
+    out = [Sheet("Model", [Column(first[k], [r[k] for r in rest]) for k in range(2)], False)]
+    for name, (header, rows) in saf_sheets(model).items():
+        out.append(Sheet(name, [Column(h, [r[k] for r in rows]) for k, h in enumerate(header)]))
+    write_tables(path, out, "the SAF workbook")
 
 
 def saf_sheets(model: Model) -> dict[str, tuple[list[str], list[list]]]:

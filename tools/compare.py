@@ -21,7 +21,7 @@ node), max von Mises, buckling factor and steel weight. Writes the table (-o: .c
 table (--md).
 Units: m, kN, MPa, t."""
 
-TABLE_FORMATS = (".csv", ".tsv", ".md", ".xlsx")
+TABLE_FORMATS = (".xlsx", ".csv", ".tsv", ".md")
 
 
 @cli.command(app, HELP)
@@ -64,7 +64,12 @@ def compare(
     target = cli.resolve_output(output)
     for path, allowed in ((target, TABLE_FORMATS), (md, (".md",)), (png, (".png",))):
         if path and path != "-" and Path(path).suffix.lower() not in allowed:
-            raise InputError(f"cannot write this table here: use {', '.join(allowed)}", path)
+            suffix = Path(path).suffix.lower() or "(no extension)"
+            raise InputError(
+                f"cannot write the comparison table as {suffix!r}: it can be written as "
+                f"{', '.join(allowed)}",
+                path,
+            )
     cli.check_outputs(target, md, png)
     rows = []
     for k, path in enumerate(models):
