@@ -20,7 +20,6 @@ import inspect
 import shlex
 import signal
 import sys
-import time
 from typing import Annotated
 
 import typer
@@ -107,34 +106,56 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 
 
 class Progress:
-    """Progress of a long step on stderr: a live counter with elapsed and remaining time
-    when stderr is a terminal (and not ``-q``), the ``-v`` detail lines otherwise."""
+    """Progress of a long step on stderr (rich.progress: a bar with elapsed and remaining
+    time) when stderr is a terminal and not ``-q``; the ``-v`` detail lines otherwise, and
+    nothing in pipes. Call it with the step number (and the largest move, for the
+    iterative pattern steps); :meth:`done` ends the bar."""
 
     def __init__(self, what: str, total: int):
         self.what, self.total = what, max(int(total), 1)
-        self.live = sys.stderr.isatty() and state.level == 1
-        self.t0 = time.perf_counter()
+        self.bar = None
+        if sys.stderr.isatty() and state.level == 1:
+            from rich.console import Console
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
+            from rich.progress import Progress as Bar
+
+            self.bar = Bar(
+                TextColumn(f"{state.prog}: {{task.description}}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                TimeRemainingColumn(),
+                console=Console(stderr=True),
+                transient=True,
+            )
+            self.task = self.bar.add_task(what, total=self.total)
+            self.bar.start()
 
     def __call__(self, step: int, move: float | None = None) -> None:
         extra = "" if move is None else f", largest move {move:.1e} h"
-        if self.live:
-            el = time.perf_counter() - self.t0
-            left = el / max(step, 1) * max(self.total - step, 0)
-            bar = "#" * int(20 * min(step, self.total) / self.total)
-            end = "\n" if step >= self.total else ""
-            print(
-                f"\r{state.prog}: {self.what} [{bar:<20}] {step}/{self.total}{extra} "
-                f"{el:.0f} s, ~{left:.0f} s left ",
-                end=end,
-                file=sys.stderr,
-                flush=True,
-            )
+        if self.bar is not None:
+            self.bar.update(self.task, completed=min(step, self.total))
         else:
             detail(f"{self.what} step {step}/{self.total}{extra}")
 
+    def phase(self, step: int, name: str) -> None:
+        """Name the phase now running (``step`` of ``total``)."""
+        if self.bar is not None:
+            self.bar.update(self.task, completed=step, description=f"{self.what}: {name}")
+        else:
+            detail(f"{self.what}: {name}")
+
     def done(self) -> None:
-        if self.live:
-            print(file=sys.stderr, flush=True)
+        if self.bar is not None:
+            self.bar.update(self.task, completed=self.total)
+            self.bar.stop()
+            self.bar = None
 
 
 def progress(what: str, total: int) -> Progress:

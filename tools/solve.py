@@ -124,12 +124,15 @@ def solve(
     case = (case or []) + (buckling or [])
     cli.check_outputs(cli.resolve_output(output), report, vtu, dxf)
     t0 = time.perf_counter()
+    bar = cli.progress("analysis", 5)
+    bar.phase(0, "reading the model")
     model = cli.read_input(input, from_)
     A.prepare_supports(model, support)
     for w in check_model(model):
         cli.warn(w)
     default = rhs(section["D"], section["t"], section["B"])
     model.meta["default_section"] = default.name
+    bar.phase(1, "building the frame")
     an = A.build_frame(model, default, timoshenko=timoshenko)
     names = set(an.frame.load_cases) | set(an.frame.combinations)
     if not case:
@@ -140,6 +143,7 @@ def solve(
         raise InputError("--imperfection needs --second-order CASE")
     if imperfection:
         case += [c for c in second if c not in case]  # the modes to scale
+    bar.phase(2, "statics, stresses and buckling")
     A.solve(
         an,
         case,
@@ -154,18 +158,21 @@ def solve(
     from .design.stability import second_order_case
 
     span = limits["span"] or float(np.ptp(an.frame.nodes[:, 2]))
+    bar.phase(3, "second order" if second else "criteria")
     for name in second:
         cli.info(second_order_case(an, name, imperfection, geometric, span)[2])
     for note in an.notes:
         cli.warn(note)
     criteria = C.thesis_criteria(**limits)
     criteria[1:1] = [C.VonMises(f"{n}_2nd", limits["allowable"]) for n in second]
+    bar.phase(4, "criteria and results")
     crit = C.check(an, criteria)
     A.write_results(an, crit)
     cli.detail(
         f"{an.frame.n_nodes} nodes, {an.frame.n_elements} elements, {an.results.n_free} free "
         f"DOF, factorisation {an.results.backend}, {time.perf_counter() - t0:.2f} s"
     )
+    bar.done()
     cli.info("summary:\n" + summary_text(model.tables["summary"]))
     cli.info("criteria (thesis 7.5):\n" + criteria_text(crit))
     write_extras(model, report, vtu, dxf, limits["allowable"])
