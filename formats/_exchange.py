@@ -254,6 +254,22 @@ def releases_table(rel: np.ndarray, line_ids: np.ndarray) -> Table | None:
     )
 
 
+# what the analysis carriers (GSA, SAF, IFC) carry: table -> its columns (None: all)
+ANALYSIS_TABLES: dict[str, set[str] | None] = {
+    "nodes": {"id", "x", "y", "z"},
+    "lines": {"id", "i", "j", "section", "vx", "vy", "vz"},
+    "sections": None,
+    "materials": {"name", "E", "G", "density", "fy"},
+    "supports": None,
+    "releases": None,
+    "cases": None,
+    "loads": None,
+    "line_loads": None,
+    "gravity": None,
+    "combinations": None,
+}
+
+
 def warn_dropped(model: Model, carrier: str, carried: dict[str, set[str] | None]) -> int:
     """Warn once per table (and per column of a carried table) the carrier cannot hold.
 

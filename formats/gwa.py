@@ -165,23 +165,8 @@ def write_gwa(model: Model, path: str) -> None:
 def dumps_gwa(model: Model) -> str:
     """The GWA text of ``model``; what GSA cannot hold is said by ``warnings.warn``."""
     ex.check_case_names(model)
-    ex.warn_dropped(
-        model,
-        CARRIER,
-        {
-            "nodes": {"id", "x", "y", "z", "tags"},
-            "lines": {"id", "i", "j", "section", "vx", "vy", "vz"},
-            "sections": None,
-            "materials": {"name", "E", "G", "density", "fy"},
-            "supports": None,
-            "releases": None,
-            "cases": None,
-            "loads": None,
-            "line_loads": None,
-            "gravity": None,
-            "combinations": None,
-        },
-    )
+    # GSA keeps the nodes' tags in their names
+    ex.warn_dropped(model, CARRIER, ex.ANALYSIS_TABLES | {"nodes": {"id", "x", "y", "z", "tags"}})
     out: list[str] = [
         "! GSA 10 text file written by cellwall: SI units (N, m, Pa, kg)",
     ]

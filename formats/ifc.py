@@ -77,23 +77,7 @@ def ifc_file(model: Model):
     """The ``ifcopenshell.file`` of ``model`` (IFC4)."""
     ifcopenshell = _ifcopenshell()
     ex.check_case_names(model)
-    ex.warn_dropped(
-        model,
-        CARRIER,
-        {
-            "nodes": {"id", "x", "y", "z"},
-            "lines": {"id", "i", "j", "section", "vx", "vy", "vz"},
-            "sections": None,
-            "materials": {"name", "E", "G", "density", "fy"},
-            "supports": None,
-            "releases": None,
-            "cases": None,
-            "loads": None,
-            "line_loads": None,
-            "gravity": None,
-            "combinations": None,
-        },
-    )
+    ex.warn_dropped(model, CARRIER, ex.ANALYSIS_TABLES)
     f = ifcopenshell.file(schema="IFC4")
     f.header.file_name.name = "cellwall wall"
     f.header.file_description.description = ("ViewDefinition [StructuralAnalysisView]",)

@@ -227,23 +227,7 @@ def write_saf(model: Model, path: str) -> None:
 def saf_sheets(model: Model) -> dict[str, tuple[list[str], list[list]]]:
     """The SAF sheets of ``model``: name -> (header, rows). Warns about what SAF lacks."""
     ex.check_case_names(model)
-    ex.warn_dropped(
-        model,
-        CARRIER,
-        {
-            "nodes": {"id", "x", "y", "z"},
-            "lines": {"id", "i", "j", "section", "vx", "vy", "vz"},
-            "sections": None,
-            "materials": {"name", "E", "G", "density", "fy"},
-            "supports": None,
-            "cases": None,
-            "loads": None,  # nodal moments: said below when there are any
-            "line_loads": None,
-            "releases": None,  # said below
-            "gravity": None,
-            "combinations": None,
-        },
-    )
+    ex.warn_dropped(model, CARRIER, ex.ANALYSIS_TABLES)  # moments and releases: said below
     out: dict[str, tuple[list[str], list[list]]] = {}
 
     def header(sheet: str, extra: list[str] | None = None) -> list[str]:

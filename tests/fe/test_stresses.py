@@ -1,28 +1,12 @@
-"""Von Mises (thesis 7.6.1) and internal forces checked by hand; section values
-of the RHS 400 x 200 x 12 as derived in test_sections.py:
-
-RHS 400 x 200 x 12 (D = 0.4 m along local z, B = 0.2 m, t = 0.012 m):
-  A  = 0.4*0.2 - 0.376*0.176                       = 0.013824 m2
-  Iy = (0.2*0.4^3 - 0.176*0.376^3)/12 = (0.0128 - 0.009355698176)/12
-                                                   = 2.87025152e-4 m4
-  Iz = (0.4*0.2^3 - 0.376*0.176^3)/12 = (0.0032 - 0.002049867776)/12
-                                                   = 9.5844352e-5 m4
-  Am = 0.388*0.188 = 0.072944 m2, p = 2*(0.388+0.188) = 1.152 m
-  J  = 4*Am^2*t/p = 4*0.005320827136*0.012/1.152 = 2.2170113066666e-4 m4 (Bredt)
-  Asz = A*D/(B+D) = 0.009216 m2, Asy = A*B/(B+D) = 0.004608 m2 (EN 1993-1-1 6.2.6)
-  Wy = Iy/0.2 = 1.43512576e-3 m3, Wz = Iz/0.1 = 9.5844352e-4 m3
-"""
+"""Von Mises (thesis 7.6.1) and internal forces checked by hand, on the RHS 400 x 200 x 12
+whose section values are derived by hand in test_sections.py (imported from there)."""
 
 import numpy as np
 import pytest
 
 from cellwall.fe import Frame, LoadCase, internal_forces, rhs, solve_static, von_mises
 
-A = 0.013824
-IY = 2.87025152e-4
-IZ = 9.5844352e-5
-J = 2.2170113066666667e-4
-AM = 0.072944
+from .test_sections import AM, IY, IZ, A, J  # noqa: F401  (the hand-derived values)
 
 
 def cantilever(tip):

@@ -121,6 +121,17 @@ def quietly(fn, *a, **k):
     return out, [str(x.message) for x in w]
 
 
+def assert_deflects_alike(model: Model, back: Model, cases=None) -> None:
+    """``back`` (read from a carrier) deflects as ``model`` in every case and combination,
+    to 1e-9 of the largest displacement of each."""
+    a, b = solved(model), solved(back)
+    assert set(a) == set(b)
+    if cases is not None:
+        assert set(a) == set(cases)
+    for name in a:
+        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * np.abs(a[name]).max())
+
+
 def local_y(model: Model) -> np.ndarray:
     """The local y of every line as cw-solve turns it (thesis 7.5)."""
     from cellwall.formats._exchange import line_axes

@@ -18,13 +18,13 @@ from cellwall.formats import gwa
 from cellwall.formats.errors import InputError
 
 from .exchange_models import (
+    assert_deflects_alike,
     assert_one_line_error,
     assert_same_analysis,
     cw_convert,
     portal,
     quietly,
     snhm,
-    solved,
 )
 
 
@@ -334,8 +334,4 @@ def test_the_wall_read_back_deflects_as_the_wall_written():
     # displacements of the model written (supports by tags, default steel, node normals)
     m = snhm()
     back = gwa.loads_gwa(quietly(gwa.dumps_gwa, m)[0], "snhm.gwa")
-    a, b = solved(m), solved(back)
-    assert set(a) == set(b) == {"L1", "L2", "L3", "L4", "L5", "SLS", "ULS"}
-    for name in a:
-        scale = np.abs(a[name]).max()
-        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * scale)
+    assert_deflects_alike(m, back, {"L1", "L2", "L3", "L4", "L5", "SLS", "ULS"})

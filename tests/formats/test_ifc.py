@@ -20,13 +20,13 @@ from cellwall.formats import ifc  # noqa: E402
 from cellwall.formats.errors import InputError  # noqa: E402
 
 from .exchange_models import (  # noqa: E402
+    assert_deflects_alike,
     assert_one_line_error,
     assert_same_analysis,
     cw_convert,
     portal,
     quietly,
     snhm,
-    solved,
 )
 
 
@@ -150,12 +150,7 @@ def test_bad_files_one_line(tmp_path):
 
 @pytest.mark.slow
 def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
-    import numpy as np
-
     m = snhm()
     p = tmp_path / "snhm.ifc"
     quietly(ifc.write_ifc, m, str(p))
-    a, b = solved(m), solved(ifc.read_ifc(str(p)))
-    assert set(a) == set(b)
-    for name in a:
-        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * np.abs(a[name]).max())
+    assert_deflects_alike(m, ifc.read_ifc(str(p)))

@@ -16,13 +16,13 @@ from cellwall.formats import saf
 from cellwall.formats.errors import InputError
 
 from .exchange_models import (
+    assert_deflects_alike,
     assert_one_line_error,
     assert_same_analysis,
     cw_convert,
     portal,
     quietly,
     snhm,
-    solved,
 )
 
 # the spec's column headers (a subset: the ones the writer fills), in the spec's order
@@ -236,12 +236,7 @@ def test_plain_xlsx_stays_native_and_to_saf_is_known(tmp_path):
 
 @pytest.mark.slow
 def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
-    import numpy as np
-
     m = snhm()
     p = tmp_path / "snhm.saf.xlsx"
     quietly(saf.write_saf, m, str(p))
-    a, b = solved(m), solved(saf.read_saf(str(p)))
-    assert set(a) == set(b)
-    for name in a:
-        np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-9 * np.abs(a[name]).max())
+    assert_deflects_alike(m, saf.read_saf(str(p)))
