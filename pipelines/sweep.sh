@@ -60,8 +60,21 @@ params_abs=$(cd "$(dirname "$params")" && pwd)/$(basename "$params")
 # Snakemake runs inside OUTDIR, so its bookkeeping (.snakemake/) stays with the results
 snakemake -s "$here/sweep/Snakefile" -d "$out" --config params="$params_abs" out=. \
     "${run[@]}" --keep-going --rerun-incomplete --quiet rules "${extra[@]}" \
-    2> "$out/snakemake.log"
-status=$?
+    2> "$out/snakemake.log" &
+pid=$!
+trap 'kill -TERM "$pid" 2>/dev/null; wait "$pid"; exit 143' TERM
+trap 'kill -INT "$pid" 2>/dev/null; wait "$pid"; exit 130' INT
+if [ -t 2 ]; then  # progress on a terminal: Snakemake's step count, elapsed time
+    while kill -0 "$pid" 2>/dev/null; do
+        line=$(grep -E '^[0-9]+ of [0-9]+ steps' "$out/snakemake.log" 2>/dev/null | tail -1)
+        printf '\rsweep.sh: %s, %d s elapsed ' "${line:-starting}" "$SECONDS" >&2
+        sleep 2
+    done
+    printf '\n' >&2
+fi
+status=0
+wait "$pid" || status=$?
+trap - TERM INT
 python3 - "$params" "$out" <<'PY'
 import csv, pathlib, sys
 params, out = sys.argv[1], pathlib.Path(sys.argv[2])

@@ -26,17 +26,23 @@ def convert(
         "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
         "DXF without ids always merges (default 1e-6 m).",
         float | None,
+        opt.non_negative,
     ) = None,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
     options = {"tol": merge} if merge is not None and cli_format(input, from_) == "dxf" else {}
+    bar = cli.progress("conversion", 3)
+    bar.phase(0, "reading")
     model = cli.read_input(input, from_, **options)
     if merge is not None:
         from cellwall.formats.clean import merge_nodes
 
+        bar.phase(1, "merging nodes")
         model, report = merge_nodes(model, merge)
         cli.info(str(report))
+    bar.phase(2, "writing")
     cli.write_output(model, output, to)
+    bar.done()
 
 
 def cli_format(path: str, explicit: str | None) -> str:
