@@ -229,46 +229,29 @@ def _nodes_and_members(model, f, new, guid, ctx, placement, specs, sec_index, ma
         )
         usages.append((prof, mname))
     materials = {}
+
+    def value(prop: str, measure: str, v: float):
+        return new("IfcPropertySingleValue", Name=prop, NominalValue=new(measure, float(v)))
+
     for j, name in enumerate(mats.names):
         mat = new("IfcMaterial", Name=name, Category="Steel")
-        props = [
-            new(
-                "IfcPropertySingleValue",
-                Name="YoungModulus",
-                NominalValue=new("IfcModulusOfElasticityMeasure", float(mats.E[j])),
-            ),
-            new(
-                "IfcPropertySingleValue",
-                Name="ShearModulus",
-                NominalValue=new("IfcModulusOfElasticityMeasure", float(mats.G[j])),
-            ),
-        ]
-        new("IfcMaterialProperties", Name="Pset_MaterialMechanical", Properties=props, Material=mat)
-        new(
-            "IfcMaterialProperties",
-            Name="Pset_MaterialCommon",
-            Properties=[
-                new(
-                    "IfcPropertySingleValue",
-                    Name="MassDensity",
-                    NominalValue=new("IfcMassDensityMeasure", float(mats.density[j])),
-                )
-            ],
-            Material=mat,
-        )
-        if np.isfinite(mats.fy[j]):
-            new(
-                "IfcMaterialProperties",
-                Name="Pset_MaterialSteel",
-                Properties=[
-                    new(
-                        "IfcPropertySingleValue",
-                        Name="YieldStress",
-                        NominalValue=new("IfcPressureMeasure", float(mats.fy[j])),
-                    )
+        psets = [  # each property set made right after its values, in this order
+            (
+                "Pset_MaterialMechanical",
+                [
+                    ("YoungModulus", "IfcModulusOfElasticityMeasure", mats.E[j]),
+                    ("ShearModulus", "IfcModulusOfElasticityMeasure", mats.G[j]),
                 ],
-                Material=mat,
+            ),
+            ("Pset_MaterialCommon", [("MassDensity", "IfcMassDensityMeasure", mats.density[j])]),
+        ]
+        if np.isfinite(mats.fy[j]):
+            psets.append(
+                ("Pset_MaterialSteel", [("YieldStress", "IfcPressureMeasure", mats.fy[j])])
             )
+        for pset, props in psets:
+            values = [value(*p) for p in props]
+            new("IfcMaterialProperties", Name=pset, Properties=values, Material=mat)
         materials[name] = mat
     usage_ents = []
     for k, (prof, mname) in enumerate(usages):

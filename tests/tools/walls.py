@@ -7,6 +7,32 @@ import numpy as np
 from cellwall.formats.model import Model, add_tag
 
 
+def _grid_wall(xyz: np.ndarray, nu: int, nz: int, height: float) -> Model:
+    """The (nu + 1) x (nz + 1) nodes ``xyz`` (column-major along u) as a wall of quad
+    cells: z = 0 tagged bottom, z = height top, the first column left, the last right."""
+    idx = np.arange(len(xyz)).reshape(nu + 1, nz + 1)
+    ids = idx.ravel() + 1
+    h = np.column_stack([idx[:-1, :].ravel(), idx[1:, :].ravel()])
+    v = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()])
+    lines = ids[np.vstack([h, v])]
+    quads = np.column_stack(
+        [idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()]
+    )
+    tags = np.full(len(ids), "", dtype=object).astype(str)
+    col = np.repeat(np.arange(nu + 1), nz + 1)
+    z = xyz[:, 2]
+    for name, mask in (
+        ("bottom", z == 0),
+        ("top", z == height),
+        ("left", col == 0),
+        ("right", col == nu),
+    ):
+        tags = add_tag(tags, mask, name)
+    m = Model.from_arrays(ids, xyz, lines, cells=ids[quads], tags=tags)
+    m.meta["space"] = "3d"
+    return m
+
+
 def flat_wall(width: float = 10.0, height: float = 4.0, nx: int = 5, nz: int = 2) -> Model:
     """A flat wall in the x-z plane (y = 0): a grid of nx x nz rectangular cells.
 
@@ -17,26 +43,7 @@ def flat_wall(width: float = 10.0, height: float = 4.0, nx: int = 5, nz: int = 2
     zs = np.linspace(0, height, nz + 1)
     X, Z = np.meshgrid(xs, zs, indexing="ij")
     xyz = np.column_stack([X.ravel(), np.zeros(X.size), Z.ravel()])
-    idx = np.arange(X.size).reshape(nx + 1, nz + 1)
-    ids = idx.ravel() + 1
-    h = np.column_stack([idx[:-1, :].ravel(), idx[1:, :].ravel()])
-    v = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()])
-    lines = ids[np.vstack([h, v])]
-    quads = np.column_stack(
-        [idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()]
-    )
-    tags = np.full(len(ids), "", dtype=object).astype(str)
-    x, z = xyz[:, 0], xyz[:, 2]
-    for name, mask in (
-        ("bottom", z == 0),
-        ("top", z == height),
-        ("left", x == 0),
-        ("right", x == width),
-    ):
-        tags = add_tag(tags, mask, name)
-    m = Model.from_arrays(ids, xyz, lines, cells=ids[quads], tags=tags)
-    m.meta["space"] = "3d"
-    return m
+    return _grid_wall(xyz, nx, nz, height)
 
 
 def c_wall(
@@ -50,24 +57,4 @@ def c_wall(
     zs = np.linspace(0, height, nz + 1)
     A, Z = np.meshgrid(a, zs, indexing="ij")
     xyz = np.column_stack([radius * np.cos(A.ravel()), radius * np.sin(A.ravel()), Z.ravel()])
-    idx = np.arange(A.size).reshape(n + 1, nz + 1)
-    ids = idx.ravel() + 1
-    h = np.column_stack([idx[:-1, :].ravel(), idx[1:, :].ravel()])
-    v = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()])
-    lines = ids[np.vstack([h, v])]
-    quads = np.column_stack(
-        [idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()]
-    )
-    tags = np.full(len(ids), "", dtype=object).astype(str)
-    col = np.repeat(np.arange(n + 1), nz + 1)
-    z = xyz[:, 2]
-    for name, mask in (
-        ("bottom", z == 0),
-        ("top", z == height),
-        ("left", col == 0),
-        ("right", col == n),
-    ):
-        tags = add_tag(tags, mask, name)
-    m = Model.from_arrays(ids, xyz, lines, cells=ids[quads], tags=tags)
-    m.meta["space"] = "3d"
-    return m
+    return _grid_wall(xyz, n, nz, height)

@@ -89,7 +89,7 @@ def _case_values(model: Model, table: str, case: str, key: str, col: str) -> dic
     return dict(zip(t[key][sel].tolist(), np.asarray(t[col][sel], float).tolist(), strict=True))
 
 
-def _node_vectors(model: Model, table: str, sel: np.ndarray) -> np.ndarray:
+def node_vectors(model: Model, table: str, sel: np.ndarray) -> np.ndarray:
     """(n, 3) translations of the nodes from the rows ``sel`` of a results table."""
     t = model.tables[table]
     u = np.zeros((len(model.nodes), 3))
@@ -169,7 +169,7 @@ def deformed(model: Model, path: str, name: str, case: str, scale: float = 100.0
     plt = _plt()
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
-    u = _node_vectors(model, "displacements", model.tables["displacements"]["case"] == case)
+    u = node_vectors(model, "displacements", model.tables["displacements"]["case"] == case)
     xyz = model.xyz
     mag = np.linalg.norm(u, axis=1)
     title = f"{name}: deformed shape x{scale:g}, {case} (max |U| {mag.max() * 1000:.1f} mm)"
@@ -193,7 +193,7 @@ def buckling(model: Model, path: str, name: str, case: str, mode: int = 1) -> No
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     t = model.tables["modes"]
-    u = _node_vectors(model, "modes", (t["case"] == case) & (t["mode"] == mode))
+    u = node_vectors(model, "modes", (t["case"] == case) & (t["mode"] == mode))
     b = model.tables["buckling"]
     f = b["factor"][(b["case"] == case) & (b["mode"] == mode)]
     xyz = model.xyz

@@ -38,6 +38,14 @@ def _polyline(xyz: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, ...]:
     return flat[:, 0], flat[:, 1], flat[:, 2]
 
 
+def _lines(xyz: np.ndarray, ends: np.ndarray, name: str, line: dict, **kw):
+    """One plotly trace drawing the segments ``ends`` of the points ``xyz``."""
+    import plotly.graph_objects as go
+
+    x, y, z = _polyline(xyz, ends)
+    return go.Scatter3d(x=x, y=y, z=z, mode="lines", name=name, line=line, **kw)
+
+
 def _per_vertex(values, fill=None) -> list:
     """One value per segment end (and ``fill`` at the gaps) for :func:`_polyline`."""
     out = []
@@ -76,7 +84,6 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
 
     xyz = model.xyz
     ends = model.line_nodes() if len(model.lines) else np.zeros((0, 2), np.int64)
-    x, y, z = _polyline(xyz, ends)
     lid = model.lines["id"].tolist()
     sec = np.asarray(model.lines["section"], str).tolist()
     fig = go.Figure()
@@ -93,13 +100,11 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
             for k, h in enumerate(hover)
         ]
         fig.add_trace(
-            go.Scatter3d(
-                x=x,
-                y=y,
-                z=z,
-                mode="lines",
-                name=f"members: von Mises {vcase}",
-                line={
+            _lines(
+                xyz,
+                ends,
+                f"members: von Mises {vcase}",
+                {
                     "color": _per_vertex(np.nan_to_num(vm).tolist(), 0.0),
                     "colorscale": _colourscale(P.STRESS_CMAP),
                     "cmin": 0.0,
@@ -117,15 +122,12 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
 
         for s, rgba in colour.items():
             rows = np.flatnonzero(np.asarray(sec) == s)
-            gx, gy, gz = _polyline(xyz, ends[rows])
             fig.add_trace(
-                go.Scatter3d(
-                    x=gx,
-                    y=gy,
-                    z=gz,
-                    mode="lines",
-                    name=f"{s} ({len(rows)} lines)",
-                    line={"color": to_hex(rgba), "width": 5},
+                _lines(
+                    xyz,
+                    ends[rows],
+                    f"{s} ({len(rows)} lines)",
+                    {"color": to_hex(rgba), "width": 5},
                     text=_per_vertex([hover[k] for k in rows.tolist()], ""),
                     hoverinfo="text",
                 )
@@ -166,7 +168,6 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
 
 def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> list:
     """A deformed-shape trace per displacement case (SLS shown); the slider's steps."""
-    import plotly.graph_objects as go
 
     if "displacements" not in model.tables or not len(ends):
         return []
@@ -182,22 +183,19 @@ def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> list:
     first = len(fig.data)
     disp = []
     for c in cases:
-        u = P._node_vectors(model, "displacements", d["case"] == c)
+        u = P.node_vectors(model, "displacements", d["case"] == c)
         disp.append(u)
         mag = np.linalg.norm(u, axis=1)
-        x, y, z = _polyline(xyz + DEFAULT_SCALE * u, ends)
         node_txt = [
             f"node {n}<br>{c}: |U| {m * 1000:.1f} mm"
             for n, m in zip(model.nodes["id"].tolist(), mag.tolist(), strict=True)
         ]
         fig.add_trace(
-            go.Scatter3d(
-                x=x,
-                y=y,
-                z=z,
-                mode="lines",
-                name=f"deformed {c}",
-                line={"color": "rgba(120,120,120,0.9)", "width": 3},
+            _lines(
+                xyz + DEFAULT_SCALE * u,
+                ends,
+                f"deformed {c}",
+                {"color": "rgba(120,120,120,0.9)", "width": 3},
                 text=_per_vertex([node_txt[i] for i in ends[:, 0].tolist()], ""),
                 hoverinfo="text",
                 visible=True if c == shown else "legendonly",
@@ -219,7 +217,6 @@ def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> list:
 
 
 def _add_modes(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> None:
-    import plotly.graph_objects as go
 
     if "modes" not in model.tables or not len(ends):
         return
@@ -227,21 +224,18 @@ def _add_modes(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> None:
     b = model.tables.get("buckling")
     keys = list(dict.fromkeys(zip(t["case"].astype(str).tolist(), t["mode"].tolist(), strict=True)))
     for c, mode in keys:
-        u = P._node_vectors(model, "modes", (t["case"] == c) & (t["mode"] == mode))
+        u = P.node_vectors(model, "modes", (t["case"] == c) & (t["mode"] == mode))
         k = P.mode_scale(xyz, u)
-        x, y, z = _polyline(xyz + k * u, ends)
         factor = ""
         if b is not None:
             f = b["factor"][(b["case"] == c) & (b["mode"] == mode)]
             factor = f", factor {float(f[0]):.2f}" if len(f) else ""
         fig.add_trace(
-            go.Scatter3d(
-                x=x,
-                y=y,
-                z=z,
-                mode="lines",
-                name=f"buckling mode {mode}, {c}{factor}",
-                line={"color": "rgba(200,0,160,0.85)", "width": 3},
+            _lines(
+                xyz + k * u,
+                ends,
+                f"buckling mode {mode}, {c}{factor}",
+                {"color": "rgba(200,0,160,0.85)", "width": 3},
                 hoverinfo="name",
                 visible="legendonly",
             )
