@@ -175,6 +175,17 @@ def case_table(model: Model) -> Table:
     return t
 
 
+def cases_from(names: list[str], kinds: list[str], titles: list[str]) -> Table:
+    """The ``cases`` table of the load cases a reader found."""
+    return Table(
+        {
+            "name": np.array(names, str),
+            "kind": np.array(kinds, str),
+            "title": np.array(titles, str),
+        }
+    )
+
+
 def combinations(model: Model) -> dict[str, list[tuple[str, float]]]:
     """Combination name -> [(case, factor), ...] in the order of the table."""
     t = model.tables.get("combinations")

@@ -359,12 +359,10 @@ def _loads(model: Model) -> list[str]:
         vals = np.column_stack([np.asarray(loads[c], float) for c in cols]) * KN
         cases = loads["case"].astype(str).tolist()
         nodes = loads["node"].tolist()
-        for r in range(len(loads)):
-            for d in np.flatnonzero(vals[r]).tolist():
-                out.append(
-                    f"LOAD_NODE.2\t\t{nodes[r]}\t{num[cases[r]]}\tGLOBAL\t{DIRS[d]}"
-                    f"\t{_num(vals[r, d])}"
-                )
+        for r, d in zip(*np.nonzero(vals), strict=True):
+            out.append(
+                f"LOAD_NODE.2\t\t{nodes[r]}\t{num[cases[r]]}\tGLOBAL\t{DIRS[d]}\t{_num(vals[r, d])}"
+            )
     ll = model.tables.get("line_loads")
     if ll is not None and len(ll):
         rows, ok = lookup(model.lines["id"], ll["line"])
@@ -374,14 +372,14 @@ def _loads(model: Model) -> list[str]:
         cases = ll["case"].astype(str).tolist()
         lids = ll["line"].tolist()
         axes = ll["axes"].astype(str).tolist()
-        for r in range(len(ll)):
-            if axes[r] not in ("global", "local"):
-                raise InputError(f"line_loads row {r + 1}: axes must be global or local")
-            for d in np.flatnonzero(vals[r]).tolist():
-                out.append(
-                    f"LOAD_BEAM_UDL.2\t\t{lids[r]}\t{num[cases[r]]}\t{axes[r].upper()}\tNO"
-                    f"\t{DIRS[d]}\t{_num(vals[r, d])}"
-                )
+        bad = [r for r, a in enumerate(axes) if a not in ("global", "local")]
+        if bad:
+            raise InputError(f"line_loads row {bad[0] + 1}: axes must be global or local")
+        for r, d in zip(*np.nonzero(vals), strict=True):
+            out.append(
+                f"LOAD_BEAM_UDL.2\t\t{lids[r]}\t{num[cases[r]]}\t{axes[r].upper()}\tNO"
+                f"\t{DIRS[d]}\t{_num(vals[r, d])}"
+            )
     g = model.tables.get("gravity")
     if g is not None and len(g):
         for r in range(len(g)):
@@ -848,13 +846,7 @@ def _read_loads(
         kinds.append(TYPE_TO_KIND.get(r.f[2].strip().upper(), "undefined"))
         ttl.append(title)
     if names:
-        tables["cases"] = Table(
-            {
-                "name": np.array(names, str),
-                "kind": np.array(kinds, str),
-                "title": np.array(ttl, str),
-            }
-        )
+        tables["cases"] = ex.cases_from(names, kinds, ttl)
 
     def case(r: _Rec, field: str) -> str:
         c = _int(field, "case", r, source)

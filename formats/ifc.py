@@ -173,6 +173,18 @@ def _bool_or(f, fixed: bool, k: float, measure: str):
     return f.create_entity("IfcBoolean", False)
 
 
+def _topology(new, ctx, kind: str, item):
+    """The reference representation (a vertex or an edge) of a structural item."""
+    topo = new(
+        "IfcTopologyRepresentation",
+        ContextOfItems=ctx,
+        RepresentationIdentifier="Reference",
+        RepresentationType=kind,
+        Items=[item],
+    )
+    return new("IfcProductDefinitionShape", Representations=[topo])
+
+
 def _nodes_and_members(model, f, new, guid, ctx, placement, specs, sec_index, mats):
     sup = ex.supports(model, CARRIER)
     fixed, springs = ex.fixities(model, sup)
@@ -184,18 +196,7 @@ def _nodes_and_members(model, f, new, guid, ctx, placement, specs, sec_index, ma
     for k, nid in enumerate(ids):
         v = new("IfcVertexPoint", VertexGeometry=new("IfcCartesianPoint", Coordinates=xyz[k]))
         vertices.append(v)
-        rep = new(
-            "IfcProductDefinitionShape",
-            Representations=[
-                new(
-                    "IfcTopologyRepresentation",
-                    ContextOfItems=ctx,
-                    RepresentationIdentifier="Reference",
-                    RepresentationType="Vertex",
-                    Items=[v],
-                )
-            ],
-        )
+        rep = _topology(new, ctx, "Vertex", v)
         cond = None
         if fixed[k].any() or springs[k].any():
             meas = ["IfcLinearStiffnessMeasure"] * 3 + ["IfcRotationalStiffnessMeasure"] * 3
@@ -263,18 +264,7 @@ def _nodes_and_members(model, f, new, guid, ctx, placement, specs, sec_index, ma
     by_section: dict[int, list] = {}
     for k in range(len(lid)):
         e = new("IfcEdge", EdgeStart=vertices[row_of[li[k]]], EdgeEnd=vertices[row_of[lj[k]]])
-        rep = new(
-            "IfcProductDefinitionShape",
-            Representations=[
-                new(
-                    "IfcTopologyRepresentation",
-                    ContextOfItems=ctx,
-                    RepresentationIdentifier="Reference",
-                    RepresentationType="Edge",
-                    Items=[e],
-                )
-            ],
-        )
+        rep = _topology(new, ctx, "Edge", e)
         mem = new(
             "IfcStructuralCurveMember",
             GlobalId=guid("line", lid[k]),

@@ -612,23 +612,16 @@ def read_saf(path: str) -> Model:
 
 
 def _check_model_sheet(rows: list[tuple], path: str) -> None:
+    required = {"System of units": "Metric", "Global coordinate system": "Z vertical"}
     for k, r in enumerate(rows):
-        if r and r[0] == "System of units":
-            v = r[1] if len(r) > 1 else None
-            if str(v).strip().lower() != "metric":
-                raise InputError(
-                    f"System of units is {v!r}; this reader takes Metric SAF",
-                    path,
-                    f"sheet 'Model' cell B{k + 1}",
-                )
-        if r and r[0] == "Global coordinate system":
-            v = r[1] if len(r) > 1 else None
-            if str(v).strip().lower() != "z vertical":
-                raise InputError(
-                    f"Global coordinate system is {v!r}; this reader takes Z vertical",
-                    path,
-                    f"sheet 'Model' cell B{k + 1}",
-                )
+        want = required.get(r[0]) if r else None
+        if want is None:
+            continue
+        v = r[1] if len(r) > 1 else None
+        if str(v).strip().lower() != want.lower():
+            raise InputError(
+                f"{r[0]} is {v!r}; this reader takes {want}", path, f"sheet 'Model' cell B{k + 1}"
+            )
 
 
 def _model_from(sheets: dict[str, _Sheet], path: str) -> Model:
@@ -848,13 +841,7 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
             if ltype == "Self weight":
                 grav.append(name)
     if names:
-        tables["cases"] = Table(
-            {
-                "name": np.array(names, str),
-                "kind": np.array(kinds, str),
-                "title": np.array(titles, str),
-            }
-        )
+        tables["cases"] = ex.cases_from(names, kinds, titles)
     if grav:
         n = len(grav)
         tables["gravity"] = Table(

@@ -123,12 +123,15 @@ def kind_of(table: str, column: str, values) -> str:
 
     if isinstance(values, Ragged):
         return "ragged"
-    a = np.asarray(values)
-    if a.dtype.kind in "iub":
-        return "int"
-    if a.dtype.kind == "f":
-        return "float"
-    return "str"
+    kind = array_kind(np.asarray(values))
+    return "str" if kind == "mixed" else kind
+
+
+def array_kind(a: np.ndarray) -> str:
+    """'int' (also for booleans), 'float', 'str' or 'mixed' (objects) by the dtype."""
+    return {"i": "int", "u": "int", "b": "int", "f": "float", "U": "str", "S": "str"}.get(
+        a.dtype.kind, "mixed"
+    )
 
 
 def unit_of(table: str, column: str) -> str:

@@ -44,6 +44,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from .errors import InputError
+from .schema import array_kind
 
 MAX_ROWS = 1_048_576  # rows of a sheet, the header included
 MAX_COLS = 16_384
@@ -369,14 +370,7 @@ def _kind(values) -> str:
         values = np.ma.getdata(values)
     if isinstance(values, list):
         return "mixed"
-    a = np.asarray(values)
-    if a.dtype.kind in "iub":
-        return "int"
-    if a.dtype.kind == "f":
-        return "float"
-    if a.dtype.kind in "US":
-        return "str"
-    return "mixed"
+    return array_kind(np.asarray(values))
 
 
 def number_format(kind: str, unit: str) -> str:

@@ -17,15 +17,7 @@ import pytest
 from cellwall.formats import gwa
 from cellwall.formats.errors import InputError
 
-from .exchange_models import (
-    assert_deflects_alike,
-    assert_one_line_error,
-    assert_same_analysis,
-    cw_convert,
-    portal,
-    quietly,
-    snhm,
-)
+from . import exchange_models as em
 
 
 def records(text: str, key: str) -> list[list[str]]:
@@ -34,7 +26,7 @@ def records(text: str, key: str) -> list[list[str]]:
 
 @pytest.fixture(scope="module")
 def portal_text() -> str:
-    return quietly(gwa.dumps_gwa, portal())[0]
+    return em.quietly(gwa.dumps_gwa, em.portal())[0]
 
 
 def test_units_are_si_by_unit_data(portal_text):
@@ -186,7 +178,7 @@ def test_tasks_analysis_cases_and_combinations(portal_text):
 def test_buckling_analyses_follow_a_solved_model_s_buckling_table():
     from cellwall.formats.model import Table
 
-    m = portal()
+    m = em.portal()
     m.tables["buckling"] = Table(
         {
             "case": np.array(["SLS", "SLS", "L2"]),
@@ -194,7 +186,7 @@ def test_buckling_analyses_follow_a_solved_model_s_buckling_table():
             "factor": [9.0, 12.0, 20.0],
         }
     )
-    text = quietly(gwa.dumps_gwa, m)[0]
+    text = em.quietly(gwa.dumps_gwa, m)[0]
     assert [r[2:] for r in records(text, "ANAL.1")[2:]] == [
         ["buckling SLS", "2", "1L1 + 1L2"],
         ["buckling L2", "2", "1L2"],
@@ -202,9 +194,9 @@ def test_buckling_analyses_follow_a_solved_model_s_buckling_table():
 
 
 def test_portal_round_trip(portal_text):
-    m = portal()
+    m = em.portal()
     back = gwa.loads_gwa(portal_text, "portal.gwa")
-    assert_same_analysis(m, back)
+    em.assert_same_analysis(m, back)
     assert back.tables["releases"]["dofs"].tolist() == ["000011"]
     assert back.tables["releases"]["end"].tolist() == ["j"]
     assert back.nodes["tags"].tolist() == ["bottom", "bottom,right", "top"]
@@ -213,10 +205,10 @@ def test_portal_round_trip(portal_text):
 
 
 def test_snhm_wall_round_trip_and_what_is_said():
-    m = snhm()
-    text, said = quietly(gwa.dumps_gwa, m)
+    m = em.snhm()
+    text, said = em.quietly(gwa.dumps_gwa, m)
     back = gwa.loads_gwa(text, "snhm.gwa")
-    assert_same_analysis(m, back)
+    em.assert_same_analysis(m, back)
     # the wall has no supports or materials table: both assumptions are said, and every
     # table GSA cannot hold is named once with its row count
     assert any("no supports table: 111 supports from the tag rules" in s for s in said)
@@ -227,16 +219,16 @@ def test_snhm_wall_round_trip_and_what_is_said():
 
 
 def test_case_names_that_gsa_numbers_are_kept_in_titles():
-    m = portal()
+    m = em.portal()
     m.tables["cases"]["name"] = np.array(["G", "Q"])
     for t in ("loads", "line_loads", "gravity", "combinations"):
         tab = m.tables[t]
         tab["case"] = np.array([{"L1": "G", "L2": "Q"}[c] for c in tab["case"].tolist()])
-    text, said = quietly(gwa.dumps_gwa, m)
+    text, said = em.quietly(gwa.dumps_gwa, m)
     assert records(text, "LOAD_TITLE.2")[0][2] == "G: self-weight"
     assert any("case names are not GSA's L1" in s for s in said)
     back = gwa.loads_gwa(text, "x.gwa")
-    assert_same_analysis(m, back)
+    em.assert_same_analysis(m, back)
 
 
 def test_a_file_in_kn_mm_mpa_reads_in_model_units():
@@ -304,15 +296,15 @@ def test_bad_records_name_file_and_line(body, line, what):
 
 
 def test_bad_file_through_cw_convert_is_one_line(tmp_path):
-    good = quietly(gwa.dumps_gwa, portal())[0].splitlines()
+    good = em.quietly(gwa.dumps_gwa, em.portal())[0].splitlines()
     k = next(i for i, r in enumerate(good) if r.startswith("EL.4"))
     good[k] = "\t".join(good[k].split("\t")[:6])  # a record cut short
     src = tmp_path / "cut.gwa"
     src.write_text("\n".join(good[: k + 1]) + "\n")
     out = tmp_path / "out.txt"
     out.write_text("precious\n")
-    r = cw_convert(str(src), "-o", str(out))
-    assert_one_line_error(r, f"{src}:{k + 1}:", "EL.4 record has 5 fields")
+    r = em.cw_convert(str(src), "-o", str(out))
+    em.assert_one_line_error(r, f"{src}:{k + 1}:", "EL.4 record has 5 fields")
     assert out.read_text() == "precious\n"
 
 
@@ -320,11 +312,11 @@ def test_cw_convert_writes_and_reads_gwa_with_one_line_warnings(tmp_path):
     from cellwall.formats.native import dumps
 
     src = tmp_path / "portal.txt"
-    src.write_text(dumps(portal()))
-    r = cw_convert(str(src), "-o", str(tmp_path / "p.gwa"))
+    src.write_text(dumps(em.portal()))
+    r = em.cw_convert(str(src), "-o", str(tmp_path / "p.gwa"))
     assert r.returncode == 0, r.stderr
     assert all(x.startswith("cw-convert: ") for x in r.stderr.strip().split("\n")), r.stderr
-    r = cw_convert(str(tmp_path / "p.gwa"), "-o", str(tmp_path / "back.txt"))
+    r = em.cw_convert(str(tmp_path / "p.gwa"), "-o", str(tmp_path / "back.txt"))
     assert r.returncode == 0, r.stderr
 
 
@@ -332,6 +324,6 @@ def test_cw_convert_writes_and_reads_gwa_with_one_line_warnings(tmp_path):
 def test_the_wall_read_back_deflects_as_the_wall_written():
     # the analysis of the GSA file read back (explicit supports, steel, axes) gives the
     # displacements of the model written (supports by tags, default steel, node normals)
-    m = snhm()
-    back = gwa.loads_gwa(quietly(gwa.dumps_gwa, m)[0], "snhm.gwa")
-    assert_deflects_alike(m, back, {"L1", "L2", "L3", "L4", "L5", "SLS", "ULS"})
+    m = em.snhm()
+    back = gwa.loads_gwa(em.quietly(gwa.dumps_gwa, m)[0], "snhm.gwa")
+    em.assert_deflects_alike(m, back, {"L1", "L2", "L3", "L4", "L5", "SLS", "ULS"})

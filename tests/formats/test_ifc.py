@@ -19,20 +19,12 @@ ifcopenshell = pytest.importorskip(
 from cellwall.formats import ifc  # noqa: E402
 from cellwall.formats.errors import InputError  # noqa: E402
 
-from .exchange_models import (  # noqa: E402
-    assert_deflects_alike,
-    assert_one_line_error,
-    assert_same_analysis,
-    cw_convert,
-    portal,
-    quietly,
-    snhm,
-)
+from . import exchange_models as em  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def portal_ifc():
-    return quietly(ifc.ifc_file, portal())[0]
+    return em.quietly(ifc.ifc_file, em.portal())[0]
 
 
 def validation_issues(f) -> list:
@@ -111,29 +103,29 @@ def test_portal_round_trip(tmp_path, portal_ifc):
     p = tmp_path / "p.ifc"
     portal_ifc.write(str(p))
     back = ifc.read_ifc(str(p))
-    assert_same_analysis(portal(), back)
+    em.assert_same_analysis(em.portal(), back)
     assert back.tables["releases"]["dofs"].tolist() == ["000011"]
     assert back.tables["materials"]["fy"].tolist() == [355.0]
 
 
 @pytest.mark.slow
 def test_snhm_wall_valid_and_round_trip(tmp_path):
-    m = snhm()
-    f, said = quietly(ifc.ifc_file, m)
+    m = em.snhm()
+    f, said = em.quietly(ifc.ifc_file, m)
     assert validation_issues(f) == []
     assert any("no supports table: 111 supports" in s for s in said)
     p = tmp_path / "snhm.ifc"
     f.write(str(p))
-    assert_same_analysis(m, ifc.read_ifc(str(p)))
+    em.assert_same_analysis(m, ifc.read_ifc(str(p)))
 
 
 def test_bad_files_one_line(tmp_path):
     p = tmp_path / "garbage.ifc"
     p.write_text("this is not STEP\n")
-    r = cw_convert(str(p), "-o", str(tmp_path / "x.txt"))
-    assert_one_line_error(r, str(p), "not an IFC file")
+    r = em.cw_convert(str(p), "-o", str(tmp_path / "x.txt"))
+    em.assert_one_line_error(r, str(p), "not an IFC file")
     good = tmp_path / "good.ifc"
-    quietly(ifc.write_ifc, portal(), str(good))
+    em.quietly(ifc.write_ifc, em.portal(), str(good))
     text = good.read_text()
     bad = tmp_path / "kilo.ifc"
     # forces in newtons where the reader expects kN: refused, naming the entity
@@ -150,7 +142,7 @@ def test_bad_files_one_line(tmp_path):
 
 @pytest.mark.slow
 def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
-    m = snhm()
+    m = em.snhm()
     p = tmp_path / "snhm.ifc"
-    quietly(ifc.write_ifc, m, str(p))
-    assert_deflects_alike(m, ifc.read_ifc(str(p)))
+    em.quietly(ifc.write_ifc, m, str(p))
+    em.assert_deflects_alike(m, ifc.read_ifc(str(p)))

@@ -15,15 +15,7 @@ import pytest
 from cellwall.formats import saf
 from cellwall.formats.errors import InputError
 
-from .exchange_models import (
-    assert_deflects_alike,
-    assert_one_line_error,
-    assert_same_analysis,
-    cw_convert,
-    portal,
-    quietly,
-    snhm,
-)
+from . import exchange_models as em
 
 # the spec's column headers (a subset: the ones the writer fills), in the spec's order
 SPEC = {
@@ -54,7 +46,7 @@ SPEC = {
 
 @pytest.fixture(scope="module")
 def sheets():
-    return quietly(saf.saf_sheets, portal())[0]
+    return em.quietly(saf.saf_sheets, em.portal())[0]
 
 
 def rows_by_header(sheets, name):
@@ -127,7 +119,7 @@ def test_cases_groups_combinations_and_actions(sheets):
 
 
 def test_what_saf_cannot_hold_is_said():
-    _, said = quietly(saf.saf_sheets, portal())
+    _, said = em.quietly(saf.saf_sheets, em.portal())
     assert "saf: member end releases not written (RelConnectsStructuralMember is not)" in said
     assert any("column tags not written" in s for s in said)
     assert any("duration Short (assumed)" in s for s in said)
@@ -135,17 +127,17 @@ def test_what_saf_cannot_hold_is_said():
 
 def test_portal_round_trip(tmp_path):
     p = tmp_path / "portal.saf.xlsx"
-    m = portal()
-    quietly(saf.write_saf, m, str(p))
-    assert_same_analysis(m, saf.read_saf(str(p)))
+    m = em.portal()
+    em.quietly(saf.write_saf, m, str(p))
+    em.assert_same_analysis(m, saf.read_saf(str(p)))
 
 
 def test_snhm_wall_round_trip(tmp_path):
     p = tmp_path / "snhm.saf.xlsx"
-    m = snhm()
-    quietly(saf.write_saf, m, str(p))
+    m = em.snhm()
+    em.quietly(saf.write_saf, m, str(p))
     back = saf.read_saf(str(p))
-    assert_same_analysis(m, back)
+    em.assert_same_analysis(m, back)
     assert back.tables["materials"]["fy"].tolist() == [355.0]
 
 
@@ -153,7 +145,7 @@ def test_model_sheet_says_version_and_units(tmp_path):
     import openpyxl
 
     p = tmp_path / "p.saf.xlsx"
-    quietly(saf.write_saf, portal(), str(p))
+    em.quietly(saf.write_saf, em.portal(), str(p))
     wb = openpyxl.load_workbook(p)
     rows = {r[0]: r[1] for r in wb["Model"].iter_rows(values_only=True)}
     assert rows["SAF Version"] == "2.2.0" and rows["System of units"] == "Metric"
@@ -165,7 +157,7 @@ def _broken(tmp_path, edit) -> str:
     import openpyxl
 
     p = tmp_path / "good.saf.xlsx"
-    quietly(saf.write_saf, portal(), str(p))
+    em.quietly(saf.write_saf, em.portal(), str(p))
     wb = openpyxl.load_workbook(p)
     edit(wb)
     out = tmp_path / "bad.saf.xlsx"
@@ -208,15 +200,15 @@ def test_text_in_a_number_cell_and_missing_column_through_cw_convert(tmp_path):
         wb["StructuralPointConnection"]["C3"] = "one"
 
     path = _broken(tmp_path, text)
-    r = cw_convert(path, "-o", str(tmp_path / "x.txt"))
-    assert_one_line_error(r, path, "sheet 'StructuralPointConnection' cell C3", "'one'")
+    r = em.cw_convert(path, "-o", str(tmp_path / "x.txt"))
+    em.assert_one_line_error(r, path, "sheet 'StructuralPointConnection' cell C3", "'one'")
 
     def no_nodes_column(wb):
         wb["StructuralCurveMember"]["D1"] = "Knots"
 
     path = _broken(tmp_path, no_nodes_column)
-    r = cw_convert(path, "-o", str(tmp_path / "y.txt"))
-    assert_one_line_error(r, "sheet 'StructuralCurveMember'", "missing column 'Nodes'")
+    r = em.cw_convert(path, "-o", str(tmp_path / "y.txt"))
+    em.assert_one_line_error(r, "sheet 'StructuralCurveMember'", "missing column 'Nodes'")
 
 
 def test_plain_xlsx_stays_native_and_to_saf_is_known(tmp_path):
@@ -228,15 +220,15 @@ def test_plain_xlsx_stays_native_and_to_saf_is_known(tmp_path):
     from cellwall.formats.native import dumps
 
     src = tmp_path / "p.txt"
-    src.write_text(dumps(portal()))
-    r = cw_convert(str(src), "--to", "saf", "-o", str(tmp_path / "p.xlsx"))
+    src.write_text(dumps(em.portal()))
+    r = em.cw_convert(str(src), "--to", "saf", "-o", str(tmp_path / "p.xlsx"))
     assert r.returncode == 0, r.stderr
-    assert_same_analysis(portal(), saf.read_saf(str(tmp_path / "p.xlsx")))
+    em.assert_same_analysis(em.portal(), saf.read_saf(str(tmp_path / "p.xlsx")))
 
 
 @pytest.mark.slow
 def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
-    m = snhm()
+    m = em.snhm()
     p = tmp_path / "snhm.saf.xlsx"
-    quietly(saf.write_saf, m, str(p))
-    assert_deflects_alike(m, saf.read_saf(str(p)))
+    em.quietly(saf.write_saf, m, str(p))
+    em.assert_deflects_alike(m, saf.read_saf(str(p)))
