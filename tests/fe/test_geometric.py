@@ -35,24 +35,29 @@ RHS_DEEP = rhs(0.8, 0.008, 0.15)  # RHS 800x150x8: D along local z (strong axis 
 I_SEC = generic_section(53.8e-4, 8356e-8, 604e-8, 20.1e-8, Iw=125.9e-9)
 
 
+def straight_beam(x, sec, fixed, load_cases) -> Frame:
+    """Elements between consecutive nodes at x along the global x axis."""
+    n = len(x) - 1
+    return Frame(
+        np.c_[x, 0 * x, 0 * x],
+        np.c_[np.arange(n), np.arange(1, n + 1)],
+        sec,
+        fixed=fixed,
+        load_cases=load_cases,
+    )
+
+
 def fork_beam(sec, L, n, M=0.0, P=0.0):
     """Beam along global X (local z = Z): fork supports (uy, uz, rx fixed at both
     ends, ux at node 0), end moments M about local y (uniform), axial compression P."""
     x = np.linspace(0, L, n + 1)
-    nodes = np.c_[x, 0 * x, 0 * x]
     fixed = np.zeros((n + 1, 6), bool)
     fixed[0, [0, 1, 2, 3]] = True
     fixed[-1, [1, 2, 3]] = True
     loads = np.zeros((n + 1, 6))
     loads[0, 4], loads[-1, 4] = M, -M
     loads[-1, 0] = -P
-    return Frame(
-        nodes,
-        np.c_[np.arange(n), np.arange(1, n + 1)],
-        sec,
-        fixed=fixed,
-        load_cases={"c": LoadCase(nodal=loads)},
-    )
+    return straight_beam(x, sec, fixed, {"c": LoadCase(nodal=loads)})
 
 
 def m_cr(sec, L):
@@ -115,13 +120,7 @@ def test_prandtl_cantilever_tip_load():
         fixed[0] = True
         P = np.zeros((n + 1, 6))
         P[-1, 2] = -1.0
-        fr = Frame(
-            np.c_[x, 0 * x, 0 * x],
-            np.c_[np.arange(n), np.arange(1, n + 1)],
-            sec,
-            fixed=fixed,
-            load_cases={"c": LoadCase(nodal=P)},
-        )
+        fr = straight_beam(x, sec, fixed, {"c": LoadCase(nodal=P)})
         lam = linear_buckling(fr, "c", n_modes=2).factors[0]
         errs[n] = (lam - ref) / ref
     print(f"Prandtl: P_cr = {ref:.2f} kN;", {n: f"{e:+.2e}" for n, e in errs.items()})
@@ -262,13 +261,7 @@ def test_shaft_under_end_torque():
     fixed[-1, [1, 2]] = True
     P = np.zeros((n + 1, 6))
     P[-1, 3] = 1.0
-    fr = Frame(
-        np.c_[x, 0 * x, 0 * x],
-        np.c_[np.arange(n), np.arange(1, n + 1)],
-        sec,
-        fixed=fixed,
-        load_cases={"t": LoadCase(nodal=P)},
-    )
+    fr = straight_beam(x, sec, fixed, {"t": LoadCase(nodal=P)})
     with pytest.warns(RepeatedFactorWarning):  # square section: two equal modes
         lam = linear_buckling(fr, "t", n_modes=2).factors[0]
     assert abs(lam - ref) / ref < 1e-3

@@ -58,16 +58,23 @@ def test_fully_released_member_end_gives_zero_rotation_stiffness():
     assert "node 2 rx" in str(ei.value)
 
 
-def test_hinge_mechanism_found_by_pivot_or_singularity():
-    """Pin - hinge - pin on a straight line: a mechanism with no zero diagonal.
-    Member 0 has ry, rz released at node 1, member 1 is continuous there, and
-    both outer nodes are pinned: node 1 can move transversely."""
+def pin_hinge_pin():
+    """A two-member beam pinned at both ends (node 0 also held in torsion) with ry, rz
+    released at the inner end of member 0: nodes, elements, fixed DOFs, releases."""
     nodes, el = beam()
     fixed = np.zeros((3, 6), bool)
     fixed[0, [0, 1, 2, 3]] = True
     fixed[2, [0, 1, 2]] = True
     rel = np.zeros((2, 12), bool)
     rel[0, [10, 11]] = True
+    return nodes, el, fixed, rel
+
+
+def test_hinge_mechanism_found_by_pivot_or_singularity():
+    """Pin - hinge - pin on a straight line: a mechanism with no zero diagonal.
+    Member 0 has ry, rz released at node 1, member 1 is continuous there, and
+    both outer nodes are pinned: node 1 can move transversely."""
+    nodes, el, fixed, rel = pin_hinge_pin()
     fr = Frame(nodes, el, SEC, fixed=fixed, releases=rel, load_cases=load(3))
     with pytest.raises(UnstableError) as ei:
         solve_static(fr)
@@ -152,12 +159,7 @@ def twist_bar(k_spring=None):
 def hinge_braced(k_spring):
     """Pin (node 11) - hinge (node 12) - pin (node 13); the hinge held transversely
     by springs of k_spring [kN/m] in y and z."""
-    nodes, el = beam()
-    fixed = np.zeros((3, 6), bool)
-    fixed[0, [0, 1, 2, 3]] = True
-    fixed[2, [0, 1, 2]] = True
-    rel = np.zeros((2, 12), bool)
-    rel[0, [10, 11]] = True
+    nodes, el, fixed, rel = pin_hinge_pin()
     springs = np.zeros((3, 6))
     springs[1, [1, 2]] = k_spring
     P = np.zeros((3, 6))

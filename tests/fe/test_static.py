@@ -64,16 +64,21 @@ def simply_supported(h, section, n=2):
     return fr
 
 
-def test_simply_supported_point_and_udl(h, section):
-    """Roark T8.1 cases 1e / 2e: P L^3 / (48 E I) and 5 w L^4 / (384 E I) at midspan."""
-    fr = simply_supported(h, section)
+def point_and_udl(fr):
+    """Cases 'p' (P down at the middle node) and 'w' (w down on both elements)."""
     Pn = np.zeros((3, 6))
     Pn[1, 2] = -P
     fr.load_cases = {
         "p": LoadCase(nodal=Pn),
         "w": LoadCase(member_uniform=np.tile([0, 0, -W], (2, 1))),
     }
-    r = solve_static(fr)
+    return fr
+
+
+def test_simply_supported_point_and_udl(h, section):
+    """Roark T8.1 cases 1e / 2e: P L^3 / (48 E I) and 5 w L^4 / (384 E I) at midspan."""
+    fr = simply_supported(h, section)
+    r = solve_static(point_and_udl(fr))
     assert h.rel(r["p"].displacements[1, 2], -P * L**3 / (48 * h.E * section.Iy)) < TOL
     assert h.rel(r["w"].displacements[1, 2], -5 * W * L**4 / (384 * h.E * section.Iy)) < TOL
     assert h.rel(r["w"].reactions[[0, 2], 2], [W * L / 2, W * L / 2]) < TOL
@@ -85,13 +90,7 @@ def test_fixed_fixed_point_and_udl(h, section):
     """Roark T8.1 cases 1d / 2d: P L^3/(192 EI), w L^4/(384 EI); end moments PL/8, wL^2/12."""
     fr = h.line_frame((0, 0, 0), (L, 0, 0), 2, section)
     fr.fixed[[0, 2]] = True
-    Pn = np.zeros((3, 6))
-    Pn[1, 2] = -P
-    fr.load_cases = {
-        "p": LoadCase(nodal=Pn),
-        "w": LoadCase(member_uniform=np.tile([0, 0, -W], (2, 1))),
-    }
-    r = solve_static(fr)
+    r = solve_static(point_and_udl(fr))
     assert h.rel(r["p"].displacements[1, 2], -P * L**3 / (192 * h.E * section.Iy)) < TOL
     assert h.rel(r["w"].displacements[1, 2], -W * L**4 / (384 * h.E * section.Iy)) < TOL
     # hogging end moment: reaction moment at the left support about +Y is -wL^2/12

@@ -84,59 +84,45 @@ def test_comments_and_blank_lines_are_skipped_and_lines_counted():
     assert str(e.value).startswith("m.txt:9: ")
 
 
+def doc(*rows: str) -> str:
+    """A native file of version 1 with the given lines after its first."""
+    return "\n".join(("cellwall-model 1", *rows)) + "\n"
+
+
+N = "id x y z tags"  # the node table's header
+A, B, C = "1 0 0 0 -", "2 1 0 0 -", "3 0 1 0 -"
+E = "[end]"
+
 BROKEN = {
-    "truncated": ("cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n", 4, "truncated"),
-    "rows missing": (
-        "cellwall-model 1\n[nodes] 3\nid x y z tags\n1 0 0 0 -\n2 1 0 0 -\n[end]\n",
-        5,
-        "declares 3 rows",
-    ),
-    "column count": (
-        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n2 1 0 -\n[end]\n",
-        5,
-        "4 values, expected 5",
-    ),
-    "text in number": (
-        "cellwall-model 1\n[nodes] 1\nid x y z tags\n1 0 zero 0 -\n[end]\n",
-        4,
-        "must be a number",
-    ),
-    "nan": ("cellwall-model 1\n[nodes] 1\nid x y z tags\n1 0 nan 0 -\n[end]\n", 4, "non-finite"),
-    "inf": ("cellwall-model 1\n[nodes] 1\nid x y z tags\n1 0 0 inf -\n[end]\n", 4, "non-finite"),
-    "float id": ("cellwall-model 1\n[nodes] 1\nid x y z tags\n1.5 0 0 0 -\n[end]\n", 4, "integer"),
+    "truncated": (doc("[nodes] 2", N, A), 4, "truncated"),
+    "rows missing": (doc("[nodes] 3", N, A, B, E), 5, "declares 3 rows"),
+    "column count": (doc("[nodes] 2", N, A, "2 1 0 -", E), 5, "4 values, expected 5"),
+    "text in number": (doc("[nodes] 1", N, "1 0 zero 0 -", E), 4, "must be a number"),
+    "nan": (doc("[nodes] 1", N, "1 0 nan 0 -", E), 4, "non-finite"),
+    "inf": (doc("[nodes] 1", N, "1 0 0 inf -", E), 4, "non-finite"),
+    "float id": (doc("[nodes] 1", N, "1.5 0 0 0 -", E), 4, "integer"),
     "missing node": (
-        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n2 1 0 0 -\n"
-        "[lines] 2\nid i j section\n1 1 2 a\n2 2 9 a\n[end]\n",
+        doc("[nodes] 2", N, A, B, "[lines] 2", "id i j section", "1 1 2 a", "2 2 9 a", E),
         9,
         "unknown node 9",
     ),
-    "duplicate ids": (
-        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n1 1 0 0 -\n[end]\n",
-        5,
-        "duplicate node id 1",
-    ),
+    "duplicate ids": (doc("[nodes] 2", N, A, "1 1 0 0 -", E), 5, "duplicate node id 1"),
     "zero length": (
-        "cellwall-model 1\n[nodes] 2\nid x y z tags\n1 0 0 0 -\n2 0 0 0 -\n"
-        "[lines] 1\nid i j section\n1 1 2 a\n[end]\n",
+        doc("[nodes] 2", N, A, "2 0 0 0 -", "[lines] 1", "id i j section", "1 1 2 a", E),
         8,
         "zero length",
     ),
     "cell unknown node": (
-        "cellwall-model 1\n[nodes] 3\nid x y z tags\n1 0 0 0 -\n2 1 0 0 -\n3 0 1 0 -\n"
-        "[cells] 1\nid nodes\n5 3 1 2 4\n[end]\n",
+        doc("[nodes] 3", N, A, B, C, "[cells] 1", "id nodes", "5 3 1 2 4", E),
         9,
         "unknown node 4",
     ),
-    "bad ragged count": (
-        "cellwall-model 1\n[nodes] 0\nid x y z tags\n[cells] 1\nid nodes\n5 4 1 2 4\n[end]\n",
-        6,
-        "count",
-    ),
-    "missing column": ("cellwall-model 1\n[nodes] 0\nid x y tags\n[end]\n", 3, "lacks column(s) z"),
-    "no count": ("cellwall-model 1\n[nodes]\nid x y z tags\n[end]\n", 2, "row count"),
+    "bad ragged count": (doc("[nodes] 0", N, "[cells] 1", "id nodes", "5 4 1 2 4", E), 6, "count"),
+    "missing column": (doc("[nodes] 0", "id x y tags", E), 3, "lacks column(s) z"),
+    "no count": (doc("[nodes]", N, E), 2, "row count"),
     "not a model": ("x y z\n1 2 3\n", 1, "not a cellwall model"),
     "newer version": ("cellwall-model 9\n[end]\n", 1, "newer"),
-    "twice": ("cellwall-model 1\n[meta]\n[meta]\n[end]\n", 3, "twice"),
+    "twice": (doc("[meta]", "[meta]", E), 3, "twice"),
 }
 
 

@@ -7,23 +7,13 @@ import subprocess
 
 import numpy as np
 
-from cellwall.formats.native import dumps
-from cellwall.tools.design import loads as L
-from cellwall.tools.design.analysis import prepare_supports
-
-from .walls import flat_wall
+from .walls import solved_flat_wall
 
 
 def test_rows_come_from_the_summary_and_provenance(tmp_path):
-    m = flat_wall(10, 4, 5, 2)
-    m.provenance += ["cw-grid rect --size-u 2 --size-v 2 -o g.txt", "cw-mesh check g.txt"]
-    L.generate(m, (np.array([0.0, 10.0]), np.array([20.0, 20.0])), L.LoadSettings(), "law")
-    prepare_supports(m, None)
-    src = tmp_path / "a.txt"
-    src.write_text(dumps(m))
-    solved = tmp_path / "solved.txt"
-    r = subprocess.run(["cw-solve", str(src), "-o", str(solved), "-q"], capture_output=True)
-    assert r.returncode == 0
+    solved = solved_flat_wall(
+        tmp_path, ("cw-grid rect --size-u 2 --size-v 2 -o g.txt", "cw-mesh check g.txt")
+    )
     out = tmp_path / "t.csv"
     r = subprocess.run(
         ["cw-compare", str(solved), "-o", str(out), "--md", str(tmp_path / "t.md")],

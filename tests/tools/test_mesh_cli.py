@@ -103,12 +103,16 @@ def test_clean_removes_short_lines(tmp_path, cvt_model):
     assert simple_lines(m)
 
 
-def test_insert_triangles_closed_form(tmp_path, wall):
-    tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "9", "--rows", "equilateral", wall, "-o", tri, prog="grid")
-    hexo = tmp_path / "hex.txt"
+def equilateral_hex(tmp_path, wall, size: float):
+    """cw-grid tri (equilateral rows) then cw-mesh hex on the wall: the path and the model."""
+    tri, hexo = tmp_path / "tri.txt", tmp_path / "hex.txt"
+    ok("tri", "--size", str(size), "--rows", "equilateral", wall, "-o", tri, prog="grid")
     ok("hex", tri, "-o", hexo)
-    m = loads(hexo.read_text())
+    return hexo, loads(hexo.read_text())
+
+
+def test_insert_triangles_closed_form(tmp_path, wall):
+    hexo, m = equilateral_hex(tmp_path, wall, 9)
     xy = m.xyz[:, :2]
     # an interior node of valence 3 near the middle of the wall
     ij = m.line_nodes()
@@ -130,11 +134,7 @@ def test_insert_triangles_closed_form(tmp_path, wall):
 
 
 def test_double_up_closed_form(tmp_path, wall):
-    tri = tmp_path / "tri.txt"
-    ok("tri", "--size", "11", "--rows", "equilateral", wall, "-o", tri, prog="grid")
-    hexo = tmp_path / "hex.txt"
-    ok("hex", tri, "-o", hexo)
-    m = loads(hexo.read_text())
+    hexo, m = equilateral_hex(tmp_path, wall, 11)
     region = tmp_path / "r.txt"
     region.write_text("60 0\n100 0\n100 12\n60 12\n")
     out = tmp_path / "dbl.txt"

@@ -4,28 +4,16 @@ from __future__ import annotations
 
 import subprocess
 
-import numpy as np
 import pytest
 
 from cellwall.formats.native import dumps
-from cellwall.tools.design import loads as L
-from cellwall.tools.design.analysis import prepare_supports
 
-from .walls import flat_wall
+from .walls import flat_wall, solved_flat_wall
 
 
 @pytest.fixture(scope="module")
 def solved(tmp_path_factory):
-    d = tmp_path_factory.mktemp("plot")
-    m = flat_wall(10, 4, 5, 2)
-    L.generate(m, (np.array([0.0, 10.0]), np.array([20.0, 20.0])), L.LoadSettings(), "law")
-    prepare_supports(m, None)
-    src = d / "wall.txt"
-    src.write_text(dumps(m))
-    out = d / "solved.txt"
-    r = subprocess.run(["cw-solve", str(src), "-o", str(out), "-q"], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    return out
+    return solved_flat_wall(tmp_path_factory.mktemp("plot"))
 
 
 @pytest.mark.parametrize("kind", ["pattern", "stress", "deformed", "buckling", "groups"])

@@ -6,15 +6,12 @@ from __future__ import annotations
 import csv
 import subprocess
 
-import numpy as np
 import pytest
 from openpyxl import load_workbook
 
 from cellwall.formats.native import dumps
-from cellwall.tools.design import loads as L
-from cellwall.tools.design.analysis import prepare_supports
 
-from .walls import flat_wall
+from .walls import flat_wall, solved_flat_wall
 
 LAW = "# length span\n0 20\n10 20\n"
 
@@ -25,24 +22,20 @@ def run(cmd, cwd, stdin=None):
 
 @pytest.fixture(scope="module")
 def solved(tmp_path_factory):
-    d = tmp_path_factory.mktemp("solved")
-    m = flat_wall(10, 4, 5, 2)
-    L.generate(m, (np.array([0.0, 10.0]), np.array([20.0, 20.0])), L.LoadSettings(), "law")
-    prepare_supports(m, None)
-    (d / "a.txt").write_text(dumps(m))
-    r = run(["cw-solve", "a.txt", "-o", "solved.txt", "-q"], d)
+    return solved_flat_wall(tmp_path_factory.mktemp("solved"))
+
+
+def loads_report(tmp_path, report: str):
+    """cw-loads on the flat wall (stdin) with the span law, writing ``report``."""
+    (tmp_path / "law.txt").write_text(LAW)
+    cmd = ["cw-loads", "-", "--span-law", "law.txt", "--report", report, "-o", "o.txt"]
+    r = run(cmd, tmp_path, dumps(flat_wall()))
     assert r.returncode == 0, r.stderr
-    return d / "solved.txt"
+    return r
 
 
 def test_loads_report_as_csv(tmp_path):
-    (tmp_path / "law.txt").write_text(LAW)
-    r = run(
-        ["cw-loads", "-", "--span-law", "law.txt", "--report", "t.csv", "-o", "o.txt"],
-        tmp_path,
-        dumps(flat_wall()),
-    )
-    assert r.returncode == 0, r.stderr
+    r = loads_report(tmp_path, "t.csv")
     rows = list(csv.reader((tmp_path / "t.csv").open()))
     assert rows[0] == ["case", "title", "Fx [kN]", "Fy [kN]", "Fz [kN]"]
     assert [r[0] for r in rows[1:6]] == ["L1", "L2", "L3", "L4", "L5"]
@@ -50,13 +43,7 @@ def test_loads_report_as_csv(tmp_path):
 
 
 def test_loads_report_as_xlsx_has_units_and_numbers(tmp_path):
-    (tmp_path / "law.txt").write_text(LAW)
-    r = run(
-        ["cw-loads", "-", "--span-law", "law.txt", "--report", "t.xlsx", "-o", "o.txt"],
-        tmp_path,
-        dumps(flat_wall()),
-    )
-    assert r.returncode == 0, r.stderr
+    loads_report(tmp_path, "t.xlsx")
     ws = load_workbook(tmp_path / "t.xlsx")["load totals"]
     assert [c.value for c in ws[1]] == ["case", "title", "Fx [kN]", "Fy [kN]", "Fz [kN]"]
     assert ws["E3"].value == -2400.0 and ws["E3"].number_format == "0.00"

@@ -58,3 +58,23 @@ def c_wall(
     A, Z = np.meshgrid(a, zs, indexing="ij")
     xyz = np.column_stack([radius * np.cos(A.ravel()), radius * np.sin(A.ravel()), Z.ravel()])
     return _grid_wall(xyz, n, nz, height)
+
+
+def solved_flat_wall(folder, provenance: tuple[str, ...] = ()):
+    """A 10 x 4 m flat wall loaded by the thesis's rules (roof span 20 m), supported at its
+    base and solved by cw-solve: the path of the solved model in ``folder``."""
+    import subprocess
+
+    from cellwall.formats.native import dumps
+    from cellwall.tools.design import loads as L
+    from cellwall.tools.design.analysis import prepare_supports
+
+    m = flat_wall(10, 4, 5, 2)
+    m.provenance += list(provenance)
+    L.generate(m, (np.array([0.0, 10.0]), np.array([20.0, 20.0])), L.LoadSettings(), "law")
+    prepare_supports(m, None)
+    src, out = folder / "wall.txt", folder / "solved.txt"
+    src.write_text(dumps(m))
+    r = subprocess.run(["cw-solve", str(src), "-o", str(out), "-q"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return out
