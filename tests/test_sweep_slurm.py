@@ -110,13 +110,8 @@ def _jobs(path: Path) -> list[dict[str, str]]:
 
 def _queue(env) -> dict[str, str]:
     """Every job the controller knows (finished ones stay for MinJobAge): id -> state."""
-    r = subprocess.run(
-        ["squeue", "--states=all", "--noheader", "--format=%i|%T"],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=True,
-    )
+    cmd = ["squeue", "--states=all", "--noheader", "--format=%i|%T"]
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, check=True)
     return dict(line.split("|") for line in r.stdout.split())
 
 

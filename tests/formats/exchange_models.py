@@ -15,6 +15,11 @@ DATA = Path(__file__).resolve().parent / "data"
 SNHM = DATA / "snhm_loaded.txt"  # pipelines/snhm.sh 4_loaded.txt (L = 11 m, RSc 0.2, seed 1)
 
 
+def one_row(**values) -> Table:
+    """A table of one row with these column values."""
+    return Table({k: np.array([v]) for k, v in values.items()})
+
+
 def snhm() -> Model:
     from cellwall.formats.native import loads
 
@@ -80,28 +85,10 @@ def portal() -> Model:
             "title": np.array(["self-weight", "roof live load"]),
         }
     )
-    m.tables["loads"] = Table(
-        {
-            "case": np.array(["L2"]),
-            "node": np.array([3]),
-            "fx": np.array([10.0]),
-            "fy": np.array([0.0]),
-            "fz": np.array([-20.0]),
-            "mx": np.array([0.0]),
-            "my": np.array([0.0]),
-            "mz": np.array([0.0]),
-        }
+    m.tables["loads"] = one_row(
+        case="L2", node=3, fx=10.0, fy=0.0, fz=-20.0, mx=0.0, my=0.0, mz=0.0
     )
-    m.tables["line_loads"] = Table(
-        {
-            "case": np.array(["L2"]),
-            "line": np.array([1]),
-            "wx": np.array([0.0]),
-            "wy": np.array([0.0]),
-            "wz": np.array([-2.5]),
-            "axes": np.array(["global"]),
-        }
-    )
+    m.tables["line_loads"] = one_row(case="L2", line=1, wx=0.0, wy=0.0, wz=-2.5, axes="global")
     m.tables["gravity"] = Table({"case": np.array(["L1"]), "gx": [0.0], "gy": [0.0], "gz": [-1.0]})
     m.tables["combinations"] = Table(
         {

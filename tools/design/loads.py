@@ -23,6 +23,7 @@ import numpy as np
 
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model, Table
+from cellwall.formats.textlines import data_lines, numbers
 
 from .geometry import (
     cell_diameters,
@@ -106,22 +107,12 @@ def span_law_from_table(table: Table, source: str) -> tuple[np.ndarray, np.ndarr
 
 def read_span_law(path: str) -> tuple[np.ndarray, np.ndarray]:
     """Read a two-column ``length span`` text file (m); ``#`` comments allowed."""
-    from pathlib import Path
-
-    p = Path(path)
-    if not p.is_file():
-        raise InputError("no such file", path)
     rows = []
-    for k, line in enumerate(p.read_text(errors="replace").splitlines(), start=1):
-        s = line.split("#", 1)[0].split()
-        if not s:
-            continue
+    for k, line, raw in data_lines(path, "span law"):
+        s = line.split()
         if len(s) != 2:
             raise InputError(f"expected 'length span', got {len(s)} values", path, k)
-        try:
-            rows.append((float(s[0]), float(s[1]), k))
-        except ValueError:
-            raise InputError(f"not a number: {line.strip()!r}", path, k) from None
+        rows.append((*numbers(s, path, k, raw), k))
     if not rows:
         raise InputError("empty span law", path)
     arr = np.array(rows)

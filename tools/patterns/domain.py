@@ -13,6 +13,7 @@ from functools import cached_property
 import numpy as np
 
 from cellwall.formats.errors import InputError
+from cellwall.formats.textlines import data_lines, numbers
 
 SIDES = ("bottom", "top", "left", "right")
 CORNER_DEG = 5.0  # a boundary turn above this many degrees is a corner of the pattern
@@ -285,28 +286,12 @@ def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def read_polygon_file(path: str) -> Domain:
     """A plain polygon text file: ``u v [edge]`` per line, ``#`` comments."""
-    from pathlib import Path
-
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such file", path) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read the polygon: {e}", path) from None
     pts, tags = [], []
-    for no, raw in enumerate(text.splitlines(), start=1):
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
+    for no, line, _ in data_lines(path, "polygon file"):
         parts = line.replace(",", " ").split()
         if len(parts) not in (2, 3):
             raise InputError(f"expected 'u v [edge]', got {len(parts)} fields", path, no)
-        try:
-            u, v = float(parts[0]), float(parts[1])
-        except ValueError:
-            raise InputError(f"not a number in {line!r}", path, no) from None
-        if not (np.isfinite(u) and np.isfinite(v)):
-            raise InputError("non-finite coordinate", path, no)
+        u, v = numbers(parts[:2], path, no, line)
         pts.append((u, v))
         tags.append(parts[2] if len(parts) == 3 else "")
     if not pts:

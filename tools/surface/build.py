@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from cellwall.formats.errors import InputError
+from cellwall.formats.textlines import data_lines, numbers
 
 from .bspline import curve_by_poles, fit_poles, plan_length
 from .curves import CurvePoints, check_poles, reversed_against
@@ -15,19 +16,13 @@ from .surface import Surface
 def read_law(path: str, columns: tuple[str, str] = ("length", "height")) -> np.ndarray:
     """A piecewise-linear law: two numbers per line (``length value``), m; ``#`` comments."""
     rows = []
-    with open(path, encoding="utf-8-sig") as f:
-        for no, raw in enumerate(f, start=1):
-            line = raw.split("#", 1)[0].replace(",", " ").split()
-            if not line:
-                continue
-            if len(line) != 2:
-                raise InputError(f"expected two numbers: {' '.join(columns)}", path, no)
-            try:
-                rows.append((float(line[0]), float(line[1]), no))
-            except ValueError:
-                if not rows and not all(_isnum(x) for x in line):
-                    continue  # a header row
-                raise InputError(f"not a number in {raw.strip()[:40]!r}", path, no) from None
+    for no, line, raw in data_lines(path, "law file"):
+        fields = line.replace(",", " ").split()
+        if len(fields) != 2:
+            raise InputError(f"expected two numbers: {' '.join(columns)}", path, no)
+        if not rows and not all(_isnum(x) for x in fields):
+            continue  # a header row
+        rows.append((*numbers(fields, path, no, raw), no))
     if len(rows) < 2:
         raise InputError(f"a law needs at least two rows of {' '.join(columns)}", path)
     law = np.array([r[:2] for r in rows])

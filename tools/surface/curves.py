@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cellwall.formats.errors import InputError
+from cellwall.formats.textlines import data_lines, numbers
 
 
 @dataclass
@@ -24,23 +25,11 @@ class CurvePoints:
         return self.places[min(max(k, 0), len(self.places) - 1)]
 
 
-def _numbers(fields: list[str]) -> list[float]:
-    return [float(f) for f in fields]
-
-
 def read_point_file(path: str) -> CurvePoints:
     """``x y z`` per line (spaces, tabs or commas; ``#`` comments; decimal commas when
     the fields are space-separated, as in '16,47 21,94 15,56')."""
-    try:
-        with open(path, encoding="utf-8-sig") as f:
-            text = f.read()
-    except UnicodeDecodeError:
-        raise InputError("not a text file of x y z control points", path) from None
     pts, lines = [], []
-    for no, raw in enumerate(text.splitlines(), start=1):
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
+    for no, line, _ in data_lines(path, "file of x y z control points"):
         fields = line.replace("\t", " ").split()
         if len(fields) == 3 and all(f.count(",") == 1 and "." not in f for f in fields):
             fields = [f.replace(",", ".") for f in fields]  # decimal commas
@@ -50,12 +39,7 @@ def read_point_file(path: str) -> CurvePoints:
             raise InputError(
                 f"expected 3 numbers x y z, found {len(fields)} fields: {line[:40]!r}", path, no
             )
-        try:
-            xyz = _numbers(fields)
-        except ValueError:
-            raise InputError(f"not a number in {line[:40]!r}", path, no) from None
-        if not np.isfinite(xyz).all():
-            raise InputError(f"non-finite coordinate in {line[:40]!r}", path, no)
+        xyz = numbers(fields, path, no, line)
         pts.append(xyz)
         lines.append(no)
     if not pts:
