@@ -326,6 +326,28 @@ def _loads(model, f, new, guid, ctx, placement, conns, members) -> list:
             SelfWeightCoefficients=grav[c].tolist() if c in grav else None,
         )
     by_case: dict[str, list] = {c: [] for c in names}
+
+    def apply(entity: str, what: str, r: int, item, load, frame: str, **extra):
+        """The action of ``load`` (named as the load) on a node or member, connected to it."""
+        act = new(
+            entity,
+            GlobalId=guid(what, r),
+            Name=load.Name,
+            ObjectPlacement=placement,
+            Representation=item.Representation,
+            AppliedLoad=load,
+            GlobalOrLocal=frame,
+            DestabilizingLoad=False,
+            **extra,
+        )
+        new(
+            "IfcRelConnectsStructuralActivity",
+            GlobalId=guid(f"{what} on", r),
+            RelatingElement=item,
+            RelatedStructuralActivity=act,
+        )
+        return act
+
     loads = model.tables.get("loads")
     if loads is not None and len(loads):
         cs = loads["case"].astype(str).tolist()
@@ -337,22 +359,7 @@ def _loads(model, f, new, guid, ctx, placement, conns, members) -> list:
                 raise InputError(f"loads row {r + 1} names unknown node {nodes[r]}")
             conn = conns[nodes[r]]
             load = new("IfcStructuralLoadSingleForce", f"{cs[r]} N{nodes[r]}", *vals[r])
-            act = new(
-                "IfcStructuralPointAction",
-                GlobalId=guid("point load", r),
-                Name=f"{cs[r]} N{nodes[r]}",
-                ObjectPlacement=placement,
-                Representation=conn.Representation,
-                AppliedLoad=load,
-                GlobalOrLocal="GLOBAL_COORDS",
-                DestabilizingLoad=False,
-            )
-            new(
-                "IfcRelConnectsStructuralActivity",
-                GlobalId=guid("point load on", r),
-                RelatingElement=conn,
-                RelatedStructuralActivity=act,
-            )
+            act = apply("IfcStructuralPointAction", "point load", r, conn, load, "GLOBAL_COORDS")
             by_case[cs[r]].append(act)
     ll = model.tables.get("line_loads")
     if ll is not None and len(ll):
@@ -369,23 +376,16 @@ def _loads(model, f, new, guid, ctx, placement, conns, members) -> list:
             load = new(
                 "IfcStructuralLoadLinearForce", f"{cs[r]} B{lines[r]}", *vals[r], 0.0, 0.0, 0.0
             )
-            act = new(
+            frame = "GLOBAL_COORDS" if axes[r] == "global" else "LOCAL_COORDS"
+            act = apply(
                 "IfcStructuralCurveAction",
-                GlobalId=guid("line load", r),
-                Name=f"{cs[r]} B{lines[r]}",
-                ObjectPlacement=placement,
-                Representation=mem.Representation,
-                AppliedLoad=load,
-                GlobalOrLocal="GLOBAL_COORDS" if axes[r] == "global" else "LOCAL_COORDS",
-                DestabilizingLoad=False,
+                "line load",
+                r,
+                mem,
+                load,
+                frame,
                 ProjectedOrTrue="TRUE_LENGTH",
                 PredefinedType="CONST",
-            )
-            new(
-                "IfcRelConnectsStructuralActivity",
-                GlobalId=guid("line load on", r),
-                RelatingElement=mem,
-                RelatedStructuralActivity=act,
             )
             by_case[cs[r]].append(act)
     for c, acts in by_case.items():

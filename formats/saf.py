@@ -539,6 +539,15 @@ class _Sheet:
                     self.place(self.col[base], 1),
                 )
 
+    def one_of(self, r: int, row: tuple, base: str, allowed: tuple[str, ...], what: str) -> str:
+        """The one of ``allowed`` the cell names (in any letter case), else an error saying
+        ``what``."""
+        v = self.get(r, row, base)
+        low = [a.lower() for a in allowed]
+        if str(v).lower() not in low:
+            raise InputError(f"{base} {v!r}: {what}", self.path, self.where(r, base))
+        return allowed[low.index(str(v).lower())]
+
     def get(self, r: int, row: tuple, base: str, kind: str = "str", required: bool = True):
         k = self.col.get(base)
         v = row[k] if k is not None and k < len(row) else None
@@ -866,17 +875,9 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
         sh = sheets["StructuralPointAction"]
         acc: dict[tuple[str, int], np.ndarray] = {}
         for r, row in sh.rows:
-            if sh.get(r, row, "Force action") != "In node":
-                raise InputError(
-                    "this reader knows point actions 'In node'", path, sh.where(r, "Force action")
-                )
-            if sh.get(r, row, "Coordinate system") != "Global":
-                raise InputError(
-                    "this reader knows Global point actions", path, sh.where(r, "Coordinate system")
-                )
-            d = sh.get(r, row, "Direction")
-            if d not in ("X", "Y", "Z"):
-                raise InputError(f"Direction {d!r}: X, Y or Z", path, sh.where(r, "Direction"))
+            sh.one_of(r, row, "Force action", ("In node",), "this reader knows 'In node' ones")
+            sh.one_of(r, row, "Coordinate system", ("Global",), "this reader knows Global ones")
+            d = sh.one_of(r, row, "Direction", ("X", "Y", "Z"), "X, Y or Z")
             node = _ref_id(sh.get(r, row, "Reference node"), "N", sh, r, "Reference node")
             a = acc.setdefault((case(sh, r, row), node), np.zeros(6))
             a["XYZ".index(d)] += sh.get(r, row, "Value", "float")
@@ -917,14 +918,9 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
                     path,
                     sh.where(r, "Start point"),
                 )
-            axes = sh.get(r, row, "Coordinate system").lower()
-            if axes not in ("global", "local"):
-                raise InputError(
-                    "Coordinate system: Global or Local", path, sh.where(r, "Coordinate system")
-                )
-            d = sh.get(r, row, "Direction")
-            if d not in ("X", "Y", "Z"):
-                raise InputError(f"Direction {d!r}: X, Y or Z", path, sh.where(r, "Direction"))
+            cs = ("Global", "Local")
+            axes = sh.one_of(r, row, "Coordinate system", cs, "Global or Local").lower()
+            d = sh.one_of(r, row, "Direction", ("X", "Y", "Z"), "X, Y or Z")
             line = _ref_id(sh.get(r, row, "Member"), "B", sh, r, "Member")
             a = lacc.setdefault((case(sh, r, row), line, axes), np.zeros(3))
             a["XYZ".index(d)] += sh.get(r, row, "Value 1", "float")

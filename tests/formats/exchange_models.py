@@ -224,3 +224,11 @@ def solved(model: Model) -> dict[str, np.ndarray]:
         mat = Material(E=float(t["E"][0]), G=float(t["G"][0]), density=float(t["density"][0]))
     an = A.solve(A.build_frame(m, DEFAULT, material=mat), buckling=[])
     return {name: an.results[name].displacements for name in an.results.names()}
+
+
+def assert_wall_round_trip(tmp_path, name: str, write, read) -> None:
+    """The SNHM wall written by ``write`` to ``name`` and read back deflects alike."""
+    m = snhm()
+    p = tmp_path / name
+    quietly(write, m, str(p))
+    assert_deflects_alike(m, read(str(p)))

@@ -142,7 +142,4 @@ def test_bad_files_one_line(tmp_path):
 
 @pytest.mark.slow
 def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
-    m = em.snhm()
-    p = tmp_path / "snhm.ifc"
-    em.quietly(ifc.write_ifc, m, str(p))
-    em.assert_deflects_alike(m, ifc.read_ifc(str(p)))
+    em.assert_wall_round_trip(tmp_path, "snhm.ifc", ifc.write_ifc, ifc.read_ifc)

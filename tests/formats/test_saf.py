@@ -228,7 +228,4 @@ def test_plain_xlsx_stays_native_and_to_saf_is_known(tmp_path):
 
 @pytest.mark.slow
 def test_the_wall_read_back_deflects_as_the_wall_written(tmp_path):
-    m = em.snhm()
-    p = tmp_path / "snhm.saf.xlsx"
-    em.quietly(saf.write_saf, m, str(p))
-    em.assert_deflects_alike(m, saf.read_saf(str(p)))
+    em.assert_wall_round_trip(tmp_path, "snhm.saf.xlsx", saf.write_saf, saf.read_saf)

@@ -20,6 +20,11 @@ from .ruled import OutsideSurface, RuledSurface
 METHODS = ("thesis", "exact")
 
 
+def _ruled(name: str, doc: str) -> property:
+    """A read-only property passing ``name`` of the surface's ruled surface through."""
+    return property(lambda self: getattr(self.ruled, name), doc=doc)
+
+
 @dataclass
 class Surface:
     """Bottom and top poles (n, 3), m; optional laws as (k, 2) tables; free meta."""
@@ -44,23 +49,10 @@ class Surface:
     def ruled(self) -> RuledSurface:
         return RuledSurface(self.bottom, self.top)
 
-    @property
-    def L_inner(self) -> float:
-        """Plan length of the cut at the bottom height (the bottom curve), m."""
-        return self.ruled.L_inner
-
-    @property
-    def L_outer(self) -> float:
-        """Plan length of the cut at H_max (the top curve when the top is level), m."""
-        return self.ruled.L_outer
-
-    @property
-    def H_max(self) -> float:
-        return self.ruled.z_top
-
-    @property
-    def z_bottom(self) -> float:
-        return self.ruled.z_bottom
+    L_inner = _ruled("L_inner", "Plan length of the cut at the bottom height (bottom curve), m.")
+    L_outer = _ruled("L_outer", "Plan length of the cut at H_max (the top curve if level), m.")
+    H_max = _ruled("z_top", "Height of the top of the wall, m.")
+    z_bottom = _ruled("z_bottom", "Height of the bottom of the wall, m.")
 
     def l_scaled(self, z: np.ndarray) -> np.ndarray:
         """The thesis's scaled cut length at height z, m."""
