@@ -539,6 +539,15 @@ class _Sheet:
                     self.place(self.col[base], 1),
                 )
 
+    def named(self, r: int, row: tuple, base: str, names, sheet: str) -> str:
+        """The cell's text if it names a row of ``sheet`` (one of ``names``)."""
+        v = self.get(r, row, base)
+        if v not in names:
+            raise InputError(
+                f"{base.lower()} {v!r} is not on {sheet}", self.path, self.where(r, base)
+            )
+        return v
+
     def one_of(self, r: int, row: tuple, base: str, allowed: tuple[str, ...], what: str) -> str:
         """The one of ``allowed`` the cell names (in any letter case), else an error saying
         ``what``."""
@@ -669,11 +678,7 @@ def _model_from(sheets: dict[str, _Sheet], path: str) -> Model:
     srows = []
     for r, row in sh.rows:
         name = sh.get(r, row, "Name")
-        mat = sh.get(r, row, "Material")
-        if mat not in mat_names:
-            raise InputError(
-                f"material {mat!r} is not on StructuralMaterial", path, sh.where(r, "Material")
-            )
+        mat = sh.named(r, row, "Material", mat_names, "StructuralMaterial")
         ctype = sh.get(r, row, "Cross-section type")
         shape = sh.get(r, row, "Shape")
         if ctype != "Parametric" or shape != "Box":
@@ -730,13 +735,7 @@ def _model_from(sheets: dict[str, _Sheet], path: str) -> Model:
     lrows = []
     for r, row in sh.rows:
         lid = _ref_id(sh.get(r, row, "Name"), "B", sh, r, "Name")
-        sec = sh.get(r, row, "Cross section")
-        if sec not in sec_names:
-            raise InputError(
-                f"cross section {sec!r} is not on StructuralCrossSection",
-                path,
-                sh.where(r, "Cross section"),
-            )
+        sec = sh.named(r, row, "Cross section", sec_names, "StructuralCrossSection")
         ends = [p.strip() for p in sh.get(r, row, "Nodes").split(";")]
         if len(ends) != 2 or sh.get(r, row, "Segments") != "Line":
             raise InputError(
@@ -823,13 +822,7 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
             name = sh.get(r, row, "Name")
             action = sh.get(r, row, "Action type")
             ltype = sh.get(r, row, "Load type")
-            group = sh.get(r, row, "Load group")
-            if group not in kind_of_group:
-                raise InputError(
-                    f"load group {group!r} is not on StructuralLoadGroup",
-                    path,
-                    sh.where(r, "Load group"),
-                )
+            sh.named(r, row, "Load group", kind_of_group, "StructuralLoadGroup")
             kind = {
                 "Permanent": "dead",
                 "Accidental": "accidental",
@@ -864,12 +857,7 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
     known = set(names)
 
     def case(sh: _Sheet, r: int, row: tuple) -> str:
-        c = sh.get(r, row, "Load case")
-        if c not in known:
-            raise InputError(
-                f"load case {c!r} is not on StructuralLoadCase", path, sh.where(r, "Load case")
-            )
-        return c
+        return sh.named(r, row, "Load case", known, "StructuralLoadCase")
 
     if "StructuralPointAction" in sheets:
         sh = sheets["StructuralPointAction"]

@@ -24,34 +24,33 @@ Units: m, kN, MPa, t."""
 TABLE_FORMATS = (".xlsx", ".csv", ".tsv", ".md")
 
 
+Output = opt.path(
+    "-o --output",
+    "The table: .csv, .tsv, .md or .xlsx by the extension; - for CSV on stdout (the default "
+    "when stdout is a pipe).",
+)
+Md = opt.path("--md", "Also write a markdown table here.")
+Name = opt.option(
+    "--name", "NAME", "Row names, one per model (default: file stems).", list[str] | None
+)
+Case = opt.option("--case", "CASE", "Combination the results columns report.", str)
+Params = opt.path("--params", "A sweep's parameter CSV: its columns join the rows by variant name.")
+Png = opt.path("--png", "Plot steel weight and max von Mises against --x (PNG).")
+X = opt.option("--x", "COLUMN", "Column for the plot's horizontal axis.", str)
+Series = opt.option("--series", "COLUMN", "Column that splits the plot into series.", str)
+
+
 @cli.command(app, HELP)
 def compare(
     models: Annotated[list[str], typer.Argument(metavar="MODEL...", help="Solved model files.")],
-    output: opt.option(
-        "-o --output",
-        "PATH",
-        "The table: .csv, .tsv, .md or .xlsx by the extension; - for CSV on stdout (the default "
-        "when stdout is a pipe).",
-        str | None,
-    ) = None,
-    md: opt.option("--md", "PATH", "Also write a markdown table here.", str | None) = None,
-    name: opt.option(
-        "--name", "NAME", "Row names, one per model (default: file stems).", list[str] | None
-    ) = None,
-    case: opt.option("--case", "CASE", "Combination the results columns report.", str) = "ULS",
-    params: opt.option(
-        "--params",
-        "PATH",
-        "A sweep's parameter CSV: its columns join the rows by variant name.",
-        str | None,
-    ) = None,
-    png: opt.option(
-        "--png", "PATH", "Plot steel weight and max von Mises against --x (PNG).", str | None
-    ) = None,
-    x: opt.option("--x", "COLUMN", "Column for the plot's horizontal axis.", str) = "grid.size",
-    series: opt.option(
-        "--series", "COLUMN", "Column that splits the plot into series.", str
-    ) = "grid.rsc",
+    output: Output = None,
+    md: Md = None,
+    name: Name = None,
+    case: Case = "ULS",
+    params: Params = None,
+    png: Png = None,
+    x: X = "grid.size",
+    series: Series = "grid.rsc",
 ) -> None:
     from pathlib import Path
 

@@ -16,18 +16,21 @@ HELP = (
 )
 
 
+Merge = opt.option(
+    "--merge",
+    "TOL",
+    "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
+    "DXF without ids always merges (default 1e-6 m).",
+    float | None,
+    opt.non_negative,
+)
+
+
 @cli.command(app, HELP)
 def convert(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    merge: opt.option(
-        "--merge",
-        "TOL",
-        "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
-        "DXF without ids always merges (default 1e-6 m).",
-        float | None,
-        opt.non_negative,
-    ) = None,
+    merge: Merge = None,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
     options = {"tol": merge} if merge is not None and cli_format(input, from_) == "dxf" else {}

@@ -58,32 +58,35 @@ def _finish(model, output, to, summary: str, input: str | None) -> None:
     cli.write_output(model, output, to)
 
 
+Rsc = opt.option(
+    "--rsc",
+    "R",
+    "Randomness: each interior point moves by [0, RSc*L].",
+    float,
+    opt.check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
+)
+Lean = opt.option("--lean", "1/M", "Height increment of the row divisions (1/m).", float)
+Rows = opt.choose(
+    "--rows",
+    "L|equilateral",
+    "Row spacing: 'L' (thesis 6.2.1: the cutting curves L apart, rounded to whole "
+    "divisions of the height) or 'equilateral' (L*sqrt(3)/2).",
+)
+FitHeight = opt.flag("--fit-height", "With --rows equilateral: divide the height into whole rows.")
+NoEdge = opt.flag("--no-edge-solution", "Trim at the top edge instead.")
+
+
 @cli.command(
     app, "Structured triangular grid (6.2.1), edge solution (6.2.3), randomness RSc (6.2.4)."
 )
 def tri(
     input: DomainArg = None,
     size: opt.Size = 11.0,
-    rsc: opt.option(
-        "--rsc",
-        "R",
-        "Randomness: each interior point moves by [0, RSc*L].",
-        float,
-        opt.check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
-    ) = 0.0,
-    lean: opt.option("--lean", "1/M", "Height increment of the row divisions (1/m).", float) = 0.0,
-    rows: opt.option(
-        "--rows",
-        "L|equilateral",
-        "Row spacing: 'L' (thesis 6.2.1: the cutting curves L apart, rounded to whole "
-        "divisions of the height) or 'equilateral' (L*sqrt(3)/2).",
-        str,
-        opt.choice("L", "equilateral"),
-    ) = "L",
-    fit_height: opt.option(
-        "--fit-height", None, "With --rows equilateral: divide the height into whole rows.", bool
-    ) = False,
-    no_edge: opt.option("--no-edge-solution", None, "Trim at the top edge instead.", bool) = False,
+    rsc: Rsc = 0.0,
+    lean: Lean = 0.0,
+    rows: Rows = "L",
+    fit_height: FitHeight = False,
+    no_edge: NoEdge = False,
     seed: opt.Seed = 0,
     io: dict = opt.IO,
 ) -> None:
@@ -174,51 +177,62 @@ def _rectangular(pattern: str, input, io, size_u: float, size_v: float, **kw) ->
     )
 
 
+def _sized_domain(input, io: dict, field: dict, results: dict):
+    """The input (model or None), its domain and the size field the options give."""
+    from cellwall.tools.patterns.model_io import size_field
+
+    src, dom = _domain(input, io["from_"])
+    return src, dom, size_field(dom, **field, **results, read_model=cli.read_input)
+
+
+def _points_model(dom, xy, src, sizes, pattern: str):
+    """A points-only pattern model with each node's target size h."""
+    from cellwall.tools.patterns.model_io import pattern_model
+
+    return pattern_model(
+        dom, xy, source_model=src, node_cols={"h": sizes(xy)}, meta={"pattern": pattern}
+    )
+
+
+Iterations = opt.count("--iterations", "Most spring steps (each moves every interior point once).")
+Count = opt.option(
+    "--count", "N", "Interior points (default: estimated).", int | None, opt.at_least_one
+)
+Pressure = opt.option(
+    "--pressure",
+    "P",
+    "0: the thesis's attract and repel springs. P > 0: repelling springs whose rest lengths "
+    "fill the area with P extra (DistMesh), better shapes.",
+    float,
+    opt.non_negative,
+)
+
+
 @cli.command(app, "Attract-and-repel points (6.4.1) following a size field; count estimated.")
 def springs(
     input: DomainArg = None,
     field: dict = opt.SIZE_FIELD,
     results: dict = opt.RESULTS_FIELD,
-    iterations: opt.option(
-        "--iterations",
-        "N",
-        "Most spring steps (each moves every interior point once).",
-        int,
-        opt.at_least_one,
-    ) = 20,
-    count: opt.option(
-        "--count", "N", "Interior points (default: estimated).", int | None, opt.at_least_one
-    ) = None,
-    pressure: opt.option(
-        "--pressure",
-        "P",
-        "0: the thesis's attract and repel springs. P > 0: repelling springs whose rest lengths "
-        "fill the area with P extra (DistMesh), better shapes.",
-        float,
-        opt.non_negative,
-    ) = 0.0,
+    iterations: Iterations = 20,
+    count: Count = None,
+    pressure: Pressure = 0.0,
     seed: opt.Seed = 0,
     io: dict = opt.IO,
 ) -> None:
-    output, from_, to = io["output"], io["from_"], io["to"]
-    from cellwall.tools.patterns.model_io import pattern_model, size_field
     from cellwall.tools.patterns.unstructured import springs as run
 
-    src, dom = _domain(input, from_)
-    sizes = size_field(dom, **field, **results, read_model=cli.read_input)
+    src, dom, sizes = _sized_domain(input, io, field, results)
     bar = cli.progress("springs", iterations)
     xy, fixed, info = run(
         dom, sizes, seed=seed, iterations=iterations, count=count, pressure=pressure, progress=bar
     )
     bar.done()
-    m = pattern_model(
-        dom, xy, source_model=src, node_cols={"h": sizes(xy)}, meta={"pattern": "springs"}
-    )
+    m = _points_model(dom, xy, src, sizes, "springs")
     cli.record(m, "springs", size=field["size"], seed=seed, pressure=pressure or None)
     _finish(
         m,
-        output,
-        to,
+        io["output"],
+        io["to"],
         f"springs: {info['boundary']} boundary + {info['interior']} interior points "
         f"(estimate {info['estimate']:.0f}), {info['iterations']} steps, "
         f"{info['reinserted']} re-inserted",
@@ -226,37 +240,32 @@ def springs(
     )
 
 
+Ratio = opt.option("--ratio", "R", "Circle diameter / local distance.", float, opt.positive)
+
+
 @cli.command(app, "Circle packing 2 (Appendix A): selection and removal from a dense grid.")
 def packing(
     input: DomainArg = None,
     field: dict = opt.SIZE_FIELD,
     results: dict = opt.RESULTS_FIELD,
-    ratio: opt.option(
-        "--ratio", "R", "Circle diameter / local distance.", float, opt.positive
-    ) = 0.69,
+    ratio: Ratio = 0.69,
     seed: opt.Seed = 0,
     io: dict = opt.IO,
 ) -> None:
-    output, from_, to = io["output"], io["from_"], io["to"]
     import numpy as np
 
-    from cellwall.tools.patterns.model_io import pattern_model, size_field
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run
 
-    src, dom = _domain(input, from_)
-    sizes = size_field(dom, **field, **results, read_model=cli.read_input)
+    src, dom, sizes = _sized_domain(input, io, field, results)
     b = boundary_points(dom, sizes)
     inner = run(dom, sizes, seed=seed, ratio=ratio, fixed=b)
-    xy = np.vstack([b, inner])
-    m = pattern_model(
-        dom, xy, source_model=src, node_cols={"h": sizes(xy)}, meta={"pattern": "packing"}
-    )
+    m = _points_model(dom, np.vstack([b, inner]), src, sizes, "packing")
     cli.record(m, "packing", size=field["size"], ratio=ratio, seed=seed)
     _finish(
         m,
-        output,
-        to,
+        io["output"],
+        io["to"],
         f"packing: {len(b)} boundary + {len(inner)} interior points "
         f"(estimate {sizes.count_estimate(dom):.0f})",
         input,

@@ -25,81 +25,81 @@ total force of every case (kN), the glass rule and the wind's direction and load
 of the facade on stderr. Units: m, kN, kN/m2."""
 
 
+SpanLaw = opt.path("--span-law", "Roof span law file: 'length span' per line (m).")
+SpanFit = opt.flag("--span-fit", "Stretch the span law's lengths to the top edge length.")
+RoofDead = opt.option(
+    "--roof-dead", "KN/M2", "Roof dead load Qd (kN/m2): 15 concrete + 1 light + 8 soil.", float
+)
+RoofLive = opt.option("--roof-live", "KN/M2", "Roof live load Ql (kN/m2).", float)
+RoofShare = opt.option("--roof-share", "F", "Share of the roof span carried by this wall.", float)
+GlassDensity = opt.option("--glass-density", "KN/M3", "Glass unit weight (kN/m3).", float)
+GlassRatio = opt.option("--glass-ratio", "N", "Largest unsupported glass span / thickness.", float)
+GlassSpan = opt.choose(
+    "--glass-span",
+    "nominal|edge|diameter",
+    "Span of the glass rule: 'nominal' (the edge length L), 'edge' (longest cell edge of "
+    "the wall) or 'diameter' (largest cell diameter).",
+)
+EdgeLength = opt.option(
+    "--edge-length",
+    "M",
+    "Nominal element/edge length L of the wall (m), for the glass and the 1.3 L^2 rule; "
+    "default: the mean line length.",
+    float | None,
+    opt.positive,
+)
+GlassArea = opt.choose(
+    "--glass-area",
+    "cells|hex|hex-local",
+    "Facade area per node: 'cells' (actual cells), 'hex' (thesis 7.4: 3 sqrt(3)/4 L^2 = "
+    "1.3 L^2, L nominal) or 'hex-local' (L = mean length of the node's lines).",
+)
+GlassThickness = opt.option(
+    "--glass-thickness", "M", "Impose the glass thickness (m).", float | None
+)
+WindPressure = opt.option("--wind-pressure", "KN/M2", "Wind pressure (kN/m2).", float)
+WindDirection = opt.option(
+    "--wind-direction",
+    "DEG",
+    "Direction the wind blows towards, in plan, degrees from +x; default: into the "
+    "opening (from the midpoint between the wall's ends to the facade centroid).",
+    float | None,
+)
+WindFaces = opt.choose(
+    "--wind-faces",
+    "exposed|normal",
+    "Nodes the wind loads: 'exposed' (its upwind ray leaves the wall unobstructed: the "
+    "faces it meets) or 'normal' (outward normal against the wind).",
+)
+WindAll = opt.flag("--wind-all", "Load every node, whatever --wind-faces.")
+Combination = opt.option(
+    "--combination -c",
+    "NAME=EXPR",
+    "Extra combination NAME=1.2*L1+1.35*L3 (repeatable); SLS and ULS are built in.",
+    list[str] | None,
+)
+
+
 @cli.command(app, HELP)
 def loads(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    span_law: opt.option(
-        "--span-law", "PATH", "Roof span law file: 'length span' per line (m).", str | None
-    ) = None,
-    span_fit: opt.option(
-        "--span-fit", None, "Stretch the span law's lengths to the top edge length.", bool
-    ) = False,
-    roof_dead: opt.option(
-        "--roof-dead", "KN/M2", "Roof dead load Qd (kN/m2): 15 concrete + 1 light + 8 soil.", float
-    ) = 24.0,
-    roof_live: opt.option("--roof-live", "KN/M2", "Roof live load Ql (kN/m2).", float) = 3.0,
-    roof_share: opt.option(
-        "--roof-share", "F", "Share of the roof span carried by this wall.", float
-    ) = 0.5,
-    glass_density: opt.option(
-        "--glass-density", "KN/M3", "Glass unit weight (kN/m3).", float
-    ) = 25.0,
-    glass_ratio: opt.option(
-        "--glass-ratio", "N", "Largest unsupported glass span / thickness.", float
-    ) = 150.0,
-    glass_span: opt.option(
-        "--glass-span",
-        "nominal|edge|diameter",
-        "Span of the glass rule: 'nominal' (the edge length L), 'edge' (longest cell edge of "
-        "the wall) or 'diameter' (largest cell diameter).",
-        str,
-        opt.choice("nominal", "edge", "diameter"),
-    ) = "nominal",
-    edge_length: opt.option(
-        "--edge-length",
-        "M",
-        "Nominal element/edge length L of the wall (m), for the glass and the 1.3 L^2 rule; "
-        "default: the mean line length.",
-        float | None,
-        opt.positive,
-    ) = None,
-    glass_area: opt.option(
-        "--glass-area",
-        "cells|hex|hex-local",
-        "Facade area per node: 'cells' (actual cells), 'hex' (thesis 7.4: 3 sqrt(3)/4 L^2 = "
-        "1.3 L^2, L nominal) or 'hex-local' (L = mean length of the node's lines).",
-        str,
-        opt.choice("cells", "hex", "hex-local"),
-    ) = "cells",
-    glass_thickness: opt.option(
-        "--glass-thickness", "M", "Impose the glass thickness (m).", float | None
-    ) = None,
-    wind_pressure: opt.option("--wind-pressure", "KN/M2", "Wind pressure (kN/m2).", float) = 1.0,
-    wind_direction: opt.option(
-        "--wind-direction",
-        "DEG",
-        "Direction the wind blows towards, in plan, degrees from +x; default: into the "
-        "opening (from the midpoint between the wall's ends to the facade centroid).",
-        float | None,
-    ) = None,
-    wind_faces: opt.option(
-        "--wind-faces",
-        "exposed|normal",
-        "Nodes the wind loads: 'exposed' (its upwind ray leaves the wall unobstructed: the "
-        "faces it meets) or 'normal' (outward normal against the wind).",
-        str,
-        opt.choice("exposed", "normal"),
-    ) = "exposed",
-    wind_all: opt.option("--wind-all", None, "Load every node, whatever --wind-faces.", bool) = (
-        False
-    ),
-    combination: opt.option(
-        "--combination -c",
-        "NAME=EXPR",
-        "Extra combination NAME=1.2*L1+1.35*L3 (repeatable); SLS and ULS are built in.",
-        list[str] | None,
-    ) = None,
+    span_law: SpanLaw = None,
+    span_fit: SpanFit = False,
+    roof_dead: RoofDead = 24.0,
+    roof_live: RoofLive = 3.0,
+    roof_share: RoofShare = 0.5,
+    glass_density: GlassDensity = 25.0,
+    glass_ratio: GlassRatio = 150.0,
+    glass_span: GlassSpan = "nominal",
+    edge_length: EdgeLength = None,
+    glass_area: GlassArea = "cells",
+    glass_thickness: GlassThickness = None,
+    wind_pressure: WindPressure = 1.0,
+    wind_direction: WindDirection = None,
+    wind_faces: WindFaces = "exposed",
+    wind_all: WindAll = (False),
+    combination: Combination = None,
     report: opt.Report = None,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]

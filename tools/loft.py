@@ -23,6 +23,36 @@ HELP = (
 )
 
 
+Degree = opt.option("--degree", "N", "Degree of the B-spline curves.", int)
+TopLaw = opt.option(
+    "--top-law",
+    "FILE|thesis",
+    "Impose the top heights by a law of plan length along the top curve: a 'length height' "
+    "table file (m, piecewise linear) or 'thesis' for Z = 15 + 18 L/118 (L <= 118 m), else 33 "
+    "m.",
+    str | None,
+)
+RoofSpan = opt.option(
+    "--roof-span",
+    "FILE",
+    "Roof span law: 'length span' table (m) against plan length along the top edge, for the "
+    "roof loads (thesis 7.4).",
+    str | None,
+)
+BottomLayer = opt.option("--bottom-layer", "LAYER", "DXF layer of the bottom curve.", str)
+TopLayer = opt.option("--top-layer", "LAYER", "DXF layer of the top curve.", str)
+Dxf = opt.path("--dxf", "Also write a DXF of the curves, rulings and the domain outline (in u, v).")
+Segments = opt.option(
+    "--segments",
+    "NU NV",
+    "Cut the surface into NU x NV fabrication pieces (thesis 6.1): a [segments] table in the "
+    "surface file, and --report (workbook) and/or --segments-dxf.",
+    tuple[int, int] | None,
+)
+Report = opt.path("--report", "The pieces table, one row per piece (.xlsx, .csv, .tsv).")
+SegmentsDxf = opt.path("--segments-dxf", "Pieces to DXF, one layer per piece.")
+
+
 @cli.command(app, HELP)
 def loft(
     curves: Annotated[
@@ -32,45 +62,15 @@ def loft(
         ),
     ] = None,
     output: opt.Output = None,
-    degree: opt.option("--degree", "N", "Degree of the B-spline curves.", int) = 3,
-    top_law: opt.option(
-        "--top-law",
-        "FILE|thesis",
-        "Impose the top heights by a law of plan length along the top curve: a 'length height' "
-        "table file (m, piecewise linear) or 'thesis' for Z = 15 + 18 L/118 (L <= 118 m), else 33 "
-        "m.",
-        str | None,
-    ) = None,
-    roof_span: opt.option(
-        "--roof-span",
-        "FILE",
-        "Roof span law: 'length span' table (m) against plan length along the top edge, for the "
-        "roof loads (thesis 7.4).",
-        str | None,
-    ) = None,
-    bottom_layer: opt.option(
-        "--bottom-layer", "LAYER", "DXF layer of the bottom curve.", str
-    ) = "BOTTOM",
-    top_layer: opt.option("--top-layer", "LAYER", "DXF layer of the top curve.", str) = "TOP",
-    dxf: opt.option(
-        "--dxf",
-        "PATH",
-        "Also write a DXF of the curves, rulings and the domain outline (in u, v).",
-        str | None,
-    ) = None,
-    segments: opt.option(
-        "--segments",
-        "NU NV",
-        "Cut the surface into NU x NV fabrication pieces (thesis 6.1): a [segments] table in the "
-        "surface file, and --report (workbook) and/or --segments-dxf.",
-        tuple[int, int] | None,
-    ) = None,
-    report: opt.option(
-        "--report", "PATH", "The pieces table, one row per piece (.xlsx, .csv, .tsv).", str | None
-    ) = None,
-    segments_dxf: opt.option(
-        "--segments-dxf", "PATH", "Pieces to DXF, one layer per piece.", str | None
-    ) = None,
+    degree: Degree = 3,
+    top_law: TopLaw = None,
+    roof_span: RoofSpan = None,
+    bottom_layer: BottomLayer = "BOTTOM",
+    top_layer: TopLayer = "TOP",
+    dxf: Dxf = None,
+    segments: Segments = None,
+    report: Report = None,
+    segments_dxf: SegmentsDxf = None,
     to: opt.To = None,
     segments_xlsx: Annotated[str | None, typer.Option("--segments-xlsx", hidden=True)] = None,
 ) -> None:

@@ -29,66 +29,55 @@ model; --report writes a workbook with groups, weights, utilisation histogram an
 iterations; --dxf a drawing with a layer and colour per thickness group."""
 
 
+Method = opt.choose("--method", "stress|region|zone|line", "How lines are grouped (see above).")
+Thicknesses = opt.option(
+    "--thicknesses", "MM,...", "Candidate wall thicknesses in mm, comma separated.", str
+)
+Uniform = opt.flag("--uniform", "Design principle of 7.7: reduce a uniform section (D/t fixed).")
+Criteria = opt.option(
+    "--criteria", "KEY,...", "Criteria sized against: stress, buckling, deflection, ...", str
+)
+MaxIter = opt.count(
+    "--max-iter", "Most sizing rounds (each re-analyses the wall) before a criterion is raised."
+)
+Regions = opt.count("--regions", "Number of regions for --method region.")
+RegionAxis = opt.choose("--region-axis", "z|u|x|y", "Region bands along this axis.")
+StartCandidate = opt.flag(
+    "--start-candidate/--no-start-candidate",
+    "Keep the start thickness (--t or the model's) as a candidate, so a passing uniform start "
+    "never gets heavier; --no-start-candidate: only --thicknesses (the thesis's groups).",
+)
+MatchWeight = opt.path(
+    "--match-weight",
+    "Uniform section of the same D whose steel weight equals that of a solved MODEL (thesis "
+    "7.5: comparisons at equal self-weight); then re-analyse.",
+    "MODEL",
+)
+GroupDxf = opt.path("--dxf", "Also write a DXF with a layer per thickness group.")
+
+
+Case = opt.option("--case", "CASE", "Design case or combination.", str)
+
+
 @cli.command(app, HELP)
 def members(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    method: opt.option(
-        "--method",
-        "stress|region|zone|line",
-        "How lines are grouped (see above).",
-        str,
-        opt.choice("stress", "region", "zone", "line"),
-    ) = "stress",
-    thicknesses: opt.option(
-        "--thicknesses", "MM,...", "Candidate wall thicknesses in mm, comma separated.", str
-    ) = "24,18,14,8",
-    uniform: opt.option(
-        "--uniform", None, "Design principle of 7.7: reduce a uniform section (D/t fixed).", bool
-    ) = False,
+    method: Method = "stress",
+    thicknesses: Thicknesses = "24,18,14,8",
+    uniform: Uniform = False,
     section: dict = opt.SECTION,
     limits: dict = opt.CRITERIA,
-    criteria: opt.option(
-        "--criteria", "KEY,...", "Criteria sized against: stress, buckling, deflection, ...", str
-    ) = "stress,buckling",
-    case: opt.option("--case", "CASE", "Design case or combination.", str) = "ULS",
-    max_iter: opt.option(
-        "--max-iter",
-        "N",
-        "Most sizing rounds (each re-analyses the wall) before a criterion is raised.",
-        int,
-        opt.at_least_one,
-    ) = 10,
-    regions: opt.option(
-        "--regions", "N", "Number of regions for --method region.", int, opt.at_least_one
-    ) = 3,
-    region_axis: opt.option(
-        "--region-axis",
-        "z|u|x|y",
-        "Region bands along this axis.",
-        str,
-        opt.choice("z", "u", "x", "y"),
-    ) = "z",
-    stress: opt.Stress = "thin-walled",
-    start_candidate: opt.option(
-        "--start-candidate/--no-start-candidate",
-        None,
-        "Keep the start thickness (--t or the model's) as a candidate, so a passing uniform "
-        "start never gets heavier; --no-start-candidate: only --thicknesses (the thesis's "
-        "groups).",
-        bool,
-    ) = True,
-    match_weight: opt.option(
-        "--match-weight",
-        "MODEL",
-        "Uniform section of the same D whose steel weight equals that of a solved MODEL (thesis "
-        "7.5: comparisons at equal self-weight); then re-analyse.",
-        str | None,
-    ) = None,
+    criteria: Criteria = "stress,buckling",
+    case: Case = "ULS",
+    max_iter: MaxIter = 10,
+    regions: Regions = 3,
+    region_axis: RegionAxis = "z",
+    convention: opt.Stress = "thin-walled",
+    start_candidate: StartCandidate = True,
+    match_weight: MatchWeight = None,
     report: opt.Report = None,
-    dxf: opt.option(
-        "--dxf", "PATH", "Also write a DXF with a layer per thickness group.", str | None
-    ) = None,
+    dxf: GroupDxf = None,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
     import numpy as np
@@ -122,7 +111,7 @@ def members(
         max_iter=max_iter,
         regions=regions,
         region_axis=region_axis,
-        convention="gsa" if stress == "gsa" else "thin_walled",
+        convention=convention,
         criteria=chosen,
         start_candidate=start_candidate,
     )

@@ -58,6 +58,21 @@ _step_command(
 )
 
 
+Iterations = opt.count(
+    "--iterations",
+    "Most Lloyd steps of the main phase (each moves every site once); up to 25 more follow to "
+    "clear 4- and 8-sided interior cells (the summary counts all).",
+)
+Relax = opt.option(
+    "--relax",
+    "W",
+    "Over-relaxation (1 = Lloyd, < 2).",
+    float,
+    opt.check(lambda v: 0 < v < 2, "must be in (0, 2)"),
+)
+Emit = opt.choose("--emit", "voronoi|delaunay|points", "Cells, triangles or points.")
+
+
 @cli.command(
     app,
     "Centroidal Voronoi (Lloyd, over-relaxed) with density 1/h^4; boundary points fixed. "
@@ -66,28 +81,9 @@ _step_command(
 def cvt(
     input: opt.Input = "-",
     field: dict = opt.SIZE_FIELD,
-    iterations: opt.option(
-        "--iterations",
-        "N",
-        "Most Lloyd steps of the main phase (each moves every site once); up to 25 more follow to "
-        "clear 4- and 8-sided interior cells (the summary counts all).",
-        int,
-        opt.at_least_one,
-    ) = 30,
-    relax: opt.option(
-        "--relax",
-        "W",
-        "Over-relaxation (1 = Lloyd, < 2).",
-        float,
-        opt.check(lambda v: 0 < v < 2, "must be in (0, 2)"),
-    ) = 1.7,
-    emit: opt.option(
-        "--emit",
-        "voronoi|delaunay|points",
-        "Cells, triangles or points.",
-        str,
-        opt.choice("voronoi", "delaunay", "points"),
-    ) = "voronoi",
+    iterations: Iterations = 30,
+    relax: Relax = 1.7,
+    emit: Emit = "voronoi",
     io: dict = opt.IO,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
@@ -118,19 +114,22 @@ def _modify(step, input, io, selection, **kw) -> None:
     _write(m, io["output"], io["to"], summary)
 
 
+Cut = opt.option(
+    "--cut",
+    "F",
+    "Fraction of each line cut off (0..0.5).",
+    float,
+    opt.check(lambda v: 0 < v <= 0.5, "must be in (0, 0.5]"),
+)
+
+
 @cli.command(
     app, "Cut out the selected nodes: each becomes a triangle (6.3.1).", name="insert-triangles"
 )
 def insert_triangles(
     input: opt.Input = "-",
     selection: dict = opt.SELECTION,
-    cut: opt.option(
-        "--cut",
-        "F",
-        "Fraction of each line cut off (0..0.5).",
-        float,
-        opt.check(lambda v: 0 < v <= 0.5, "must be in (0, 0.5]"),
-    ) = 1 / 3,
+    cut: Cut = 1 / 3,
     io: dict = opt.IO,
 ) -> None:
     _modify("insert_triangles_step", input, io, selection, cut=cut)
@@ -139,34 +138,28 @@ def insert_triangles(
 @cli.command(
     app, "Subdivide the selected cells into hexagons a third the size (6.3.2).", name="double-up"
 )
-def double_up(
-    input: opt.Input = "-",
-    selection: dict = opt.SELECTION,
-    io: dict = opt.IO,
-) -> None:
+def double_up(input: opt.Input = "-", selection: dict = opt.SELECTION, io: dict = opt.IO) -> None:
     _modify("double_up_step", input, io, selection)
 
 
 @cli.command(
     app, "Voronoi plus the Delaunay segments between selected cells, split at crossings (8.1.3)."
 )
-def combine(
-    input: opt.Input = "-",
-    selection: dict = opt.SELECTION,
-    io: dict = opt.IO,
-) -> None:
+def combine(input: opt.Input = "-", selection: dict = opt.SELECTION, io: dict = opt.IO) -> None:
     _modify("combine_step", input, io, selection)
+
+
+Merge = opt.option("--merge", "M", "Merge nodes closer than this (m).", float, opt.non_negative)
+Collapse = opt.option(
+    "--collapse", "F", "Collapse lines shorter than this x local size.", float, opt.non_negative
+)
 
 
 @cli.command(app, "Merge coincident nodes, drop repeated/zero-length lines, collapse short lines.")
 def clean(
     input: opt.Input = "-",
-    merge: opt.option(
-        "--merge", "M", "Merge nodes closer than this (m).", float, opt.non_negative
-    ) = 1e-6,
-    collapse: opt.option(
-        "--collapse", "F", "Collapse lines shorter than this x local size.", float, opt.non_negative
-    ) = 0.25,
+    merge: Merge = 1e-6,
+    collapse: Collapse = 0.25,
     size: LocalSize = None,
     io: dict = opt.IO,
 ) -> None:
@@ -180,6 +173,10 @@ def clean(
     _write(m, output, to, summary)
 
 
+FailOn = opt.option("--fail-on", "RULES", "'min_angle_interior<30,hex_fraction<0.7'.", str | None)
+Output = opt.path("-o --output", "The report: .xlsx, .csv, .tsv or .txt.")
+
+
 @cli.command(
     app,
     "Quality report (7.5) on stderr; -o FILE.xlsx adds a sheet with every cell's sides, "
@@ -188,12 +185,8 @@ def clean(
 def check(
     input: opt.Input = "-",
     size: LocalSize = None,
-    fail_on: opt.option(
-        "--fail-on", "RULES", "'min_angle_interior<30,hex_fraction<0.7'.", str | None
-    ) = None,
-    output: opt.option(
-        "-o --output", "PATH", "The report: .xlsx, .csv, .tsv or .txt.", str | None
-    ) = None,
+    fail_on: FailOn = None,
+    output: Output = None,
     from_: opt.From = None,
 ) -> None:
     import sys

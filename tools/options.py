@@ -62,6 +62,27 @@ def option(names: str, metavar: str, help: str, kind=float, callback=None, **kw)
     ]
 
 
+def choose(names: str, values: str, help: str, **kw):
+    """A text option taking one of the ``|``-separated ``values`` (its placeholder too)."""
+    return option(names, values, help, str, choice(*values.split("|")), **kw)
+
+
+def count(names: str, help: str, minimum: int = 1, metavar: str = "N"):
+    """A whole-number option of at least ``minimum``."""
+    test = check(lambda v: v >= minimum, f"must be >= {minimum}")
+    return option(names, metavar, help, int, test)
+
+
+def flag(names: str, help: str):
+    """An on/off option (``--x`` or ``--x/--no-x``)."""
+    return option(names, None, help, bool)
+
+
+def path(names: str, help: str, metavar: str = "PATH"):
+    """An optional file path."""
+    return option(names, metavar, help, str | None)
+
+
 def carriers_help(role: str) -> str:
     """'native, pair, dxf, ...' from the carrier registry."""
     from cellwall.formats.registry import names
@@ -219,13 +240,21 @@ CRITERIA = Group(
         6.0,
     ),
 )
-Stress = option(
+_stress_choice = choice("thin-walled", "gsa")
+
+
+def _convention(ctx, param, value):
+    """The stress convention as the library names it ('thin_walled' or 'gsa')."""
+    return _stress_choice(ctx, param, value).replace("-", "_")
+
+
+Stress = option(  # the command receives the library's name: thin_walled or gsa
     "--stress",
     "thin-walled|gsa",
     "Stress convention: 'thin-walled' (shear flow + Bredt torsion) or 'gsa' "
     "(V/As, torsion ignored, as GSA's simplified von Mises).",
     str,
-    choice("thin-walled", "gsa"),
+    _convention,
 )
 Backend = option(
     "--backend",

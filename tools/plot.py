@@ -20,20 +20,25 @@ segments  the fabrication segments of a surface file (cw-loft --segments)
 The title names the model (--name, default the input file name) and the load case."""
 
 
+Output = opt.option("-o --output", "PATH", "PNG file to write.", str)
+Kind = opt.option("--kind", "KIND", "pattern, stress, deformed, buckling, groups, segments.", str)
+Case = opt.option("--case", "CASE", "Load case or combination.", str)
+Scale = opt.option("--scale", "F", "Displacement magnification (deformed).", float)
+Mode = opt.option("--mode", "N", "Buckling mode number.", int)
+Allowable = opt.option("--allowable", "MPA", "Top of the stress colour scale (MPa).", float)
+Name = opt.option("--name", "NAME", "Model name for the title.", str | None)
+
+
 @cli.command(app, HELP)
 def plot(
     input: opt.Input = "-",
-    output: opt.option("-o --output", "PATH", "PNG file to write.", str) = "",
-    kind: opt.option(
-        "--kind", "KIND", "pattern, stress, deformed, buckling, groups, segments.", str
-    ) = "pattern",
-    case: opt.option("--case", "CASE", "Load case or combination.", str) = "ULS",
-    scale: opt.option("--scale", "F", "Displacement magnification (deformed).", float) = 100.0,
-    mode: opt.option("--mode", "N", "Buckling mode number.", int) = 1,
-    allowable: opt.option(
-        "--allowable", "MPA", "Top of the stress colour scale (MPa).", float
-    ) = 400.0,
-    name: opt.option("--name", "NAME", "Model name for the title.", str | None) = None,
+    output: Output = "",
+    kind: Kind = "pattern",
+    case: Case = "ULS",
+    scale: Scale = 100.0,
+    mode: Mode = 1,
+    allowable: Allowable = 400.0,
+    name: Name = None,
     from_: opt.From = None,
 ) -> None:
     from pathlib import Path

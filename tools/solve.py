@@ -37,65 +37,68 @@ Units: m, kN, kNm; stresses MPa. Exit status 1 with --strict when a criterion fa
 with --strict a near-mechanism or an implausibly large displacement is an error."""
 
 
+Support = opt.option(
+    "--support -s", "TAG=DOFS", "Support rule, e.g. top=ux,uy (repeatable).", list[str] | None
+)
+Timoshenko = opt.flag("--timoshenko", "Include shear deformation (Timoshenko beams).")
+Case = opt.option(
+    "--case",
+    "CASE",
+    "Case or combination for linear buckling (repeatable; 'none'; default ULS).",
+    list[str] | None,
+)
+Modes = opt.count("--modes", "Number of buckling modes.")
+Geometric = opt.choose(
+    "--geometric",
+    "full|axial",
+    "Geometric stiffness for buckling and second order: 'full' (axial force, moments, "
+    "torsion) or 'axial' (axial force only, as GSA).",
+)
+SecondOrder = opt.option(
+    "--second-order",
+    "CASE",
+    "Case or combination for a second-order (P-Delta) analysis, written as CASE_2nd (repeatable).",
+    list[str] | None,
+)
+Imperfection = opt.option(
+    "--imperfection",
+    "MODE:AMPLITUDE",
+    "Equivalent imperfection for --second-order: the buckling mode scaled to AMPLITUDE m "
+    "or L/N of the span, e.g. 1:L/300.",
+    str | None,
+)
+Subdivide = opt.option(
+    "--subdivide",
+    "K",
+    "Split every line into K elements for member buckling.",
+    int,
+    opt.at_least_one,
+)
+Stations = opt.count("--stations", "Stress stations along each line.")
+Strict = opt.flag(
+    "--strict",
+    "Exit with status 1 if a criterion fails; near-mechanism and large-displacement "
+    "warnings become errors.",
+)
+
+
 @cli.command(app, HELP)
 def solve(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    support: opt.option(
-        "--support -s", "TAG=DOFS", "Support rule, e.g. top=ux,uy (repeatable).", list[str] | None
-    ) = None,
+    support: Support = None,
     section: dict = opt.SECTION,
-    timoshenko: opt.option(
-        "--timoshenko", None, "Include shear deformation (Timoshenko beams).", bool
-    ) = False,
-    case: opt.option(
-        "--case",
-        "CASE",
-        "Case or combination for linear buckling (repeatable; 'none'; default ULS).",
-        list[str] | None,
-    ) = None,
-    modes: opt.option("--modes", "N", "Number of buckling modes.", int, opt.at_least_one) = 6,
-    geometric: opt.option(
-        "--geometric",
-        "full|axial",
-        "Geometric stiffness for buckling and second order: 'full' (axial force, moments, "
-        "torsion) or 'axial' (axial force only, as GSA).",
-        str,
-        opt.choice("full", "axial"),
-    ) = "full",
-    second_order: opt.option(
-        "--second-order",
-        "CASE",
-        "Case or combination for a second-order (P-Delta) analysis, written as CASE_2nd "
-        "(repeatable).",
-        list[str] | None,
-    ) = None,
-    imperfection: opt.option(
-        "--imperfection",
-        "MODE:AMPLITUDE",
-        "Equivalent imperfection for --second-order: the buckling mode scaled to AMPLITUDE m "
-        "or L/N of the span, e.g. 1:L/300.",
-        str | None,
-    ) = None,
-    subdivide: opt.option(
-        "--subdivide",
-        "K",
-        "Split every line into K elements for member buckling.",
-        int,
-        opt.at_least_one,
-    ) = 1,
-    stations: opt.option(
-        "--stations", "N", "Stress stations along each line.", int, opt.at_least_one
-    ) = 5,
-    stress: opt.Stress = "thin-walled",
+    timoshenko: Timoshenko = False,
+    case: Case = None,
+    modes: Modes = 6,
+    geometric: Geometric = "full",
+    second_order: SecondOrder = None,
+    imperfection: Imperfection = None,
+    subdivide: Subdivide = 1,
+    stations: Stations = 5,
+    convention: opt.Stress = "thin-walled",
     limits: dict = opt.CRITERIA,
-    strict: opt.option(
-        "--strict",
-        None,
-        "Exit with status 1 if a criterion fails; near-mechanism and large-displacement "
-        "warnings become errors.",
-        bool,
-    ) = False,
+    strict: Strict = False,
     report: opt.Report = None,
     vtu: opt.Vtu = None,
     dxf: opt.Dxf = None,
@@ -150,7 +153,7 @@ def solve(
         n_modes=modes,
         subdivide=subdivide,
         stations=stations,
-        convention="gsa" if stress == "gsa" else "thin_walled",
+        convention=convention,
         backend=backend,
         geometric=geometric,
         strict=strict,

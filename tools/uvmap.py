@@ -18,21 +18,24 @@ HELP = (
 )
 
 
+Surface = opt.option("--surface", "FILE", "Surface file from cw-loft (default: SNHM).", str | None)
+Method = opt.option(
+    "--method",
+    "thesis|exact",
+    "thesis: the cut-length increment of 6.4.3; exact: unroll the ruled strips isometrically "
+    "(domain = the development; see docs/surface.md).",
+    str,
+)
+Inverse = opt.flag("--inverse", "Unfold a 3D model back to the domain.")
+
+
 @cli.command(app, HELP)
 def uvmap(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    surface: opt.option(
-        "--surface", "FILE", "Surface file from cw-loft (default: SNHM).", str | None
-    ) = None,
-    method: opt.option(
-        "--method",
-        "thesis|exact",
-        "thesis: the cut-length increment of 6.4.3; exact: unroll the ruled strips isometrically "
-        "(domain = the development; see docs/surface.md).",
-        str,
-    ) = "thesis",
-    inverse: opt.option("--inverse", None, "Unfold a 3D model back to the domain.", bool) = False,
+    surface: Surface = None,
+    method: Method = "thesis",
+    inverse: Inverse = False,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
     from cellwall.formats.errors import InputError

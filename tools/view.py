@@ -20,17 +20,21 @@ Hover a member for its line id, section and stresses. Rotate with the mouse, zoo
 the wheel; click a legend entry to show or hide it."""
 
 
+Output = opt.path("-o --output", "The page to write (.html).")
+Case = opt.option("--case", "CASE", "Case the members are coloured by (default ULS).", str | None)
+Allowable = opt.option(
+    "--allowable", "MPA", "Top of the stress colour scale (MPa).", float, opt.positive
+)
+Name = opt.option("--name", "NAME", "Model name for the title.", str | None)
+
+
 @cli.command(app, HELP)
 def view(
     input: opt.Input = "-",
-    output: opt.option("-o --output", "PATH", "The page to write (.html).", str | None) = None,
-    case: opt.option(
-        "--case", "CASE", "Case the members are coloured by (default ULS).", str | None
-    ) = None,
-    allowable: opt.option(
-        "--allowable", "MPA", "Top of the stress colour scale (MPa).", float, opt.positive
-    ) = 400.0,
-    name: opt.option("--name", "NAME", "Model name for the title.", str | None) = None,
+    output: Output = None,
+    case: Case = None,
+    allowable: Allowable = 400.0,
+    name: Name = None,
     from_: opt.From = None,
 ) -> None:
     from pathlib import Path

@@ -86,30 +86,32 @@ def test_bad_size(tmp_path):
     bad(tmp_path, "springs", "--size-v", "0:4,33:-1")
 
 
-def test_self_intersecting_region(tmp_path):
-    reg = tmp_path / "bow.txt"
-    reg.write_text("10 0\n20 10\n20 0\n10 10\n")
-    msg = bad(tmp_path, "springs", "--size", "4", "--region", f"{reg}:2")
-    assert "bow.txt" in msg and "simple polygon" in msg
+BAD_FILES = {
+    # name: (file, its content, the command's arguments with {f} for the file, message)
+    "self-intersecting region": (
+        "bow.txt",
+        b"10 0\n20 10\n20 0\n10 10\n",
+        ["springs", "--size", "4", "--region", "{f}:2"],
+        "simple polygon",
+    ),
+    "unreadable image": (
+        "x.png",
+        b"\x89PNG broken",
+        ["packing", "--image", "{f}", "--image-range", "2:5"],
+        "x.png",
+    ),
+    "zero-area domain": ("flat.txt", b"0 0\n10 0\n20 0\n", ["tri", "{f}"], "zero area"),
+    "polygon with text": ("p.txt", b"0 0\n10 0\n10 x\n", ["tri", "{f}"], "p.txt:3:"),
+}
 
 
-def test_unreadable_image(tmp_path):
-    img = tmp_path / "x.png"
-    img.write_bytes(b"\x89PNG broken")
-    msg = bad(tmp_path, "packing", "--image", img, "--image-range", "2:5")
-    assert "x.png" in msg
-
-
-def test_zero_area_domain(tmp_path):
-    p = tmp_path / "flat.txt"
-    p.write_text("0 0\n10 0\n20 0\n")
-    assert "zero area" in bad(tmp_path, "tri", p)
-
-
-def test_polygon_file_errors_name_the_line(tmp_path):
-    p = tmp_path / "p.txt"
-    p.write_text("0 0\n10 0\n10 x\n")
-    assert "p.txt:3:" in bad(tmp_path, "tri", p)
+@pytest.mark.parametrize("case", list(BAD_FILES))
+def test_bad_files_are_named(tmp_path, case):
+    name, content, args, words = BAD_FILES[case]
+    f = tmp_path / name
+    f.write_bytes(content)
+    msg = bad(tmp_path, *(a.format(f=f) for a in args))
+    assert name in msg and words in msg
 
 
 def test_help_is_fast():
