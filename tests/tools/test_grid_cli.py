@@ -9,6 +9,8 @@ import pytest
 
 from cellwall.formats.native import loads
 
+from .cli_runner import refused
+
 
 def run(*args, stdin=None):
     return subprocess.run(
@@ -70,13 +72,7 @@ def test_surface_file_domain_is_copied(tmp_path, poly):
 
 def bad(tmp_path, *args):
     out = tmp_path / "never.txt"
-    r = run(*args, "-o", out)
-    assert r.returncode == 2, r.stderr
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("cw-grid: error:"), r.stderr
-    assert "Traceback" not in r.stderr
-    assert not out.exists()
-    return lines[0]
+    return refused(run(*args, "-o", out), "grid", out)
 
 
 def test_bad_size(tmp_path):

@@ -8,6 +8,8 @@ import pytest
 
 from cellwall.formats.native import loads
 
+from .cli_runner import refused
+
 
 def run(*args, prog="mesh"):
     return subprocess.run(
@@ -162,12 +164,7 @@ def test_combine_has_no_crossings(tmp_path, cvt_model):
 
 def bad(tmp_path, *args):
     out = tmp_path / "never.txt"
-    r = run(*args, "-o", out)
-    assert r.returncode == 2, r.stderr
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("cw-mesh: error:"), r.stderr
-    assert not out.exists()
-    return lines[0]
+    return refused(run(*args, "-o", out), "mesh", out)
 
 
 def test_empty_selection(tmp_path, cvt_model):
