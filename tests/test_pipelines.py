@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import random
 import subprocess
 from pathlib import Path
 
@@ -101,11 +102,19 @@ def _cw_processes(folder: str) -> list[str]:
     return out
 
 
+# SIGTERM at fixed instants (during the loft, the grid, the analysis, ...) and SIGINT, as
+# Ctrl-C sends it, at instants drawn with a fixed seed from the whole run (about 15 s)
+_RANDOM = random.Random(20261216)
+KILLS = [("TERM", d) for d in (0.3, 1.5, 4.0, 8.0)] + [
+    ("INT", round(_RANDOM.uniform(0.1, 15.0), 2)) for _ in range(2)
+]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("delay", [0.3, 1.5, 4.0, 8.0])
-def test_a_killed_run_keeps_the_earlier_result_and_leaves_no_debris(tmp_path, delay):
-    """SIGTERM at several instants of a run (during the loft, the grid, the analysis...):
-    the earlier complete result stays whole at its name, no side folder, no orphan step."""
+@pytest.mark.parametrize("sig, delay", KILLS)
+def test_a_killed_run_keeps_the_earlier_result_and_leaves_no_debris(tmp_path, sig, delay):
+    """A signal at an instant of a run: the earlier complete result stays whole at its name,
+    no side folder, no orphan step."""
     import signal
     import time
 
@@ -117,7 +126,7 @@ def test_a_killed_run_keeps_the_earlier_result_and_leaves_no_debris(tmp_path, de
         ["bash", str(SNHM), str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env
     )
     time.sleep(delay)
-    p.send_signal(signal.SIGTERM)
+    p.send_signal(getattr(signal, f"SIG{sig}"))
     try:
         p.wait(timeout=60)
     except subprocess.TimeoutExpired:
@@ -126,7 +135,7 @@ def test_a_killed_run_keeps_the_earlier_result_and_leaves_no_debris(tmp_path, de
     done = p.returncode == 0  # finished before the signal: the new result is in place
     assert (out / "summary.md").exists()
     if not done:
-        assert p.returncode == 143, p.stderr.read()
+        assert p.returncode == 128 + getattr(signal, f"SIG{sig}"), p.stderr.read()
         assert (out / "summary.md").read_text() == "earlier run"
     assert sorted(x.name for x in tmp_path.iterdir()) == ["res"]
     time.sleep(0.5)
