@@ -120,10 +120,35 @@ def groups_text(t: Table) -> str:
     return "\n".join(rows)
 
 
-def members_tables(groups: Table, iterations, an, case: str, allowable: float):
-    """The member-design report as sheets: groups (with a total row), iterations and the
-    utilisation histogram (``formats.workbook.Sheet``)."""
+def lower_bound_text(t: Table) -> str:
+    """The lower-bound table as text: design, steel [t], % above the lower bound."""
+    rows = [f"  {'design':<44} {'steel [t]':>10} {'above':>8}"]
+    for k in range(len(t)):
+        rows.append(
+            f"  {t['design'][k]:<44} {t['steel_t'][k]:10.2f} {t['above_lower_bound_pct'][k]:+7.1f}%"
+        )
+    return "\n".join(rows)
+
+
+def members_tables(
+    groups: Table, iterations, an, case: str, allowable: float, lower: Table | None = None
+):
+    """The member-design report as sheets: groups (with a total row), iterations, the
+    utilisation histogram and, given ``lower``, the lower bound (``formats.workbook.Sheet``)."""
     from cellwall.formats.workbook import Column, Sheet
+
+    extra = []
+    if lower is not None:
+        extra.append(
+            Sheet(
+                "lower_bound",
+                [
+                    Column("design", lower["design"].tolist()),
+                    Column("steel", lower["steel_t"], "t"),
+                    Column("above_lower_bound", lower["above_lower_bound_pct"], "%"),
+                ],
+            )
+        )
 
     def total(c, v):
         return [*np.asarray(groups[c]).tolist(), v]
@@ -160,6 +185,7 @@ def members_tables(groups: Table, iterations, an, case: str, allowable: float):
                 Column("lines", hist.astype(np.int64)),
             ],
         ),
+        *extra,
     ]
 
 
