@@ -26,7 +26,10 @@ passing uniform start never gets heavier. Criteria (--criteria): von Mises <= --
 global one: the thinnest candidate is raised until it passes), under --case (ULS); add
 'deflection' for span / --deflection-ratio under SLS. Writes the sized and re-analysed
 model; --report writes a workbook with groups, weights, utilisation histogram and
-iterations; --dxf a drawing with a layer and colour per thickness group."""
+iterations; --dxf a drawing with a layer and colour per thickness group. --lower-bound
+also sizes every line on its own, continuously between the thinnest and thickest
+candidate (a fully stressed design with buckling and deflection), and the 3, 4 and
+6-group designs over that range: the report says how much heavier each is."""
 
 
 @cli.command(app, HELP)
@@ -85,6 +88,13 @@ def members(
         "7.5: comparisons at equal self-weight); then re-analyse.",
         str | None,
     ) = None,
+    lower_bound: opt.option(
+        "--lower-bound",
+        None,
+        "Also the fully stressed continuous sizing (a lower bound) and the 3, 4, 6-group "
+        "designs, and how much heavier each is than the bound.",
+        bool,
+    ) = False,
     report: opt.Report = None,
     dxf: opt.option(
         "--dxf", "PATH", "Also write a DXF with a layer per thickness group.", str | None
@@ -181,8 +191,11 @@ def members(
     cli.info("groups:\n" + R.groups_text(groups))
     cli.info("summary:\n" + R.summary_text(out.tables["summary"]))
     cli.info("criteria:\n" + R.criteria_text(crit))
+    lower = (
+        _lower_bound(model, default, settings, cands, A.steel_weight(an)) if lower_bound else None
+    )
     if report:
-        sheets = R.members_tables(groups, iterations, an, case, allowable)
+        sheets = R.members_tables(groups, iterations, an, case, allowable, lower)
         cli.save_tables(sheets, report, "the design report (--report)")
     if dxf:
         R.write_group_dxf(out, thickness, dxf)
@@ -196,6 +209,23 @@ def _log(it, bar) -> None:
         f"iteration {it.number}: {it.weight:.1f} t, max vM {it.max_von_mises:.1f} MPa, "
         f"buckling {it.buckling:.2f}, {it.changed} lines changed"
     )
+
+
+def _lower_bound(model, default, settings, cands, weight: float):
+    from .design import fsd
+    from .design import report as R
+
+    res, table = fsd.lower_bound(
+        model, default, settings, (min(cands), max(cands)), {"this design": weight}
+    )
+    state = "converged" if res.converged else "stopped at the iteration cap"
+    cli.info(
+        f"lower bound (fully stressed, {len(res.iterations)} analyses, {state}"
+        + ("" if res.passes else "; criteria not all met")
+        + "):\n"
+        + R.lower_bound_text(table)
+    )
+    return table
 
 
 def _thicknesses(text: str) -> tuple[float, ...]:
