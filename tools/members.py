@@ -218,10 +218,14 @@ def _lower_bound(model, default, settings, cands, weight: float):
     res, table = fsd.lower_bound(
         model, default, settings, (min(cands), max(cands)), {"this design": weight}
     )
-    state = "converged" if res.converged else "stopped at the iteration cap"
+    state = (
+        "converged: every criterion within 0.1 % of its limit"
+        if res.converged
+        else f"stopped at the iteration cap, criteria {'met' if res.passes else 'not all met'}"
+    )
     cli.info(
         f"lower bound (fully stressed, {len(res.iterations)} analyses, {state}"
-        + ("" if res.passes else "; criteria not all met")
+        + (f"; {res.note}" if res.note else "")
         + "):\n"
         + R.lower_bound_text(table)
     )
