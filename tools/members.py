@@ -218,11 +218,10 @@ def _lower_bound(model, default, settings, cands, weight: float):
     res, table = fsd.lower_bound(
         model, default, settings, (min(cands), max(cands)), {"this design": weight}
     )
-    state = (
-        "converged: every criterion within 0.1 % of its limit"
-        if res.converged
-        else f"stopped at the iteration cap, criteria {'met' if res.passes else 'not all met'}"
-    )
+    if res.converged and not res.note:
+        state = "converged: every criterion within 0.1 % of its limit"
+    else:
+        state = "converged" if res.converged else "stopped at the iteration cap"
     cli.info(
         f"lower bound (fully stressed, {len(res.iterations)} analyses, {state}"
         + (f"; {res.note}" if res.note else "")

@@ -25,7 +25,12 @@ reference level instead (:func:`reference`: the demand the thinnest section just
 carries): h = h_ref (demand / reference)^(-p). With p = 1/2 and ``treq`` this is the
 minimum-gauge rule: where a line needs t_req < t_min, the cells grow by sqrt(t_min /
 t_req), so that the load per line (~ the cell area) grows until the thinnest section is
-used; where it needs more, they shrink. ``cw-grid`` then clamps the field to those two
+used; where it needs more, they shrink. The multiplicative form (``resize`` of
+:func:`demand_model`, column ``h_next`` read by :func:`identity_rule`) multiplies the
+current local size instead, h_next = h (demand / reference)^(-p): with ``util`` it grows
+the cells wherever the designed lines are under-used in their thickness group (the
+thinnest section or a group chosen for a stronger line) and shrinks them where they are
+fully used, repeated until the utilisation is even. ``cw-grid`` then clamps the field to those two
 distances and limits its gradient (``--grade``); ``--count`` keeps the number of interior
 points, and so the mean cell size, of the start.
 """
@@ -127,16 +132,45 @@ def power_rule(h_ref: float, power: float, h_min: float, h_max: float, n: int = 
     return "demand_norm:" + ",".join(f"{a:.9g}:{d:.9g}" for a, d in zip(x, h, strict=True))
 
 
+def local_size(an, scale: float) -> np.ndarray:
+    """The local cell size (n,) [m] at every node: the mean length of its lines times
+    ``scale`` (point spacing over mean line length, about 1.8 for a CVT wall)."""
+    ij = an.frame.elements
+    length = an.model.line_lengths()
+    n = an.frame.n_nodes
+    total = np.bincount(ij.ravel(), np.repeat(length, 2), minlength=n)
+    count = np.bincount(ij.ravel(), minlength=n)
+    return scale * total / np.maximum(count, 1)
+
+
+def identity_rule(h_min: float, h_max: float) -> str:
+    """The ``--rule`` that takes the node column ``h_next`` as the distance (clamped)."""
+    return f"h_next:{h_min:.9g}:{h_min:.9g},{h_max:.9g}:{h_max:.9g}"
+
+
 def demand_model(
-    an, measure: str, case: str = "ULS", allowable: float = 400.0, t_min: float = 0.008
+    an,
+    measure: str,
+    case: str = "ULS",
+    allowable: float = 400.0,
+    t_min: float = 0.008,
+    resize: tuple[float, float, float, float] | None = None,
 ):
     """A copy of the analysed model with node columns :data:`COLUMN` (the percentile rank
     of the nodes' demand), ``demand_value`` (the demand) and ``demand_norm`` (the demand
-    over :func:`reference`)."""
+    over :func:`reference`). With ``resize`` = (power p, scale, h_min, h_max) also
+    ``h_next`` = the local size (:func:`local_size`) times demand_norm^(-p), clamped to
+    [h_min, h_max]: the multiplicative update (the pattern's analogue of the fully
+    stressed resize t u)."""
     lv = line_demand(an, measure, case, allowable)
     v = node_values(an, lv)
     m = an.model.copy()
     m.nodes[COLUMN] = ranks(v)
     m.nodes["demand_value"] = v
-    m.nodes["demand_norm"] = v / reference(measure, lv, t_min, allowable)
+    norm = v / reference(measure, lv, t_min, allowable)
+    m.nodes["demand_norm"] = norm
+    if resize is not None:
+        p, scale, h_min, h_max = resize
+        h = local_size(an, scale) * np.power(np.maximum(norm, 1e-6), -p)
+        m.nodes["h_next"] = np.clip(h, h_min, h_max)
     return m

@@ -31,7 +31,8 @@ Each iteration re-analyses the wall and resizes every line from the current stat
 Thicknesses are clamped to [t_min, t_max] and rounded up to 0.01 mm (so the wall has a
 bounded number of distinct sections); iteration stops when the steel mass changes by less
 than ``tol`` (0.1 %) between iterations and every criterion is within ``tol`` of passing
-(a fully stressed line sits at u = 1), or after ``max_iter``. Where the stress step and a
+(a fully stressed line sits at u = 1) or every line still over its limit is at t_max
+(the result then says so: no design in the range passes), or after ``max_iter``. Where the stress step and a
 global raise pull the same lines both ways the mass alternates; each reversal of the mass
 change halves the step taken in ln t (to 1/16 at least), so the iteration settles.
 Units: m, t (tonnes), MPa.
@@ -174,8 +175,10 @@ def fully_stressed(
         if log:
             log(res.iterations[-1])
         res.analysis, res.thickness, res.passes = an, t, passes
-        if abs(mass - prev) < tol * mass and _near_pass(an, crit, tol):
-            res.converged = True
+        if abs(mass - prev) < tol * mass and (
+            _near_pass(an, crit, tol) or _capped(u, t, t_max, tol)
+        ):
+            res.converged = True  # fully stressed, or only lines at t_max still over
             break
         if np.isfinite(prev) and trend * (mass - prev) < 0:
             gamma = max(gamma / 2, 1 / 16)  # the mass went up and down: a smaller step
@@ -183,7 +186,7 @@ def fully_stressed(
         prev = mass
         t = _round(t * (t_new / t) ** gamma, t_max)
     at_max = int(np.sum(res.thickness >= t_max))
-    if at_max and not res.passes:
+    if at_max and not _near_pass(res.analysis, crit, tol):
         res.note = f"{at_max} lines at the thickest {t_max * 1000:g} mm and a criterion fails"
     return res
 
@@ -191,6 +194,12 @@ def fully_stressed(
 def _near_pass(an: A.Analysis, crit: list[C.Criterion], tol: float) -> bool:
     """Every criterion within ``tol`` of passing (a fully stressed line sits at u = 1)."""
     return all(c.utilisation(an) <= 1.0 + tol for c in crit if c.applies(an))
+
+
+def _capped(u: np.ndarray, t: np.ndarray, t_max: float, tol: float) -> bool:
+    """Whether every line over its limit is at the thickest section already."""
+    over = u > 1.0 + tol
+    return bool(over.any() and (t[over] >= t_max).all())
 
 
 def _round(t: np.ndarray, t_max: float) -> np.ndarray:
