@@ -32,9 +32,10 @@ Thicknesses are clamped to [t_min, t_max] and rounded up to 0.01 mm (so the wall
 bounded number of distinct sections); iteration stops when the steel mass changes by less
 than ``tol`` (0.1 %) between iterations and every criterion is within ``tol`` of passing
 (a fully stressed line sits at u = 1) or every line still over its limit is at t_max
-(the result then says so: no design in the range passes), or after ``max_iter``. Where the stress step and a
-global raise pull the same lines both ways the mass alternates; each reversal of the mass
-change halves the step taken in ln t (to 1/16 at least), so the iteration settles.
+(the result then says so: no design in the range passes), or after ``max_iter``. Where
+the stress step and a global raise pull the same lines both ways the mass alternates; each
+reversal of the mass change halves the step taken in ln t (to 1/16 at least), so the
+iteration settles.
 Units: m, t (tonnes), MPa.
 """
 
