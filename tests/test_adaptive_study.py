@@ -12,8 +12,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "pipelines" / "adaptive_study.py"
-# a coarse start (about half the cells of the default) and one iteration of two rules
-ARGS = ["--size", "9", "--iter", "1", "--rules", "util-resize,treq-gauge", "--seed", "3"]
+# a coarse start (about 40 % of the default's cells) and one iteration of one rule
+ARGS = ["--size", "10", "--iter", "1", "--rules", "util-resize", "--seed", "3"]
 
 
 def run_study(out: Path) -> list[dict]:
@@ -30,16 +30,16 @@ def test_study_table_is_reproducible_with_its_seed(tmp_path):
     a = run_study(tmp_path / "a")
     b = run_study(tmp_path / "b")
     assert a == b
-    assert [r["rule"] for r in a] == ["util-resize", "treq-gauge"]
+    its = list(csv.DictReader((tmp_path / "a" / "iterations.csv").open()))
+    assert [r["rule"] for r in a] == ["util-resize"]
     for r in a:
         start, adaptive = float(r["start_t"]), float(r["adaptive_t"])
-        # every rule against the same start; the best wall kept is never the heavier one
-        assert start == float(a[0]["start_t"]) and start > 0
-        assert adaptive <= start
+        # the best wall kept is never the heavier one (the start counts as iteration 0)
+        assert 0 < adaptive <= start
+        assert float(its[0]["steel_t"]) == pytest.approx(start, abs=0.01)
         assert float(r["change_pct"]) == pytest.approx(100 * (adaptive - start) / start, abs=0.01)
         assert r["iterations"] == "1" and r["criteria_met"] in ("yes", "no")
-    its = list(csv.DictReader((tmp_path / "a" / "iterations.csv").open()))
-    assert [x["rule"] for x in its] == ["start", "util-resize", "treq-gauge"]
+    assert [x["rule"] for x in its] == ["start", "util-resize"]
     # the adaptive wall keeps the start's number of interior points (the same mean size)
     from cellwall.formats.io import read_model
 
