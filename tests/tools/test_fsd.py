@@ -164,3 +164,39 @@ def test_buckling_governed_lines_are_raised_by_mode_energy():
 def test_group_candidates_span_the_range():
     assert fsd.group_candidates(0.008, 0.024, 3) == (0.024, 0.016, 0.008)
     assert fsd.group_candidates(0.008, 0.030, 6) == (0.030, 0.026, 0.021, 0.017, 0.012, 0.008)
+
+
+def test_cli_lower_bound_in_the_report(tmp_path):
+    """cw-members --lower-bound: the bound and the 3, 4, 6-group rows on stderr and in the
+    report's lower_bound sheet, the bound the lightest, each % its own ratio."""
+    from openpyxl import load_workbook
+
+    from cellwall.formats.native import dumps
+    from cellwall.tools.members import app
+
+    from .cli_runner import invoke
+
+    src = tmp_path / "wall.txt"
+    src.write_text(dumps(small_wall()))
+    r = invoke(
+        app,
+        src,
+        "--thicknesses",
+        "30,24,18,14,8",
+        "--lower-bound",
+        "--report",
+        tmp_path / "r.xlsx",
+        "-o",
+        tmp_path / "out.txt",
+    )
+    assert r.returncode == 0, r.stderr
+    assert "lower bound (fully stressed" in r.stderr and "6 groups" in r.stderr
+    ws = load_workbook(tmp_path / "r.xlsx")["lower_bound"]
+    rows = [c for c in ws.iter_rows(values_only=True)][1:]
+    names = [x[0] for x in rows]
+    assert names[0].startswith("lower bound") and names[1] == "this design"
+    assert [n.split(" (")[0] for n in names[2:]] == ["3 groups", "4 groups", "6 groups"]
+    low = rows[0][1]
+    for _, mass, pct in rows:
+        assert mass >= low
+        assert pct == pytest.approx(100 * (mass - low) / low)
