@@ -26,7 +26,10 @@ passing uniform start never gets heavier. Criteria (--criteria): von Mises <= --
 global one: the thinnest candidate is raised until it passes), under --case (ULS); add
 'deflection' for span / --deflection-ratio under SLS. Writes the sized and re-analysed
 model; --report writes a workbook with groups, weights, utilisation histogram and
-iterations; --dxf a drawing with a layer and colour per thickness group."""
+iterations; --dxf a drawing with a layer and colour per thickness group. --lower-bound
+also sizes every line on its own, continuously between the thinnest and thickest
+candidate (a fully stressed design with buckling and deflection), and the 3, 4 and
+6-group designs over that range: the report says how much heavier each is."""
 
 
 Method = opt.choose("--method", "stress|region|zone|line", "How lines are grouped (see above).")
@@ -53,6 +56,11 @@ MatchWeight = opt.path(
     "7.5: comparisons at equal self-weight); then re-analyse.",
     "MODEL",
 )
+LowerBound = opt.flag(
+    "--lower-bound",
+    "Also the fully stressed continuous sizing (a lower bound) and the 3, 4, 6-group "
+    "designs, and how much heavier each is than the bound.",
+)
 GroupDxf = opt.path("--dxf", "Also write a DXF with a layer per thickness group.")
 
 
@@ -76,6 +84,7 @@ def members(
     convention: opt.Stress = "thin-walled",
     start_candidate: StartCandidate = True,
     match_weight: MatchWeight = None,
+    lower_bound: LowerBound = False,
     report: opt.Report = None,
     dxf: GroupDxf = None,
 ) -> None:
@@ -170,8 +179,11 @@ def members(
     cli.info("groups:\n" + R.groups_text(groups))
     cli.info("summary:\n" + R.summary_text(out.tables["summary"]))
     cli.info("criteria:\n" + R.criteria_text(crit))
+    lower = (
+        _lower_bound(model, default, settings, cands, A.steel_weight(an)) if lower_bound else None
+    )
     if report:
-        sheets = R.members_tables(groups, iterations, an, case, allowable)
+        sheets = R.members_tables(groups, iterations, an, case, allowable, lower)
         cli.save_tables(sheets, report, "the design report (--report)")
     if dxf:
         R.write_group_dxf(out, thickness, dxf)
@@ -185,6 +197,26 @@ def _log(it, bar) -> None:
         f"iteration {it.number}: {it.weight:.1f} t, max vM {it.max_von_mises:.1f} MPa, "
         f"buckling {it.buckling:.2f}, {it.changed} lines changed"
     )
+
+
+def _lower_bound(model, default, settings, cands, weight: float):
+    from .design import fsd
+    from .design import report as R
+
+    res, table = fsd.lower_bound(
+        model, default, settings, (min(cands), max(cands)), {"this design": weight}
+    )
+    if res.converged and not res.note:
+        state = "converged: every criterion within 0.1 % of its limit"
+    else:
+        state = "converged" if res.converged else "stopped at the iteration cap"
+    cli.info(
+        f"lower bound (fully stressed, {len(res.iterations)} analyses, {state}"
+        + (f"; {res.note}" if res.note else "")
+        + "):\n"
+        + R.lower_bound_text(table)
+    )
+    return table
 
 
 def _thicknesses(text: str) -> tuple[float, ...]:
