@@ -143,7 +143,7 @@ def fully_stressed(
     res = FsdResult(an, t)
     prev, trend, gamma = np.inf, 0.0, 1.0
     for number in range(max_iter + 1):
-        specs, index = M._specs_for(an, t)
+        specs, index = M.specs_for(an, t)
         an = M.analyse(model, specs, index, s)
         mass = A.steel_weight(an)
         u = _line_utilisation(an, crit)
@@ -169,7 +169,7 @@ def fully_stressed(
                 number,
                 mass,
                 float(u.max()) if len(u) else 0.0,
-                M._buckling(an, s.case),
+                M.first_buckling_factor(an, s.case),
                 ",".join(raised) or "-",
             )
         )

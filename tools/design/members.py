@@ -130,7 +130,7 @@ def analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
     return an
 
 
-def _specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.ndarray]:
+def specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.ndarray]:
     D = np.array([an.specs[k].D for k in an.section_index])
     B = np.array([an.specs[k].B for k in an.section_index])
     mats = sorted({sp.material for sp in an.specs})
@@ -150,7 +150,7 @@ def _weight(an: A.Analysis) -> float:
     return A.steel_weight(an)
 
 
-def _buckling(an: A.Analysis, case: str) -> float:
+def first_buckling_factor(an: A.Analysis, case: str) -> float:
     b = an.buckling.get(case)
     return float(b.factors[0]) if b is not None and len(b.factors) else np.inf
 
@@ -189,7 +189,11 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
     res = SizingResult(an, t_start, start_weight=start_weight, start_passes=start_passes)
     res.iterations.append(
         Iteration(
-            0, start_weight, float(np.nanmax(an.stresses[s.case].max)), _buckling(an, s.case), 0
+            0,
+            start_weight,
+            float(np.nanmax(an.stresses[s.case].max)),
+            first_buckling_factor(an, s.case),
+            0,
         )
     )
     lowest = 0
@@ -209,7 +213,7 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
                 cycle = np.array(history[seen[0] :] + [t])
                 t_new = cycle.max(axis=0)
                 res.oscillation = True
-            specs, index = _specs_for(an, t_new)
+            specs, index = specs_for(an, t_new)
             an = analyse(model, specs, index, s)
             history.append(t_new)
             t = t_new
@@ -218,7 +222,7 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
                     number,
                     _weight(an),
                     float(np.nanmax(an.stresses[s.case].max)),
-                    _buckling(an, s.case),
+                    first_buckling_factor(an, s.case),
                     changed,
                 )
             )
@@ -325,7 +329,7 @@ def uniform_reduction(
         an = analyse(m, [sp], np.zeros(len(m.lines), np.int64), s)
         cache[scale] = an
         vm = float(np.nanmax(an.stresses[s.case].max))
-        bf = _buckling(an, s.case)
+        bf = first_buckling_factor(an, s.case)
         ok = _passes(an, s)
         trials.append((scale, vm, bf, ok))
         if log:
@@ -356,7 +360,7 @@ def uniform_reduction(
             bad = mid
     an_bad = cache[bad]
     vm = float(np.nanmax(an_bad.stresses[s.case].max))
-    bf = _buckling(an_bad, s.case)
+    bf = first_buckling_factor(an_bad, s.case)
     fails = []
     for c in s.resolved():
         if not c.applies(an_bad) or c.passes(an_bad):
