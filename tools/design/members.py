@@ -131,6 +131,7 @@ def analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
 
 
 def specs_for(an: A.Analysis, t: np.ndarray) -> tuple[list[SectionSpec], np.ndarray]:
+    """The distinct sections and each line's index into them, with wall thicknesses t (m)."""
     D = np.array([an.specs[k].D for k in an.section_index])
     B = np.array([an.specs[k].B for k in an.section_index])
     mats = sorted({sp.material for sp in an.specs})
@@ -151,6 +152,7 @@ def _weight(an: A.Analysis) -> float:
 
 
 def first_buckling_factor(an: A.Analysis, case: str) -> float:
+    """The first buckling factor of ``case`` (inf when it was not analysed)."""
     b = an.buckling.get(case)
     return float(b.factors[0]) if b is not None and len(b.factors) else np.inf
 
