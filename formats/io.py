@@ -5,11 +5,14 @@ goes to a temporary file beside the target, which is renamed over it only when c
 so a failed write never leaves a half-written or clobbered output. A symbolic link is
 followed and its target replaced (the link stays); a device, FIFO or socket
 (``/dev/stdout``, ``/dev/null``, a named pipe) is written straight through once the data
-is complete, never replaced. Readers never modify their input.
+is complete, never replaced. Readers never modify their input. Within
+:func:`all_or_none`, the completed temporaries wait and are renamed together at its end
+(or all removed), so a command writing several files writes all of them or none.
 """
 
 from __future__ import annotations
 
+import contextvars
 import os
 import shutil
 import stat
@@ -24,6 +27,11 @@ from .model import Model
 
 STDIO = registry.STDIO
 
+# (temporary, target) pairs completed within all_or_none(), renamed at its end
+_waiting: contextvars.ContextVar[list[tuple[str, Path]] | None] = contextvars.ContextVar(
+    "cellwall_waiting_outputs", default=None
+)
+
 
 def format_of(path: str | None, explicit: str | None = None) -> str:
     """The carrier name for ``path``: ``explicit`` if given, else by extension."""
@@ -33,13 +41,13 @@ def format_of(path: str | None, explicit: str | None = None) -> str:
 def read_model(path: str, fmt: str | None = None, **options) -> Model:
     """Read a model from ``path`` (``-`` for stdin) with the carrier of its extension."""
     src = "<stdin>" if path == STDIO else path
-    carrier = registry.carrier_for(path, fmt, role="read")
     if path != STDIO:
         p = Path(path)
         if not p.exists():
             raise InputError("no such file", src)
         if p.is_dir():
             raise InputError("is a directory, not a file", src)
+    carrier = registry.carrier_for(path, fmt, role="read")
     try:
         if carrier.loads is not None and (path == STDIO or carrier.read is None):
             return carrier.function("loads")(_read_text(path, src), src, **options)
@@ -142,6 +150,51 @@ def _through(target: Path, suffix: str):
 
 
 @contextmanager
+def all_or_none(keep=lambda exc: False):
+    """Hold back the renames of the atomic writes made inside: at the end rename every
+    completed temporary over its target; on an exception remove them all, unless
+    ``keep(exc)`` is true (then the outputs still appear). Nested uses join the outer one."""
+    if _waiting.get() is not None:
+        yield
+        return
+    waiting: list[tuple[str, Path]] = []
+    token = _waiting.set(waiting)
+    try:
+        try:
+            yield
+        except BaseException as e:
+            if not keep(e):
+                raise
+            _commit(waiting)
+            raise
+        _commit(waiting)
+    except BaseException:
+        for tmp, _ in waiting:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        raise
+    finally:
+        _waiting.reset(token)
+
+
+def _commit(waiting: list[tuple[str, Path]]) -> None:
+    while waiting:
+        tmp, target = waiting[0]
+        os.replace(tmp, target)
+        waiting.pop(0)
+
+
+def _done(tmp: str, target: Path) -> None:
+    """A complete temporary: renamed over its target now, or at the end of all_or_none."""
+    os.chmod(tmp, 0o644)
+    waiting = _waiting.get()
+    if waiting is None:
+        os.replace(tmp, target)
+    else:
+        waiting.append((tmp, target))
+
+
+@contextmanager
 def atomic_path(path: str | os.PathLike, suffix: str | None = None):
     """Yield a temporary path beside ``path``; rename it over ``path`` on success.
 
@@ -164,12 +217,18 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None):
     os.close(fd)
     try:
         yield tmp
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, target)
-    except BaseException:
+        _done(tmp, target)
+    except BaseException as e:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        _name_output(e, path)
         raise
+
+
+def _name_output(e: BaseException, path) -> None:
+    """A failed write (disk full, file too large) as an error naming the output."""
+    if isinstance(e, OSError) and e.filename is None:
+        raise InputError(f"cannot write: {e.strerror or e}; nothing written", str(path)) from None
 
 
 @contextmanager
@@ -186,10 +245,10 @@ def atomic_paths(paths: list[str]):
             tmps.append(tmp)
         yield tmps
         for tmp, t in zip(tmps, targets, strict=True):
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, t)
-    except BaseException:
+            _done(tmp, t)
+    except BaseException as e:
         for tmp in tmps:
             if os.path.exists(tmp):
                 os.unlink(tmp)
+        _name_output(e, paths[0])
         raise
