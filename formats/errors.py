@@ -2,6 +2,35 @@
 
 from __future__ import annotations
 
+import re
+
+#: the longest quoted value a message shows whole (characters)
+SHOWN = 60
+_QUOTED = re.compile(rf"'[^'\n]{{{SHOWN + 1},}}'|\"[^\"\n]{{{SHOWN + 1},}}\"")
+
+
+def shown(value: object, limit: int = SHOWN) -> str:
+    """``repr`` of ``value`` for a message, cut to about ``limit`` characters: a huge
+    token (a 200 MB line without a space) is not echoed whole to stderr."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return str(value)
+    if type(value).__module__ == "numpy" and getattr(value, "dtype", None) is not None:
+        if value.dtype.kind in "iuf":
+            return str(value)
+    text = str(value)
+    if len(text) <= limit:
+        return repr(text)
+    return f"{text[:limit]!r}... ({len(text):,} characters)"
+
+
+def clip(message: str) -> str:
+    """``message`` on one line with every quoted value longer than :data:`SHOWN`
+    characters cut (as :func:`shown`); the one place every message passes through."""
+    if len(message) <= SHOWN + 2 and "\n" not in message:
+        return message
+    cut = _QUOTED.sub(lambda m: shown(m.group()[1:-1]), message)
+    return " ".join(cut.split())
+
 
 class InputError(Exception):
     """Bad input data. ``str(err)`` is one line: ``source:place: message``.
@@ -25,13 +54,13 @@ class InputError(Exception):
         )
 
     def __str__(self) -> str:
-        head = self.source or ""
+        head = clip(self.source or "")
         if self.place not in (None, ""):
             if isinstance(self.place, int):
                 head = f"{head}:{self.place}" if head else f"line {self.place}"
             else:
                 head = f"{head}: {self.place}" if head else str(self.place)
-        msg = " ".join(self.message.split())
+        msg = clip(self.message)
         return f"{head}: {msg}" if head else msg
 
 

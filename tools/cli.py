@@ -6,6 +6,8 @@
   ``cw-x: error: SOURCE:PLACE: message`` line with exit status 2 (no traceback).
 - Bad options (a value out of range, an unknown flag) are one line and exit status 2 too.
 - SIGTERM is handled like Ctrl-C: temporary files are removed, the exit status is 130/143.
+- All or none: the files a command writes (``-o``, ``--report``, ``--vtu``, ...) appear
+  together when it succeeds; a command that fails leaves none of them.
 - INPUT is a path or ``-`` (stdin); ``-o/--output`` a path or ``-`` (stdout, the default
   when stdout is a pipe); formats by extension or ``--from/--to``.
 - Heavy modules (numpy included) are imported inside the commands, so ``--help`` is fast.
@@ -45,6 +47,7 @@ class _State:
     level = 1  # 0 quiet, 1 normal, 2 verbose
     prog = "cw"
     pending: list[str] = []  # library warnings not yet shown (dropped if the command fails)
+    failed = False  # an error line was printed
 
 
 state = _State()
@@ -82,12 +85,18 @@ def detail(msg: str) -> None:
 
 def warn(msg: str) -> None:
     """A warning on stderr (silenced by ``-q``)."""
+    from cellwall.formats.errors import clip
+
     if state.level >= 1:
-        print(f"{state.prog}: warning: {msg}", file=sys.stderr)
+        print(f"{state.prog}: warning: {clip(msg)}", file=sys.stderr)
 
 
 def fail(msg: str, code: int = 2):
-    print(f"{state.prog}: error: {msg}", file=sys.stderr)
+    """One error line (long quoted values cut) and exit status ``code``."""
+    from cellwall.formats.errors import clip
+
+    print(f"{state.prog}: error: {clip(msg)}", file=sys.stderr)
+    state.failed = True
     raise typer.Exit(code)
 
 
@@ -195,8 +204,10 @@ def _one_line_main(base, prog_name: str | None = None):
             try:
                 rv = super().main(args, name, standalone_mode=False, **extra)
             except click.exceptions.ClickException as e:
+                from cellwall.formats.errors import clip
+
                 where = self.program or (name.split()[0] if name else state.prog)
-                print(f"{where}: error: {e.format_message()} (see --help)", file=sys.stderr)
+                print(f"{where}: error: {clip(e.format_message())} (see --help)", file=sys.stderr)
                 sys.exit(2)
             except typer.Abort:
                 print(f"{state.prog}: error: interrupted", file=sys.stderr)
@@ -270,7 +281,10 @@ def command(app: typer.Typer, help: str, name: str | None = None):
             guarded(check_outputs, fn)(*outputs)  # before any work: no half a command
             for g, members in groups.items():
                 kw[g] = {n: kw.pop(n) for n in members}
-            return guarded_fn(**kw)
+            from cellwall.formats.io import all_or_none
+
+            with all_or_none(keep=_completed):  # every output, or none
+                return guarded_fn(**kw)
 
         wrapper.__signature__ = sig.replace(parameters=params)
         wrapper.__annotations__ = {p.name: p.annotation for p in params}
@@ -280,6 +294,12 @@ def command(app: typer.Typer, help: str, name: str | None = None):
         return fn
 
     return deco
+
+
+def _completed(exc: BaseException) -> bool:
+    """A command that ends with an exit status but no error (``--strict``: a criterion
+    failed) keeps its outputs."""
+    return isinstance(exc, typer.Exit) and not state.failed
 
 
 def _command_name(fn) -> str:
@@ -304,6 +324,7 @@ def guarded(fn, command=None):
 
         state.prog = prog_name  # the command's own name, whatever modules it imports later
         state.pending = []
+        state.failed = False
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("default")
@@ -315,6 +336,9 @@ def guarded(fn, command=None):
             flush_warnings()
             raise
         except InputError as e:
+            given = kwargs.get("input")  # a library's error about the command's input model
+            if e.source is None and isinstance(given, str) and not e.message.startswith("-"):
+                e = e.located(source_name(given))
             fail(str(e))
         except FileNotFoundError as e:
             fail(f"{e.filename}: no such file")
@@ -377,6 +401,77 @@ def check_outputs(*paths: str | None) -> None:
         raise InputError(f"the same output path is given twice: {' '.join(given)}")
     for p in given:
         check_writable(p)
+
+
+# how long a pipe on stdin may stay silent before the command says it is waiting (s)
+STDIN_NOTE_AFTER = 2.0
+
+
+def stdin_is_data() -> bool:
+    """Whether stdin holds data to read: a regular file or a pipe (FIFO or socket).
+
+    Not data: a terminal, a device such as ``/dev/null``, a closed or absent stdin. A
+    stream without a file descriptor (an in-process test runner) counts as data unless
+    it is a terminal.
+    """
+    import os
+    import stat
+
+    f = sys.stdin
+    if f is None or getattr(f, "closed", False):
+        return False
+    try:
+        fd = f.fileno()
+    except (AttributeError, ValueError, OSError):
+        return not f.isatty()
+    try:
+        mode = os.fstat(fd).st_mode
+    except OSError:
+        return False
+    return stat.S_ISREG(mode) or stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode)
+
+
+def input_or_stdin(path: str | None, what: str) -> str | None:
+    """An optional INPUT: ``path`` when given; else ``-`` when stdin is a file or a pipe
+    with data (read whole here, then offered again as stdin); else ``None``, and the
+    command uses its built-in ``what`` (the caller says so). An empty stdin (end of file
+    at once) is no input. A pipe silent for :data:`STDIN_NOTE_AFTER` seconds gets a note
+    on stderr: the command waits for it (give INPUT, or ``</dev/null`` for the built-in).
+    """
+    import io
+
+    if path is not None or not stdin_is_data():
+        return path
+    try:
+        fd = sys.stdin.fileno()
+    except (AttributeError, ValueError, OSError):
+        fd = None
+    if fd is not None:
+        import os
+        import select
+        import stat
+
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            ready, _, _ = select.select([fd], [], [], STDIN_NOTE_AFTER)
+            if not ready:
+                info(
+                    f"waiting for the input on stdin (a pipe); give it as an argument, "
+                    f"or </dev/null for {what}"
+                )
+    try:
+        data = sys.stdin.buffer.read()
+    except (AttributeError, ValueError, OSError):
+        return None
+    if not data.strip():
+        detail(f"no input and an empty stdin: {what}")
+        return None
+    sys.stdin = io.TextIOWrapper(io.BytesIO(data), encoding="utf-8")
+    return "-"
+
+
+def source_name(path: str) -> str:
+    """How messages name an input: its path, or ``<stdin>``."""
+    return "<stdin>" if path == "-" else path
 
 
 def read_input(path: str, fmt: str | None = None, **options):
