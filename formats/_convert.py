@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import InputError
 from .model import Model
-from .validate import check
+from .validate import check, implausible, warn_implausible
 
 
 def to_int(
@@ -70,6 +70,10 @@ def require_consistent(
         p = problems[0]
         source, place = locate(p.table, p.row)
         raise InputError(p.message, source, place)
+    for p in implausible(model):
+        source, place = locate(p.table, p.row)
+        warn_implausible(model, str(InputError("", source, place)).rstrip(": "))
+        break
     return model
 
 
@@ -83,3 +87,46 @@ def no_gc():
     finally:
         if enabled:
             gc.enable()
+
+
+# what a carrier that does not carry everything keeps: table -> columns (None: all)
+KEPT: dict[str, dict[str, tuple[str, ...] | None]] = {
+    "pair": {
+        "nodes": ("id", "x", "y", "z", "tags"),
+        "lines": ("id", "i", "j", "section"),
+        "cells": ("id", "nodes"),
+    },
+    "vtu": {
+        "nodes": ("id", "x", "y", "z", "tags", "nx", "ny", "nz"),
+        "lines": ("id", "i", "j", "section", "vx", "vy", "vz"),
+        "cells": ("id", "nodes"),
+        "displacements": None,
+        "reactions": None,
+        "modes": None,
+        "stresses": ("case", "line", "von_mises"),
+    },
+}
+KEPT["vtk"] = KEPT["vtu"]
+
+
+def dropped(model: Model, carrier: str) -> list[str]:
+    """What ``carrier`` cannot carry of ``model``: meta, provenance, whole tables and
+    columns, as words for a warning (empty for a carrier that carries everything)."""
+    kept = KEPT.get(carrier)
+    if kept is None:
+        return []
+    out = ["meta"] if model.meta else []
+    out += ["provenance"] if model.provenance else []
+    for name, t in model.tables.items():
+        if not len(t) and name not in ("nodes", "lines", "cells"):
+            continue
+        if name not in kept:
+            out.append(f"[{name}]")
+            continue
+        cols = kept[name]
+        extra = [c for c in t.names if cols is not None and c not in cols]
+        if name == "stresses":
+            out.append("[stresses] but the largest von Mises stress per line and case")
+        elif extra:
+            out.append(f"[{name}] {' '.join(extra)}")
+    return out

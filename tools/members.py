@@ -127,7 +127,7 @@ def members(
     cli.check_outputs(cli.resolve_output(output), report, dxf)
     model = cli.read_input(input, from_)
     A.prepare_supports(model, None)
-    for w in check_model(model):
+    for w in check_model(model, source=cli.source_name(input)):
         cli.warn(w)
     default = rhs(section["D"], section["t"], section["B"])
     if match_weight:

@@ -131,7 +131,7 @@ def solve(
     bar.phase(0, "reading the model")
     model = cli.read_input(input, from_)
     A.prepare_supports(model, support)
-    for w in check_model(model):
+    for w in check_model(model, source=cli.source_name(input)):
         cli.warn(w)
     default = rhs(section["D"], section["t"], section["B"])
     model.meta["default_section"] = default.name

@@ -8,17 +8,27 @@ from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model
 
 
-def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float = 10.0):
+def check_model(
+    model: Model,
+    tol: float = 1e-6,
+    short: float = 0.1,
+    long: float = 10.0,
+    source: str | None = None,
+):
     """Refuse what would make the analysis meaningless; return warnings for the rest.
 
-    Refused: coincident nodes (closer than ``tol`` m), repeated lines, nodes with no line,
-    parts of the lattice without any support. Warned: lines shorter than ``short`` or
-    longer than ``long`` times the median line length.
+    Refused: what :func:`cellwall.formats.validate.check_analysis` finds (named
+    ``source: [table] row N``), coincident nodes (closer than ``tol`` m), repeated lines,
+    nodes with no line, parts of the lattice without any support. Warned: lines shorter
+    than ``short`` or longer than ``long`` times the median line length.
     """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
     from scipy.spatial import cKDTree
 
+    from cellwall.formats.validate import require_analysable
+
+    require_analysable(model, source)
     ids = model.nodes["id"]
     xyz = model.xyz
     warnings: list[str] = []
@@ -27,7 +37,8 @@ def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float
         a, b = ids[pairs[0]]
         raise InputError(
             f"{len(pairs)} pairs of coincident nodes (e.g. {a} and {b} closer than {tol:g} m); "
-            f"merge them with cw-convert --merge {tol:g}"
+            f"merge them with cw-convert --merge {tol:g}",
+            source,
         )
     ends = model.line_nodes()
     key = np.sort(ends, axis=1)
@@ -36,7 +47,8 @@ def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float
         i, j = ids[uniq[np.flatnonzero(count > 1)[0]]]
         raise InputError(
             f"{int((count - 1).sum())} repeated lines (e.g. between nodes {i} and {j}); "
-            f"drop them with cw-convert --merge"
+            f"drop them with cw-convert --merge",
+            source,
         )
     used = np.zeros(len(ids), bool)
     used[ends.ravel()] = True
@@ -44,7 +56,8 @@ def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float
         lone = ids[~used]
         raise InputError(
             f"{len(lone)} nodes have no line (e.g. {', '.join(map(str, lone[:5]))}); "
-            f"remove them (cw-mesh clean) before the analysis"
+            f"remove them (cw-mesh clean) before the analysis",
+            source,
         )
     length = model.line_lengths()
     med = float(np.median(length))
@@ -75,6 +88,7 @@ def check_model(model: Model, tol: float = 1e-6, short: float = 0.1, long: float
         raise InputError(
             f"{len(free)} part(s) of the lattice have no support (no fixed DOF, no "
             f"spring; e.g. the {len(part)} nodes "
-            f"{', '.join(map(str, ids[part][:5]))}{'...' if len(part) > 5 else ''})"
+            f"{', '.join(map(str, ids[part][:5]))}{'...' if len(part) > 5 else ''})",
+            source,
         )
     return warnings
