@@ -44,7 +44,13 @@ def convert(
         model, report = merge_nodes(model, merge)
         cli.info(str(report))
     bar.phase(2, "writing")
-    cli.write_output(model, output, to)
+    target = cli.resolve_output(output)
+    from cellwall.formats._convert import dropped
+
+    lost = dropped(model, cli_format(target, to))
+    if lost:
+        cli.warn(f"{target} does not carry {'; '.join(lost)} (not written)")
+    cli.write_output(model, target, to)
     bar.done()
 
 

@@ -13,7 +13,8 @@ app = cli.make_app(
     "cw-grid",
     "Grid points in the unfolded 2-D domain (x = u, y = v, metres), thesis 6.2, 6.4.1, 7.7. "
     "The domain comes from INPUT (a cw-loft surface file with a 'domain' table, or a "
-    "polygon file 'u v [edge]' per line), else the built-in SNHM domain (said on stderr). "
+    "polygon file 'u v [edge]' per line), else stdin when it is a file or a pipe with data, "
+    "else the built-in SNHM domain (said on stderr). "
     "Boundary nodes are tagged bottom/top/left/right (corners both), the others interior.",
 )
 cli.add_group_version(app)
@@ -22,7 +23,8 @@ DomainArg = Annotated[
     str | None,
     typer.Argument(
         metavar="DOMAIN",
-        help="Surface model with a 'domain' table, or a polygon file; none: the SNHM domain.",
+        help="Surface model with a 'domain' table, or a polygon file; none: stdin when it "
+        "is a file or a pipe with data, else the built-in SNHM domain.",
     ),
 ]
 Height = Annotated[
@@ -47,14 +49,35 @@ OldSizeU = Annotated[float | None, typer.Option("--size-u", hidden=True)]
 OldSizeV = Annotated[float | None, typer.Option("--size-v", hidden=True)]
 
 
+BUILTIN = "the built-in SNHM domain"
+
+
 def _domain(input, from_):
+    """(source model or None, domain) from DOMAIN, else stdin (a file or pipe with data),
+    else the built-in SNHM domain; and the input used (None: the built-in)."""
     from cellwall.tools.patterns.model_io import load_input
 
-    return load_input(input, lambda p: cli.read_input(p, from_))
+    input = cli.input_or_stdin(input, BUILTIN)
+    return *load_input(input, lambda p: cli.read_input(p, from_)), input
+
+
+def _fits(dom, **sizes: float) -> None:
+    """Refuse a grid distance larger than the domain's extent (its largest side)."""
+    import numpy as np
+
+    from cellwall.formats.errors import InputError
+
+    extent = np.ptp(dom.uv, axis=0)
+    for name, v in sizes.items():
+        if v is not None and v > extent.max():
+            raise InputError(
+                f"{name} {v:g} m is larger than the domain ({extent[0]:.6g} x {extent[1]:.6g} m)",
+                None if dom.source.startswith("<") else dom.source,
+            )
 
 
 def _finish(model, output, to, summary: str, input: str | None) -> None:
-    cli.info(summary + ("" if input is not None else " (no input: the built-in SNHM domain)"))
+    cli.info(summary + ("" if input is not None else f" (no input: {BUILTIN})"))
     cli.write_output(model, output, to)
 
 
@@ -65,7 +88,9 @@ Rsc = opt.option(
     float,
     opt.check(lambda v: 0 <= v < 0.5, "must be in [0, 0.5)"),
 )
-Lean = opt.option("--lean", "1/M", "Height increment of the row divisions (1/m).", float)
+Lean = opt.option(
+    "--lean", "1/M", "Height increment of the row divisions (1/m).", float, opt.finite
+)
 Rows = opt.choose(
     "--rows",
     "L|equilateral",
@@ -94,7 +119,8 @@ def tri(
     from cellwall.tools.patterns.model_io import pattern_model
     from cellwall.tools.patterns.structured import tri_grid
 
-    src, dom = _domain(input, from_)
+    src, dom, input = _domain(input, from_)
+    _fits(dom, **{"--size": size})
     g = tri_grid(dom, size, rsc, seed, lean, fit_height, not no_edge, rows=rows)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": "tri"})
     cli.record(
@@ -162,7 +188,8 @@ def _rectangular(pattern: str, input, io, size_u: float, size_v: float, **kw) ->
     for name, v in (("--size", size_u), ("--height", size_v)):
         if not v > 0:
             raise InputError(f"{name} must be a number > 0, got {v:g}")
-    src, dom = _domain(input, io["from_"])
+    src, dom, input = _domain(input, io["from_"])
+    _fits(dom, **{"--size": size_u, "--height": size_v})
     g = getattr(structured, f"{pattern}_grid")(dom, size_u, size_v, **kw)
     m = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells, src, meta={"pattern": pattern})
     cli.record(m, pattern, size=float(g.info["size_u"]), height=float(g.info["size_v"]), **kw)
@@ -178,11 +205,13 @@ def _rectangular(pattern: str, input, io, size_u: float, size_v: float, **kw) ->
 
 
 def _sized_domain(input, io: dict, field: dict, results: dict):
-    """The input (model or None), its domain and the size field the options give."""
+    """The input (model or None), its domain, the size field the options give and the
+    input used (None: the built-in domain)."""
     from cellwall.tools.patterns.model_io import size_field
 
-    src, dom = _domain(input, io["from_"])
-    return src, dom, size_field(dom, **field, **results, read_model=cli.read_input)
+    src, dom, input = _domain(input, io["from_"])
+    _fits(dom, **{"--size": field["size"]})
+    return src, dom, size_field(dom, **field, **results, read_model=cli.read_input), input
 
 
 def _points_model(dom, xy, src, sizes, pattern: str):
@@ -221,7 +250,7 @@ def springs(
 ) -> None:
     from cellwall.tools.patterns.unstructured import springs as run
 
-    src, dom, sizes = _sized_domain(input, io, field, results)
+    src, dom, sizes, input = _sized_domain(input, io, field, results)
     bar = cli.progress("springs", iterations)
     xy, fixed, info = run(
         dom, sizes, seed=seed, iterations=iterations, count=count, pressure=pressure, progress=bar
@@ -257,7 +286,7 @@ def packing(
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run
 
-    src, dom, sizes = _sized_domain(input, io, field, results)
+    src, dom, sizes, input = _sized_domain(input, io, field, results)
     b = boundary_points(dom, sizes)
     inner = run(dom, sizes, seed=seed, ratio=ratio, fixed=b)
     m = _points_model(dom, np.vstack([b, inner]), src, sizes, "packing")

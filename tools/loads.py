@@ -28,12 +28,22 @@ of the facade on stderr. Units: m, kN, kN/m2."""
 SpanLaw = opt.path("--span-law", "Roof span law file: 'length span' per line (m).")
 SpanFit = opt.flag("--span-fit", "Stretch the span law's lengths to the top edge length.")
 RoofDead = opt.option(
-    "--roof-dead", "KN/M2", "Roof dead load Qd (kN/m2): 15 concrete + 1 light + 8 soil.", float
+    "--roof-dead",
+    "KN/M2",
+    "Roof dead load Qd (kN/m2): 15 concrete + 1 light + 8 soil.",
+    float,
+    opt.non_negative,
 )
-RoofLive = opt.option("--roof-live", "KN/M2", "Roof live load Ql (kN/m2).", float)
-RoofShare = opt.option("--roof-share", "F", "Share of the roof span carried by this wall.", float)
-GlassDensity = opt.option("--glass-density", "KN/M3", "Glass unit weight (kN/m3).", float)
-GlassRatio = opt.option("--glass-ratio", "N", "Largest unsupported glass span / thickness.", float)
+RoofLive = opt.option("--roof-live", "KN/M2", "Roof live load Ql (kN/m2).", float, opt.non_negative)
+RoofShare = opt.option(
+    "--roof-share", "F", "Share of the roof span carried by this wall.", float, opt.fraction
+)
+GlassDensity = opt.option(
+    "--glass-density", "KN/M3", "Glass unit weight (kN/m3).", float, opt.non_negative
+)
+GlassRatio = opt.option(
+    "--glass-ratio", "N", "Largest unsupported glass span / thickness.", float, opt.positive
+)
 GlassSpan = opt.choose(
     "--glass-span",
     "nominal|edge|diameter",
@@ -55,15 +65,16 @@ GlassArea = opt.choose(
     "1.3 L^2, L nominal) or 'hex-local' (L = mean length of the node's lines).",
 )
 GlassThickness = opt.option(
-    "--glass-thickness", "M", "Impose the glass thickness (m).", float | None
+    "--glass-thickness", "M", "Impose the glass thickness (m).", float | None, opt.positive
 )
-WindPressure = opt.option("--wind-pressure", "KN/M2", "Wind pressure (kN/m2).", float)
+WindPressure = opt.option("--wind-pressure", "KN/M2", "Wind pressure (kN/m2).", float, opt.finite)
 WindDirection = opt.option(
     "--wind-direction",
     "DEG",
     "Direction the wind blows towards, in plan, degrees from +x; default: into the "
     "opening (from the midpoint between the wall's ends to the facade centroid).",
     float | None,
+    opt.finite,
 )
 WindFaces = opt.choose(
     "--wind-faces",
@@ -131,6 +142,8 @@ def loads(
     model = cli.read_input(input, from_)
     law, law_source = _span_law(model, span_law)
     rep = L.generate(model, law, settings, law_source)
+    if law_source.startswith("built-in"):
+        cli.info(f"no --span-law and no roof_span table: the {law_source}")
     sw = model.steel_mass() * L.G  # t x m/s2 = kN
     totals = L.case_totals(model, sw)
     cli.info(

@@ -23,7 +23,13 @@ HELP = (
 )
 
 
-Degree = opt.option("--degree", "N", "Degree of the B-spline curves.", int)
+Degree = opt.option(
+    "--degree",
+    "N",
+    "Degree of the B-spline curves (1 to 5).",
+    int,
+    opt.check(lambda v: 1 <= v <= 5, "must be 1 to 5"),
+)
 TopLaw = opt.option(
     "--top-law",
     "FILE|thesis",
@@ -185,7 +191,7 @@ def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
             from dataclasses import replace
 
             surface = replace(surface, span_law=span)
-        cli.detail("no curves given: the built-in SNHM reconstruction (see docs/surface.md)")
+        cli.info("no curves given: the built-in SNHM reconstruction (see docs/surface.md)")
         return surface
     if len(curves) == 1 and curves[0].lower().endswith(".dxf"):
         from cellwall.tools.surface.curves import reverse, reversed_against

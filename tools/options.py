@@ -35,8 +35,11 @@ def check(test, what: str):
         values = value if isinstance(value, list | tuple) else [value]
         for v in values:
             if not test(v):
+                from cellwall.formats.errors import shown
+
                 name = max(param.opts, key=len) if param.opts else param.name
-                raise UsageError(f"{name} {what}, got {v!r}", ctx=ctx)
+                got = shown(v) if isinstance(v, str) else repr(v)
+                raise UsageError(f"{name} {what}, got {got}", ctx=ctx)
         return value
 
     return cb
@@ -50,6 +53,9 @@ def choice(*allowed: str):
 positive = check(lambda v: math.isfinite(v) and v > 0, "must be a number > 0")
 non_negative = check(lambda v: math.isfinite(v) and v >= 0, "must be a number >= 0")
 at_least_one = check(lambda v: v >= 1, "must be >= 1")
+finite = check(math.isfinite, "must be a finite number")
+fraction = check(lambda v: math.isfinite(v) and 0 <= v <= 1, "must be a number in [0, 1]")
+non_negative_count = check(lambda v: v >= 0, "must be >= 0")
 wall_thickness = check(
     lambda v: math.isfinite(v) and v > 0, "must be > 0 (an RHS needs 0 < t < min(D, B)/2)"
 )
@@ -113,7 +119,13 @@ IO = Group(("output", Output, None), ("from_", From, None), ("to", To, None))
 Report = option("--report", "PATH", "Also write this command's report workbook (.xlsx).", Str)
 Dxf = option("--dxf", "PATH", "Also write a DXF drawing of the result.", Str)
 Vtu = option("--vtu", "PATH", "Also write a ParaView file (.vtu).", Str)
-Seed = option("--seed", "N", "Seed of the random generator: same seed, same bytes.", int)
+Seed = option(
+    "--seed",
+    "N",
+    "Seed of the random generator (>= 0): same seed, same bytes.",
+    int,
+    non_negative_count,
+)
 
 # -- grid and size fields --------------------------------------------------------------------
 Size = option("--size -L", "M", "Grid size L (m).", float, positive)

@@ -23,9 +23,11 @@ The title names the model (--name, default the input file name) and the load cas
 Output = opt.option("-o --output", "PATH", "PNG file to write.", str)
 Kind = opt.option("--kind", "KIND", "pattern, stress, deformed, buckling, groups, segments.", str)
 Case = opt.option("--case", "CASE", "Load case or combination.", str)
-Scale = opt.option("--scale", "F", "Displacement magnification (deformed).", float)
-Mode = opt.option("--mode", "N", "Buckling mode number.", int)
-Allowable = opt.option("--allowable", "MPA", "Top of the stress colour scale (MPa).", float)
+Scale = opt.option("--scale", "F", "Displacement magnification (deformed).", float, opt.finite)
+Mode = opt.count("--mode", "Buckling mode number.")
+Allowable = opt.option(
+    "--allowable", "MPA", "Top of the stress colour scale (MPa).", float, opt.positive
+)
 Name = opt.option("--name", "NAME", "Model name for the title.", str | None)
 
 

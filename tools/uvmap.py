@@ -18,7 +18,12 @@ HELP = (
 )
 
 
-Surface = opt.option("--surface", "FILE", "Surface file from cw-loft (default: SNHM).", str | None)
+Surface = opt.option(
+    "--surface",
+    "FILE",
+    "Surface file from cw-loft (default: the built-in SNHM surface, said on stderr).",
+    str | None,
+)
 Method = opt.option(
     "--method",
     "thesis|exact",
@@ -53,6 +58,8 @@ def uvmap(
         out, report = unmap_model(model, surf, method, source)
     else:
         out, report = map_model(model, surf, method, source)
+    if surface is None:
+        cli.info("no --surface: mapped onto the built-in SNHM surface")
     for line in report:
         cli.info(line)
     cli.write_output(out, target, to)

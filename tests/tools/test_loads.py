@@ -186,8 +186,8 @@ def test_cli_writes_cases_and_prints_totals(tmp_path):
         ("0 20\n5 20\n", [], "covers lengths"),
         ("0 20\n10 -3\n", [], "must be >= 0"),
         ("0 20\n10 x\n", [], "not a number"),
-        ("0 20\n10 20\n", ["--roof-dead", "-1"], "--roof-dead must be >= 0"),
-        ("0 20\n10 20\n", ["--glass-thickness", "-0.01"], "--glass-thickness must be > 0"),
+        ("0 20\n10 20\n", ["--roof-dead", "-1"], "--roof-dead must be a number >= 0"),
+        ("0 20\n10 20\n", ["--glass-thickness", "-0.01"], "--glass-thickness must be a number > 0"),
         ("0 20\n10 20\n", ["-c", "X=1.0*L9"], "names case 'L9'"),
     ],
 )
