@@ -8,7 +8,10 @@ array ``tag_<name>`` per tag, ``normal`` (if the nodes have nx ny nz), and per r
 ``line_id`` and ``cell_id`` (-1 where not applicable), ``orientation`` (the lines'
 ``vx vy vz`` when present), ``section`` (index into the field
 data legend ``section:<name>``), ``von_mises_<case>`` (the largest value over a line's
-stations, MPa). Names are escaped like native strings (``%20`` for a space).
+stations, MPa). Names are escaped like native strings (``%20`` for a space, the UTF-8
+bytes of any unprintable character, and ``" & ' < >`` as ``%XX``). ``has_U_<case>``,
+``has_F_<case>``, ``has_mode<k>_<case>`` (point) and ``has_von_mises_<case>`` (cell)
+are 0/1: whether the table has a row there (its values may be NaN or inf).
 
 Read back: ids, tags, normals, lines with sections, cells, and the results above. A mesh
 from another program reads too (ids numbered from 1); vertex cells are skipped.
@@ -36,14 +39,20 @@ def _fmt(path: str) -> str:
     return "vtk" if Path(path).suffix.lower() == ".vtk" else "vtu"
 
 
-def _esc(name: str) -> str:
-    from .native import escape
+# meshio writes array names into XML attributes as they are
+_XML = {c: f"%{ord(c):02X}" for c in "\"&'<>"}
 
-    return escape([str(name)])[0]
+
+def _esc(name: str) -> str:
+    """A name as an array name: native escapes, and the XML markup characters as %XX."""
+    from .strings import escape
+
+    s = escape([str(name)])[0]
+    return s.translate(str.maketrans(_XML)) if any(c in s for c in _XML) else s
 
 
 def _unesc(name: str) -> str:
-    from .native import unescape
+    from .strings import unescape
 
     return str(unescape([name])[0])
 
@@ -146,9 +155,12 @@ def to_meshio(model: Model):
     if blocks:
         cell_data = {"line_id": line_id, "cell_id": cell_id, "section": section}
         sizes = [len(b[1]) for b in blocks]
-        for case, vm in stress.items():
+        for case, (vm, has) in stress.items():
             parts = [vm] + [np.full(s, np.nan) for s in sizes[1:]]
             von_mises[f"von_mises_{_esc(case)}"] = parts
+            von_mises[f"has_von_mises_{_esc(case)}"] = [has] + [
+                np.zeros(s, np.uint8) for s in sizes[1:]
+            ]
         cell_data.update(von_mises)
         if len(lines) and all(c in lines for c in ("vx", "vy", "vz")):
             v = np.column_stack([lines["vx"], lines["vy"], lines["vz"]]).astype(float)
@@ -209,6 +221,7 @@ def _node_results(model: Model, n: int) -> dict[str, np.ndarray]:
                 v = np.full((n, 3), np.nan)
                 v[rows] = np.column_stack([t[k][sel] for k in comps])
                 out[f"{prefix}_{_esc(c)}"] = v
+            out[f"has_{vectors[0][0]}_{_esc(c)}"] = _present(n, rows)
     t = model.table("modes")
     if t is not None and len(t):
         case = np.asarray(t["case"], str)
@@ -220,11 +233,20 @@ def _node_results(model: Model, n: int) -> dict[str, np.ndarray]:
                 v = np.full((n, 3), np.nan)
                 v[rows] = np.column_stack([t[q][sel] for q in comps])
                 out[f"mode{k}{suffix}_{_esc(c)}"] = v
+            out[f"has_mode{k}_{_esc(c)}"] = _present(n, rows)
     return out
 
 
-def _line_stresses(model: Model) -> dict[str, np.ndarray]:
-    """Per case, the largest von Mises stress of each line (MPa; NaN where none)."""
+def _present(n: int, rows: np.ndarray) -> np.ndarray:
+    """0/1 per node: whether the table has a row for it (its values may be NaN or inf)."""
+    has = np.zeros(n, np.uint8)
+    has[rows] = 1
+    return has
+
+
+def _line_stresses(model: Model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per case, the largest von Mises stress of each line (MPa; NaN where none or
+    where one of its rows is NaN) and 0/1 whether the line has a row."""
     t = model.table("stresses")
     lines = model.lines
     if t is None or not len(t) or not len(lines):
@@ -236,8 +258,10 @@ def _line_stresses(model: Model) -> dict[str, np.ndarray]:
         pos, ok = lookup(lines["id"], t["line"][sel])
         vm = np.full(len(lines), -np.inf)
         np.maximum.at(vm, pos[ok], np.asarray(t["von_mises"][sel], float)[ok])
-        vm[np.isneginf(vm)] = np.nan
-        out[c] = vm
+        has = np.zeros(len(lines), np.uint8)
+        has[pos[ok]] = 1
+        vm[has == 0] = np.nan
+        out[c] = (vm, has)
     return out
 
 
@@ -330,7 +354,7 @@ def from_meshio(mesh, source: str = "<mesh>") -> Model:
         lid = np.concatenate(
             [field("line_id", b, len(d), lambda k: np.full(k, -1)) for b, d in line_parts]
         ).astype(np.int64)
-        if (lid < 0).any() or "line_id" not in cd:
+        if "line_id" not in cd:  # a mesh of another program
             lid = np.arange(1, m + 1)
         sidx = np.concatenate(
             [field("section", b, len(d), lambda k: np.full(k, -1)) for b, d in line_parts]
@@ -357,7 +381,7 @@ def from_meshio(mesh, source: str = "<mesh>") -> Model:
         cid = np.concatenate(
             [field("cell_id", b, len(d), lambda k: np.full(k, -1)) for b, d in cell_parts]
         ).astype(np.int64)
-        if (cid < 0).any() or "cell_id" not in cd:
+        if "cell_id" not in cd:
             cid = np.arange(1, len(counts) + 1)
         offsets = np.zeros(len(counts) + 1, np.int64)
         np.cumsum(counts, out=offsets[1:])
@@ -407,7 +431,7 @@ def _results_from(pd: dict, ids: np.ndarray) -> dict[str, Table]:
             if not m or m.group(1) != p1 or f"{p2}_{m.group(2)}" not in pd or v.ndim != 2:
                 continue
             w = pd[f"{p2}_{m.group(2)}"]
-            ok = np.isfinite(v).all(axis=1)
+            ok = _rows_of(pd, f"has_{p1}_{m.group(2)}", v, w)
             rows.append((_unesc(m.group(2)), ids[ok], v[ok], w[ok]))
         if rows:
             cols = {"case": np.concatenate([np.full(len(r[1]), r[0]) for r in rows]).astype(str)}
@@ -422,7 +446,7 @@ def _results_from(pd: dict, ids: np.ndarray) -> dict[str, Table]:
         m = _MODE.match(k)
         if m and not m.group(2) and f"mode{m.group(1)}_rot_{m.group(3)}" in pd:
             w = pd[f"mode{m.group(1)}_rot_{m.group(3)}"]
-            ok = np.isfinite(v).all(axis=1)
+            ok = _rows_of(pd, f"has_mode{m.group(1)}_{m.group(3)}", v, w)
             modes.append((_unesc(m.group(3)), int(m.group(1)), ids[ok], v[ok], w[ok]))
     if modes:
         cols = {"case": np.concatenate([np.full(len(r[2]), r[0]) for r in modes]).astype(str)}
@@ -436,13 +460,25 @@ def _results_from(pd: dict, ids: np.ndarray) -> dict[str, Table]:
     return out
 
 
+def _rows_of(pd: dict, name: str, v: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The nodes with a result row: the 0/1 array ``name``, else (a file written before
+    it, or by another program) those with any non-NaN value."""
+    if name in pd:
+        return np.asarray(pd[name]).ravel() > 0
+    return ~(np.isnan(v).all(axis=1) & np.isnan(w).all(axis=1))
+
+
 def _stresses_from(cd: dict, blocks: list[int], line_ids: np.ndarray) -> Table | None:
     parts = []
     for k, arrs in cd.items():
         if not k.startswith("von_mises_"):
             continue
         vm = np.concatenate([np.asarray(arrs[b], float).ravel() for b in blocks])
-        ok = np.isfinite(vm)
+        has = cd.get(f"has_{k}")
+        if has is not None:
+            ok = np.concatenate([np.asarray(has[b]).ravel() for b in blocks]) > 0
+        else:
+            ok = ~np.isnan(vm)
         parts.append((_unesc(k[10:]), line_ids[ok], vm[ok]))
     if not parts:
         return None

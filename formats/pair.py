@@ -15,7 +15,8 @@
 Types ``line``, ``beam``, ``bar`` (2 nodes) become model lines; ``tri`` (3), ``quad`` (4),
 ``pent`` (5), ``hex`` (6) and ``poly`` (3 or more) become model cells. Lines and cells are
 separate tables, so a line and a cell may share an id. ``#`` starts a comment. Strings
-(tags, sections) use the native format's escapes: ``-`` is empty, ``%XX`` a character.
+(tags, sections) use the native format's escapes (:mod:`.strings`): ``-`` is empty,
+``%XX`` the UTF-8 bytes of a character.
 The pair carries nodes, lines and cells only.
 """
 
@@ -89,7 +90,7 @@ def _rows(text: str) -> tuple[np.ndarray, list[list[str]]]:
 
 
 def _read_nodes(text: str, source: str) -> tuple[Table, np.ndarray]:
-    from .native import unescape
+    from .strings import unescape
 
     numbers, rows = _rows(text)
     if not rows and not text.strip():
@@ -118,7 +119,7 @@ def _read_nodes(text: str, source: str) -> tuple[Table, np.ndarray]:
 
 
 def _read_conn(text: str, source: str):
-    from .native import unescape
+    from .strings import unescape
 
     numbers, rows = _rows(text)
     bad = [k for k, r in enumerate(rows) if len(r) < 4 or r[0].lower() != "element"]
@@ -196,7 +197,7 @@ def write_pair(model: Model, path: str, conn: str | None = None) -> list[str]:
 
 def dumps_pair(model: Model) -> tuple[str, str]:
     """The texts of the nodal coordinate list and the connectivity list."""
-    from .native import escape
+    from .strings import escape
 
     def strings(col) -> list[str]:
         uniq, inv = np.unique(np.asarray(col, dtype=str), return_inverse=True)
