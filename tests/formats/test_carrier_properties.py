@@ -196,3 +196,31 @@ def test_cw_convert_names_what_a_carrier_does_not_carry(tmp_path):
     assert "meta" in warning[0] and "[notes]" in warning[0] and "[stresses]" in warning[0]
     r = invoke(app, tmp_path / "m.txt", "-o", tmp_path / "m.xlsx")
     assert r.returncode == 0 and "warning" not in r.stderr
+
+
+# -- the native text carrier: known losses, kept visible until its escapes are fixed --------
+NATIVE_LOSSES = "native escapes: a character as %XX of its code point, not of its UTF-8 bytes"
+
+
+@pytest.mark.xfail(strict=True, reason=NATIVE_LOSSES)
+@pytest.mark.parametrize("text", ["\xa0", "a\u2028b"], ids=["no-break-space", "u2028"])
+def test_native_keeps_odd_characters(tmp_path, text):
+    m = Model.from_arrays([1, 2], [(0, 0, 0), (1, 0, 0)], tags=np.array([text, ""]))
+    write_model(m, str(tmp_path / "m.txt"))
+    assert read_model(str(tmp_path / "m.txt")).nodes["tags"].tolist() == [text, ""]
+
+
+@pytest.mark.xfail(strict=True, reason="native meta: a key with a space is split at it")
+def test_native_keeps_a_meta_key_with_a_space(tmp_path):
+    m = Model.from_arrays([1], [(0, 0, 0)])
+    m.meta["a key"] = "v"
+    write_model(m, str(tmp_path / "m.txt"))
+    assert read_model(str(tmp_path / "m.txt")).meta == {"a key": "v"}
+
+
+@pytest.mark.xfail(strict=True, reason="native extra tables: a text column of digits reads as int")
+def test_native_keeps_text_digits_in_an_extra_table(tmp_path):
+    m = Model.from_arrays([1], [(0, 0, 0)])
+    m.tables["notes"] = Table({"label": np.array(["007", "1"])})
+    write_model(m, str(tmp_path / "m.txt"))
+    assert read_model(str(tmp_path / "m.txt")).tables["notes"]["label"].tolist() == ["007", "1"]
