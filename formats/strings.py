@@ -35,12 +35,8 @@ def escape(values) -> list[str]:
 
 
 def unescape(col) -> np.ndarray:
-    """Tokens -> strings: ``-`` is empty, ``%XX`` bytes decoded as UTF-8."""
-    col = list(col)
-    special = {u for u in set(col) if u == "-" or "%" in u}
-    if special:
-        from urllib.parse import unquote
+    """Tokens -> strings: ``-`` is empty, ``%XX`` bytes decoded as UTF-8 (the native
+    reader's own unescaping, which reads these escapes exactly)."""
+    from .native import unescape as native_unescape
 
-        table = {u: ("" if u == "-" else unquote(u)) for u in special}
-        col = [table.get(u, u) for u in col]
-    return np.array(col, dtype=str) if col else np.zeros(0, dtype="<U1")
+    return native_unescape(col)

@@ -15,7 +15,6 @@ import os
 import resource
 import signal
 import subprocess
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,6 +33,8 @@ from cellwall.tools import (
     uvmap,
     view,
 )
+
+from .tools.cli_runner import executable as _exe
 
 APPS = {
     "cw-convert": convert.app,
@@ -367,10 +368,6 @@ def test_battery_size():
 
 
 # -- cases that need a process of their own ---------------------------------------------------
-def _exe(name: str) -> str:
-    return str(Path(sys.executable).with_name(name))
-
-
 def _limit_file_size(size: int):
     def apply():
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # EFBIG instead of a kill

@@ -14,47 +14,24 @@ from hypothesis import strategies as st
 
 from cellwall.formats._samples import table_differences
 from cellwall.formats.io import read_model, write_model
-from cellwall.formats.model import Model, Ragged, Table
+from cellwall.formats.model import Model, Table
+
+from .strategies import frames
 
 # any character a numpy string keeps (numpy drops trailing NULs) but surrogates
 CHARS = st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00")
 TEXT = st.text(CHARS, max_size=8)
 ODD = st.sampled_from(["\xa0", "\u2028", "\x01", "\x1f", "a b", "%41", "#", "-", "", "é\r\n"])
 WORD = st.one_of(TEXT, ODD)
-INT64 = st.integers(-(2**63), 2**63 - 1)
 ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True)
 COORD = st.floats(-1e5, 1e5, allow_nan=False)
 
 
-@st.composite
-def models(draw, tag_names=WORD) -> Model:
-    """Nodes with negative or huge ids and odd tags, lines with odd sections, cells."""
-    n = draw(st.integers(1, 7))
-    ids = draw(st.lists(INT64, min_size=n, max_size=n, unique=True))
-    xyz = [(k + draw(st.floats(0, 0.49)), draw(COORD), draw(COORD)) for k in range(n)]
-    tags = [",".join(draw(st.lists(tag_names, max_size=3))) for _ in range(n)]
-    pairs = [(a, b) for a in range(n) for b in range(n) if a != b]
-    ends = draw(st.lists(st.sampled_from(pairs), max_size=8)) if pairs else []
-    lids = draw(st.lists(INT64, min_size=len(ends), max_size=len(ends), unique=True))
-    pool = draw(st.lists(WORD, min_size=1, max_size=3))
-    section = [draw(st.sampled_from(pool)) for _ in ends]
-    cells = []
-    if n >= 3:
-        for _ in range(draw(st.integers(0, 4))):
-            k = draw(st.integers(3, n))
-            cells.append(draw(st.permutations(range(n)))[:k])
-    cids = draw(st.lists(INT64, min_size=len(cells), max_size=len(cells), unique=True))
-    node_ids = np.array(ids, dtype=np.int64)
-    return Model.from_arrays(
-        node_ids,
-        xyz,
-        lines=node_ids[np.array(ends, dtype=np.int64).reshape(-1, 2)],
-        line_ids=lids,
-        cells=Ragged.from_lists([node_ids[c] for c in cells]),
-        cell_ids=cids,
-        tags=np.array(tags, dtype=str),
-        section=np.array(section, dtype=str),
-    )
+def models(tag_names=WORD):
+    """Nodes with negative or huge ids and sets of odd tags, lines with odd sections,
+    cells."""
+    tags = st.lists(tag_names, max_size=3).map(",".join)
+    return frames(WORD, tags, COORD, max_nodes=7)
 
 
 @st.composite

@@ -20,6 +20,8 @@ from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model, Ragged, Table
 from cellwall.formats.workbook import Column, Workbook
 
+from .strategies import INT64, frames
+
 SIX = "fx fy fz mx my mz".split()
 
 
@@ -244,42 +246,15 @@ _BAD = [chr(c) for c in range(32) if chr(c) not in "\t\n\r"] + ["\ufffe", "\ufff
 TEXT = st.text(
     st.characters(blacklist_categories=("Cs",), blacklist_characters=_BAD), max_size=10
 ).filter(lambda s: "x005F_" not in s)
-INT64 = st.integers(-(2**63), 2**63 - 1)
 ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True)
 FINITE = st.floats(-1e12, 1e12, allow_nan=False, allow_infinity=False)
 
 
 @st.composite
 def models(draw) -> Model:
-    n = draw(st.integers(1, 8))
-    ids = draw(st.lists(INT64, min_size=n, max_size=n, unique=True))
-    # distinct positions (x = k + [0, 0.5)): no zero-length lines
-    x = [k + draw(st.floats(0, 0.49)) for k in range(n)]
-    yz = [(draw(FINITE), draw(FINITE)) for _ in range(n)]
-    xyz = [(x[k], *yz[k]) for k in range(n)]
-    tags = draw(st.lists(TEXT, min_size=n, max_size=n))
-    pairs = [(a, b) for a in range(n) for b in range(n) if a != b]
-    ends = draw(st.lists(st.sampled_from(pairs), max_size=8)) if pairs else []
-    lids = draw(st.lists(INT64, min_size=len(ends), max_size=len(ends), unique=True))
-    pool = draw(st.lists(TEXT, min_size=1, max_size=3))  # few values: repeats
-    section = [draw(st.sampled_from(pool)) for _ in ends]
-    cells = []
-    if n >= 3:
-        for _ in range(draw(st.integers(0, 4))):
-            k = draw(st.integers(3, n))
-            cells.append(draw(st.permutations(range(n)))[:k])
-    cids = draw(st.lists(INT64, min_size=len(cells), max_size=len(cells), unique=True))
-    node_ids = np.array(ids, dtype=np.int64)
-    m = Model.from_arrays(
-        node_ids,
-        xyz,
-        lines=node_ids[np.array(ends, dtype=np.int64).reshape(-1, 2)],
-        line_ids=lids,
-        cells=Ragged.from_lists([node_ids[c] for c in cells]),
-        cell_ids=cids,
-        tags=np.array(tags, dtype=str),
-        section=np.array(section, dtype=str),
-    )
+    m = draw(frames(TEXT, TEXT, FINITE))
+    node_ids, n = m.nodes["id"], len(m.nodes)
+    pool = draw(st.lists(TEXT, min_size=1, max_size=3))
     k = draw(st.integers(0, 6))
     if k:
         cases = [draw(st.sampled_from(pool)) for _ in range(k)]

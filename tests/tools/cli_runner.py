@@ -29,3 +29,11 @@ def refused(r, prog: str, out=None) -> str:
     assert "Traceback" not in r.stderr
     assert out is None or not out.exists()
     return lines[0]
+
+
+def executable(name: str) -> str:
+    """The installed ``cw-*`` script of this environment, for tests that need a process."""
+    import sys
+    from pathlib import Path
+
+    return str(Path(sys.executable).with_name(name))

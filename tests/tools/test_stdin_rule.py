@@ -4,7 +4,6 @@ without data on stdin, and said on stderr (README, 'Command conventions')."""
 from __future__ import annotations
 
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -13,6 +12,7 @@ import pytest
 from cellwall.formats.io import read_model
 from cellwall.tools import grid, loft, uvmap
 
+from .cli_runner import executable as _exe
 from .cli_runner import invoke
 
 BUILTIN = "(no input: the built-in SNHM domain)"
@@ -48,10 +48,6 @@ def test_an_empty_stdin_takes_the_built_in_domain_and_says_so(tmp_path):
     assert r.returncode == 0, r.stderr
     assert BUILTIN in r.stderr
     assert "roof_span" not in read_model(str(out)).tables
-
-
-def _exe(name: str) -> str:
-    return str(Path(sys.executable).with_name(name))
 
 
 def test_dev_null_is_no_input(tmp_path):
