@@ -257,7 +257,8 @@ def _line_stresses(model: Model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         sel = case == c
         pos, ok = lookup(lines["id"], t["line"][sel])
         vm = np.full(len(lines), -np.inf)
-        np.maximum.at(vm, pos[ok], np.asarray(t["von_mises"][sel], float)[ok])
+        with np.errstate(invalid="ignore"):  # a NaN stress stays NaN
+            np.maximum.at(vm, pos[ok], np.asarray(t["von_mises"][sel], float)[ok])
         has = np.zeros(len(lines), np.uint8)
         has[pos[ok]] = 1
         vm[has == 0] = np.nan
