@@ -451,3 +451,30 @@ def test_read_only_output_folder(ws, tmp_path):
         assert sorted(p.name for p in tmp_path.iterdir()) == ["ro"]
     finally:
         ro.chmod(0o755)
+
+
+def test_strict_exit_1_keeps_every_output(ws, tmp_path):
+    """A failed criterion under --strict is exit status 1, not an error: the outputs are
+    the command's result and all of them appear."""
+    out, rep = tmp_path / "r.txt", tmp_path / "r.xlsx"
+    r = run("cw-solve", [ws / "l.txt", "-o", out, "--report", rep, "--allowable", "1", "--strict"])
+    assert r.code == 1, r.stderr
+    assert "error" not in r.stderr
+    assert out.exists() and rep.exists()
+
+
+def test_all_or_none_removes_the_written_temporaries(tmp_path):
+    from pathlib import Path as P
+
+    from cellwall.formats.io import all_or_none, atomic_path
+
+    with pytest.raises(RuntimeError), all_or_none():
+        with atomic_path(tmp_path / "a.txt") as t:
+            P(t).write_text("complete")
+        raise RuntimeError("the second output failed")
+    assert list(tmp_path.iterdir()) == []
+    with all_or_none():
+        with atomic_path(tmp_path / "a.txt") as t:
+            P(t).write_text("complete")
+        assert not (tmp_path / "a.txt").exists()  # waits for the end
+    assert (tmp_path / "a.txt").read_text() == "complete"
