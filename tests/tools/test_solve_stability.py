@@ -155,7 +155,10 @@ def test_materials_table_e_200_gpa_changes_the_tip_deflection_by_5_percent():
     [
         (lambda m: m.tables["sections"].__setitem__("material", np.array(["S460"])), "'S460'"),
         (lambda m: m.tables["materials"].__setitem__("E", np.array([200.0])), "implausible"),
-        (lambda m: m.tables["materials"].__setitem__("G", np.array([-1.0])), "E and G"),
+        (
+            lambda m: m.tables["materials"].__setitem__("G", np.array([-1.0])),
+            "[materials] row 1: materials G must be > 0",
+        ),
     ],
 )
 def test_bad_materials_are_refused(mutate, words):
