@@ -46,21 +46,31 @@ def cell_angles(xyz: np.ndarray, offsets: np.ndarray, values: np.ndarray) -> np.
     return ang
 
 
+def best_fit_planes(
+    xyz: np.ndarray, offsets: np.ndarray, values: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Least-squares plane of every cell: unit normals (c, 3), centroids (c, 3) and the
+    largest distance (m) of the cell's vertices from it (0 for triangles)."""
+    counts = np.diff(offsets)
+    normal = np.zeros((len(counts), 3))
+    normal[:, 2] = 1.0
+    centre = np.zeros((len(counts), 3))
+    dist = np.zeros(len(counts))
+    for k in np.unique(counts):  # one batch per vertex count, not one per cell
+        rows = np.flatnonzero(counts == k)
+        p = xyz[values[offsets[rows][:, None] + np.arange(k)]]
+        centre[rows] = p.mean(axis=1)
+        p = p - centre[rows][:, None, :]
+        _, _, vt = np.linalg.svd(p)
+        normal[rows] = vt[:, -1, :]
+        if k >= 4:
+            dist[rows] = np.abs(np.einsum("ckj,cj->ck", p, normal[rows])).max(axis=1)
+    return normal, centre, dist
+
+
 def planarity(xyz: np.ndarray, offsets: np.ndarray, values: np.ndarray) -> np.ndarray:
     """Largest distance (m) of a cell's vertices from its least-squares plane."""
-    counts = np.diff(offsets)
-    out = np.zeros(len(counts))
-    for k in np.unique(counts):
-        rows = np.flatnonzero(counts == k)
-        if k < 4:
-            continue
-        idx = offsets[rows][:, None] + np.arange(k)
-        p = xyz[values[idx]]
-        p = p - p.mean(axis=1, keepdims=True)
-        _, _, vt = np.linalg.svd(p)
-        normal = vt[:, -1, :]
-        out[rows] = np.abs(np.einsum("ckj,cj->ck", p, normal)).max(axis=1)
-    return out
+    return best_fit_planes(xyz, offsets, values)[2]
 
 
 def report(
