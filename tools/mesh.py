@@ -222,6 +222,80 @@ def check(
         cli.fail("quality check failed: " + "; ".join(failed), 1)
 
 
+@cli.command(
+    app,
+    "Planar glass on a mapped 3-D wall: move the nodes so every cell is planar within "
+    "--tolerance (largest vertex distance from the best-fit plane) while the nodes stay "
+    "within --surface-tolerance of the surface and the members within --length-tolerance "
+    "of their lengths (sparse least squares, docs/patterns.md). Corner nodes are fixed, "
+    "boundary nodes slide along their edge. Tolerances missed: a warning, exit 0 "
+    "(--strict: exit 2).",
+)
+def planarize(
+    input: opt.Input = "-",
+    tolerance: opt.option(
+        "--tolerance", "M", "Cell flatness to reach (m).", float, opt.positive
+    ) = 0.002,
+    surface_tolerance: opt.option(
+        "--surface-tolerance",
+        "M",
+        "Largest node distance from the surface (m).",
+        float,
+        opt.positive,
+    ) = 0.05,
+    length_tolerance: opt.option(
+        "--length-tolerance", "F", "Largest relative member length change.", float, opt.positive
+    ) = 0.05,
+    iterations: opt.option(
+        "--iterations", "N", "Most residual evaluations per round.", int, opt.at_least_one
+    ) = 100,
+    surface: opt.option(
+        "--surface",
+        "FILE",
+        "Surface file from cw-loft (default: the model's own node positions and normals).",
+        str | None,
+    ) = None,
+    strict: opt.option("--strict", None, "Exit 2 when a tolerance is missed.", bool) = False,
+    io: dict = opt.IO,
+) -> None:
+    from cellwall.tools.patterns.planarize import planarize as run
+
+    model, source = _read(input, io["from_"])
+    surf = None
+    if surface is not None:
+        from cellwall.tools.surface import load_surface
+
+        surf = load_surface(surface)
+    m, result = run(
+        model,
+        surf,
+        tolerance=tolerance,
+        surface_tolerance=surface_tolerance,
+        length_tolerance=length_tolerance,
+        iterations=iterations,
+        source=source,
+    )
+    lines = result.lines()
+    if surf is None:
+        cli.warn(f"no --surface: {lines[0]}")
+    for line in lines[surf is None :]:
+        cli.info(line)
+    cli.record(
+        m,
+        "planarize",
+        tolerance=tolerance,
+        surface_tolerance=surface_tolerance,
+        length_tolerance=length_tolerance,
+        iterations=iterations,
+    )
+    short = result.shortfall()
+    if short and strict:
+        cli.fail(short, 2)
+    if short:
+        cli.warn(short)
+    _write(m, io["output"], io["to"], f"planarize: {len(m.cells)} cells")
+
+
 def main() -> None:
     cli.run(app)
 

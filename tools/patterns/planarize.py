@@ -388,7 +388,8 @@ def planarize(
     scale = np.concatenate([np.full(basis.shape[1], step), np.full(4 * len(n0), step / 10)])
     xyz, after, evaluations, done = p0, before, 0, 0
     best = (p0, before)  # the flattest state within the surface and length tolerances
-    for done in range(1, rounds + 1):
+    for k in range(rounds):
+        done = k + 1
         foot, nrm = reference.frame(xyz)
         prob = _Problem(p0, basis, lines, offsets, values, foot, nrm, dict(w), tol, n0, across)
         kw = {"jac": prob.jacobian} if jac == "analytic" else {"jac": jac}
