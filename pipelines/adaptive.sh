@@ -25,7 +25,8 @@ step loft cw-loft -o 0_surface.txt
 # reference: the structured hex wall of the same mean cell size, member-designed
 chain hex tri -L 11 --rsc 0.2 --seed 1 -- hex
 step hex-design cw-members hex_loaded.txt "${DESIGN[@]}" -o hex_designed.txt
-# iteration 0: the uniform unstructured pattern
+# iteration 0: the uniform unstructured pattern; every mapped wall planarized before its loads
+PLANARIZE=1
 chain it0 springs --size "$SIZE" --seed 1 -- cvt
 step it0-solve cw-solve it0_loaded.txt -o it0_solved.txt
 step it0-design cw-members it0_loaded.txt "${DESIGN[@]}" -o it0_designed.txt
@@ -49,6 +50,7 @@ while [ "$k" -lt "$ITER" ]; do
     step "it$k-mesh" cw-mesh cvt "it${k}_grid.txt" -o "it${k}_pattern.txt"
     step "it$k-clean" cw-mesh clean "it${k}_pattern.txt" -o "it${k}_pattern.txt"
     step "it$k-map" cw-uvmap "it${k}_pattern.txt" --surface 0_surface.txt -o "it${k}_wall.txt"
+    planarize "it$k"
     step "it$k-loads" cw-loads "it${k}_wall.txt" "${LOADS[@]}" -o "it${k}_loaded.txt"
     step "it$k-solve" cw-solve "it${k}_loaded.txt" -o "it${k}_solved.txt"
     step "it$k-design" cw-members "it${k}_loaded.txt" "${DESIGN[@]}" -o "it${k}_designed.txt"

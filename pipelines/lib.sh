@@ -82,6 +82,15 @@ finish() {
 # into the opening on the faces it meets. A study may set LOADS before calling chain,
 # e.g. LOADS=(--glass-thickness 0.0267 --glass-area cells) for one glass for all models.
 LOADS=(--glass-area hex)
+# PLANARIZE=1 before chain: planar glass on the mapped non-hexagon walls (cw-mesh
+# planarize against 0_surface.txt; tolerances missed are a warning, the step goes on).
+PLANARIZE=${PLANARIZE:-}
+
+# planarize NAME: NAME_wall.txt made planar in place, when PLANARIZE is set
+planarize() {
+    [ -n "$PLANARIZE" ] || return 0
+    step "$1-planar" cw-mesh planarize "$1_wall.txt" --surface 0_surface.txt -o "$1_wall.txt"
+}
 
 # chain NAME GRID_ARGS... -- MESH_ARGS... : surface 0_surface.txt must exist in the folder;
 # writes NAME_pattern.txt, NAME_wall.txt, NAME_loaded.txt (mesh step skipped when empty).
@@ -113,5 +122,6 @@ chain() {
         cp "${name}_grid.txt" "${name}_pattern.txt"
     fi
     step "$name-map" cw-uvmap "${name}_pattern.txt" --surface 0_surface.txt -o "${name}_wall.txt"
+    planarize "$name"
     step "$name-loads" cw-loads "${name}_wall.txt" "${LOADS[@]}" -o "${name}_loaded.txt"
 }

@@ -4,11 +4,13 @@
 #   pattern 1: cell size 8 m, 6 m in the high central part (D = 6-8 m);
 #   pattern 2: cell size 7 m, 5 m in the high central part (D = 5-7 m),
 #     2a with the self-weight of pattern 1, 2b with the RHS wall reduced to 16 mm.
+# The mapped walls are planarized (cw-mesh planarize) before the loads.
 #   pipelines/unstructured.sh OUTDIR
 . "$(dirname "$0")/lib.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 begin "${1:?usage: pipelines/unstructured.sh OUTDIR}"
 step loft cw-loft -o 0_surface.txt
+PLANARIZE=1  # the mapped Voronoi walls: planar glass before the loads
 chain p1 springs --size 8 --region "$here/data/centre.txt:6" --seed 1 -- cvt
 chain p2 springs --size 7 --region "$here/data/centre.txt:5" --seed 1 -- cvt
 step p1-solve cw-solve p1_loaded.txt -o p1_solved.txt

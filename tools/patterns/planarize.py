@@ -54,6 +54,9 @@ from .quality import best_fit_planes
 
 SIDES = ("bottom", "top", "left", "right")
 W_NORM = 1000.0
+SLIDE = 0.35  # tangential moves: this x the length tolerance x the shortest line
+LSMR_STEPS = 60  # inner iterations of a trust-region step (an inexact step suffices)
+MARGIN = 0.9  # the share of the surface tolerance the normal displacement may take
 GROWTH = 4.0
 
 
@@ -174,11 +177,12 @@ class Result:
         ]
 
 
-def boundary_basis(model: Model, xyz, lines, in_cell, normal):
-    """The sparse basis (3n, k) of the node displacements (3 unit columns a moving node,
-    none a fixed one), the unit direction across the boundary curve within the surface of
-    every sliding node (zero for the others) and the counts (fixed, sliding, free); see
-    the module docstring."""
+def boundary_basis(model: Model, xyz, lines, in_cell, normal, limit: float, slide: float):
+    """The displacement basis and its bounds: for every moving node three columns of
+    length 1, the node normal N (displacement bounded by +-``limit``, m) and two tangent
+    directions (free; for a sliding node the boundary edge, free, and across it within
+    the surface, bounded by +-``limit``); none for a fixed node. Returns the sparse basis
+    (3n, k), the lower and upper bounds (k,) and the counts (fixed, sliding, free)."""
     import scipy.sparse as sp
 
     n = len(xyz)
@@ -197,22 +201,38 @@ def boundary_basis(model: Model, xyz, lines, in_cell, normal):
             np.add.at(hits, lines[same, end], 1)
     sliding = (n_sides == 1) & (hits > 0) & in_cell
     free = (n_sides == 0) & in_cell
-    across = np.zeros((n, 3))
-    if sliding.any():
-        tangent = np.linalg.eigh(scatter[sliding])[1][:, :, -1]
-        b = np.cross(normal[sliding], tangent)
-        across[sliding] = b / np.maximum(np.linalg.norm(b, axis=1, keepdims=True), 1e-300)
     moving = np.flatnonzero(free | sliding)
-    r = (3 * moving[:, None] + np.arange(3)).ravel()
-    basis = sp.csr_matrix((np.ones(len(r)), (r, np.arange(len(r)))), shape=(3 * n, len(r)))
+    nn = normal[moving] / np.maximum(np.linalg.norm(normal[moving], axis=1, keepdims=True), 1e-300)
+    # a first tangent: the edge of a sliding node, else any direction across N
+    t1 = np.where(np.abs(nn[:, [2]]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
+    edge = sliding[moving]
+    if edge.any():
+        t1[edge] = np.linalg.eigh(scatter[moving[edge]])[1][:, :, -1]
+    t1 = t1 - np.einsum("ij,ij->i", t1, nn)[:, None] * nn
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    t2 = np.cross(nn, t1)
+    frame = np.stack([nn, t1, t2], axis=2)  # (m, 3 axes, 3 columns)
+    r = np.repeat(3 * moving[:, None] + np.arange(3), 3, axis=1).ravel()
+    c = np.tile(np.arange(3), 3 * len(moving)) + 3 * np.repeat(np.arange(len(moving)), 9)
+    basis = sp.csr_matrix((frame.ravel(), (r, c)), shape=(3 * n, 3 * len(moving)))
+    # tangential moves: at most ``slide`` x the node's shortest line, so that no line
+    # changes its length by more than about 2 sqrt(2) slide
+    shortest = np.full(n, np.inf)
+    if len(lines):
+        L = np.linalg.norm(xyz[lines[:, 1]] - xyz[lines[:, 0]], axis=1)
+        for end in (0, 1):
+            np.minimum.at(shortest, lines[:, end], L)
+    tangential = slide * shortest[moving]
+    bound = np.column_stack([np.full(len(moving), limit), tangential, tangential])
+    bound[edge, 2] = np.minimum(limit, tangential[edge])
     nf, ns = int(free.sum()), int(sliding.sum())
-    return basis, across, (n - nf - ns, ns, nf)
+    return basis, bound.ravel(), (n - nf - ns, ns, nf)
 
 
 class _Problem:
     """The residuals and their sparse Jacobian for one round (weights fixed)."""
 
-    def __init__(self, p0, basis, lines, offsets, values, foot, normal, weights, tol, n0, across):
+    def __init__(self, p0, basis, lines, offsets, values, foot, normal, weights, tol, n0):
         import scipy.sparse as sp
 
         self.sp = sp
@@ -237,7 +257,6 @@ class _Problem:
         self.k = basis.shape[1]
         self.n = len(p0)
         self.n0 = n0  # the initial plane normals; the unknowns are the changes
-        self.across = across
 
     def unpack(self, q):
         p = self.p0 + (self.basis @ q[: self.k]).reshape(-1, 3)
@@ -257,8 +276,7 @@ class _Problem:
         L = np.linalg.norm(e, axis=1)
         length = (L - self.L0) / self.L0 * (w["length"] / tol_l)
         fair = (p - self.p0).ravel() * (w["fair"] / self.mean_length)
-        curve = np.einsum("ij,ij->i", p - self.p0, self.across) * (w["surface"] / tol_s)
-        return np.concatenate([plane, unit, surf, length, fair, curve])
+        return np.concatenate([plane, unit, surf, length, fair])
 
     def jacobian(self, q):
         """d residuals / d (node coordinates, planes), as CSR, then times the basis."""
@@ -297,13 +315,7 @@ class _Problem:
         put(np.repeat(r3, 3), 3 * self.lines[:, 0:1] + ax, -g)
         r4 = npl + nc + self.n + nl + np.arange(n3)
         put(r4, np.arange(n3), np.full(n3, w["fair"] / self.mean_length))
-        r5 = npl + nc + self.n + nl + n3 + np.arange(self.n)
-        put(
-            np.repeat(r5, 3),
-            3 * np.arange(self.n)[:, None] + ax,
-            w["surface"] / tol_s * self.across,
-        )
-        m = npl + nc + 2 * self.n + nl + n3
+        m = npl + nc + self.n + nl + n3
         J = sp.csr_matrix(
             (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
             shape=(m, n3 + 4 * nc),
@@ -361,7 +373,7 @@ def planarize(
         len(model.nodes) and np.allclose(model.xyz[:, 2], 0.0)
     ):
         raise InputError("a 2-D pattern: planarize a mapped 3-D wall (cw-uvmap first)", source)
-    w = {"plane": 1.0, "surface": 1.0, "length": 1.0, "fair": 0.1} | (weights or {})
+    w = {"plane": 1.0, "surface": 0.1, "length": 1.0, "fair": 0.1} | (weights or {})
     tol = (tolerance, surface_tolerance, length_tolerance)
     p0 = model.xyz.copy()
     lines = model.line_nodes() if len(model.lines) else np.zeros((0, 2), np.int64)
@@ -377,21 +389,28 @@ def planarize(
     )
     in_cell = np.zeros(len(p0), bool)
     in_cell[values] = True
-    basis, across, (n_fixed, n_slide, n_free) = boundary_basis(
-        model, p0, lines, in_cell, reference.frame(p0)[1]
+    normal0 = reference.frame(p0)[1]
+    limit = MARGIN * surface_tolerance
+    basis, bound, (n_fixed, n_slide, n_free) = boundary_basis(
+        model, p0, lines, in_cell, normal0, limit, SLIDE * length_tolerance
     )
     before = figures(p0, p0, lines, offsets, values, reference)
-    normal, centre, _ = best_fit_planes(p0, offsets, values)
+    normal, _, _ = best_fit_planes(p0, offsets, values)
     keep = np.diff(offsets) >= 4
     n0 = normal[keep]  # planes through the initial centroids; unknowns: changes from there
-    q = np.zeros(basis.shape[1] + 4 * len(n0))
-    scale = np.concatenate([np.full(basis.shape[1], step), np.full(4 * len(n0), step / 10)])
+    k = basis.shape[1]
+    q = np.zeros(k + 4 * len(n0))
+    scale = np.concatenate([np.full(k, step), np.full(4 * len(n0), step / 10)])
     xyz, after, evaluations, done = p0, before, 0, 0
     best = (p0, before)  # the flattest state within the surface and length tolerances
-    for k in range(rounds):
-        done = k + 1
+    for r in range(rounds):
+        done = r + 1
+        hi = np.concatenate(
+            [bound * (limit / (MARGIN * surface_tolerance)), np.full(4 * len(n0), np.inf)]
+        )
+        q = np.clip(q, -hi * (1 - 1e-9), hi * (1 - 1e-9))
         foot, nrm = reference.frame(xyz)
-        prob = _Problem(p0, basis, lines, offsets, values, foot, nrm, dict(w), tol, n0, across)
+        prob = _Problem(p0, basis, lines, offsets, values, foot, nrm, dict(w), tol, n0)
         kw = {"jac": prob.jacobian} if jac == "analytic" else {"jac": jac}
         if jac != "analytic":
             pattern = prob.jacobian(q)
@@ -400,8 +419,10 @@ def planarize(
         sol = least_squares(
             prob.residuals,
             q,
+            bounds=(-hi, hi),
             method="trf",
             tr_solver="lsmr",
+            tr_options={"maxiter": LSMR_STEPS},
             x_scale=scale,
             max_nfev=iterations,
             **kw,
@@ -415,19 +436,13 @@ def planarize(
             best = (xyz, after)
         if near and after.flat_max <= tolerance:
             break
-        # the surface and the lengths first: the glass only as flat as they allow
-        if after.surface_max > surface_tolerance:
-            w["surface"] *= GROWTH
+        if after.surface_max > surface_tolerance:  # the tangential moves left the surface
+            limit *= 0.95 * surface_tolerance / after.surface_max
         if after.length_max > length_tolerance:
             w["length"] *= GROWTH
         if near:
             w["plane"] *= GROWTH
-    if (
-        best[1] is not before
-        or after.surface_max > surface_tolerance
-        or (after.length_max > length_tolerance)
-    ):
-        xyz, after = best
+    xyz, after = best if best[1] is not before or not near else (xyz, after)
     out = model.copy()
     out.set_xyz(xyz)
     if surface is not None and all(c in out.nodes for c in ("nx", "ny", "nz")):

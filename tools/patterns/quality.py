@@ -4,7 +4,8 @@ Measures: line lengths (min/mean/max, coefficient of variation), node valence hi
 cell side-count histogram, share of hexagons and of 5-7 sided cells in the interior,
 minimum cell angle (all and interior), triangle quality 2r/R, size-field fidelity
 (actual local spacing / target - 1), short lines relative to the local size, and the
-out-of-plane deviation of each cell (planarity) for a mapped 3-D model.
+out-of-plane deviation of each cell (planarity, m; and the flatness max and 95th
+percentile in mm, the figures cw-mesh planarize works to) for a mapped 3-D model.
 """
 
 from __future__ import annotations
@@ -142,6 +143,8 @@ def report(
             pl = planarity(xyz, offsets, cells)
             out["planarity_max"] = float(pl.max())
             out["planarity_mean"] = float(pl.mean())
+            out["flatness_max_mm"] = 1e3 * float(pl.max())
+            out["flatness_p95_mm"] = 1e3 * float(np.percentile(pl, 95))
     dev = fidelity(xyz, lines, offsets, cells, boundary, node_size, cell_size)
     if dev is not None and len(dev):
         out["fidelity_mean"] = float(np.abs(dev).mean())
@@ -264,6 +267,8 @@ def measure_unit(name: str) -> str:
         return "m"
     if name.startswith("min_angle"):
         return "deg"
+    if name.endswith("_mm"):
+        return "mm"
     return "-"
 
 
