@@ -33,13 +33,39 @@ def cylinder(radius: float = 20.0, height: float = 8.0, angle: float = math.pi /
     return Surface(b, b + [0.0, 0.0, height], meta={"name": "cylinder"})
 
 
+def domain(surface: Surface, patch: tuple[float, float, float, float] | None = None) -> Domain:
+    """The surface's domain, or the rectangle ``patch`` = (u0, u1, v0, v1) of it, m."""
+    if patch is None:
+        uv, edges = surface.domain()
+    else:
+        u0, u1, v0, v1 = patch
+        uv = np.array([[u0, v0], [u1, v0], [u1, v1], [u0, v1]])
+        edges = ["bottom", "right", "top", "left"]
+    return Domain.make(uv, edges, "<test domain>")
+
+
+def hex_wall(surface: Surface, size: float, patch=None) -> Model:
+    """Hexagons built on the mapped triangles of a tri grid (planar by construction)."""
+    from cellwall.tools.patterns.steps import hex_step
+    from cellwall.tools.patterns.structured import tri_grid
+
+    dom = domain(surface, patch)
+    g = tri_grid(dom, size)
+    tri = pattern_model(dom, g.xy, g.lines, g.offsets, g.cells)
+    return hex_step(map_model(tri, surface)[0], "<test>")[0]
+
+
 def voronoi_wall(
-    surface: Surface, size: float, seed: int = 1, region: tuple[str, float] | None = None
+    surface: Surface,
+    size: float,
+    seed: int = 1,
+    region: tuple[str, float] | None = None,
+    patch: tuple[float, float, float, float] | None = None,
 ) -> Model:
     """A centroidal Voronoi pattern of cell size ``size`` (m; ``region``: a polygon file
-    and its size) in the surface's domain, cleaned and mapped onto it."""
-    uv, edges = surface.domain()
-    dom = Domain.make(uv, edges, "<test domain>")
+    and its size) in the surface's domain (or its rectangle ``patch``), cleaned and
+    mapped onto it."""
+    dom = domain(surface, patch)
     regions = [f"{region[0]}:{region[1]}"] if region else None
     sizes = size_field(dom, size=size, regions=regions)
     xy, _, _ = springs(dom, sizes, seed=seed)

@@ -403,7 +403,7 @@ def planarize(
     scale = np.concatenate([np.full(k, step), np.full(4 * len(n0), step / 10)])
     xyz, after, evaluations, done = p0, before, 0, 0
     best = (p0, before)  # the flattest state within the surface and length tolerances
-    for r in range(rounds):
+    for r in range(rounds if before.flat_max > tolerance else 0):  # planar: left as it is
         done = r + 1
         hi = np.concatenate(
             [bound * (limit / (MARGIN * surface_tolerance)), np.full(4 * len(n0), np.inf)]
@@ -442,7 +442,8 @@ def planarize(
             w["length"] *= GROWTH
         if near:
             w["plane"] *= GROWTH
-    xyz, after = best if best[1] is not before or not near else (xyz, after)
+    if done:
+        xyz, after = best if best[1] is not before or not near else (xyz, after)
     out = model.copy()
     out.set_xyz(xyz)
     if surface is not None and all(c in out.nodes for c in ("nx", "ny", "nz")):
