@@ -16,7 +16,8 @@ app = cli.make_app(
     "6.3, 6.4.2, 7.5, 8.1.3): delaunay, voronoi (clipped to the domain), cvt (centroidal "
     "Voronoi), hex (hexagons at the thirds of triangles); insert-triangles, double-up, "
     "combine on a selection (in the domain, or on a mapped 3-D model with its u v columns, "
-    "keeping planar cells planar); clean; check (quality report).",
+    "keeping planar cells planar); clean; check (quality report); planarize (planar glass "
+    "cells on a mapped 3-D wall, docs/patterns.md).",
 )
 cli.add_group_version(app)
 

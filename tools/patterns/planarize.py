@@ -1,40 +1,39 @@
 """Planar glass on unstructured walls: move the nodes of a mapped 3-D model so that every
 cell (glass panel) is planar, the nodes stay near the wall surface and the members keep
-their lengths.
+their lengths (docs/patterns.md, section planarize).
 
 One sparse nonlinear least-squares problem (``scipy.optimize.least_squares``, trust region
-with LSMR, analytic sparse Jacobian), unknowns the node displacements and, for every cell
-of 4 or more vertices, its plane (unit normal n, offset d). Residuals, each divided by its
-tolerance so that 1 means "at the tolerance":
+reflective with bounds, LSMR steps, analytic sparse Jacobian). Unknowns: the displacement
+of every moving node in its frame (surface normal N, two tangents) and, for every cell of
+4 or more vertices, its plane (change of the unit normal n from the initial best fit, and
+the offset d from the initial centroid c). Residuals, each divided by its tolerance:
 
-- planarity, per cell vertex: ``(n . p - d) / tolerance`` (m / m), weight ``w_plane``;
+- planarity, per cell vertex: ``(n . (p - c) - d) / tolerance``, weight ``w_plane``;
 - unit normals, per cell: ``|n|^2 - 1``, weight 1000;
 - closeness to the surface, per node: ``(p - f) . N / surface_tolerance``, ``f`` the
-  node's foot point on the surface and ``N`` the unit normal there, weight ``w_surface``;
+  node's foot point on the surface, weight ``w_surface`` (0.1);
 - member lengths, per line: ``(L - L0) / (length_tolerance L0)``, weight ``w_length``;
-- fairness, per node and axis: ``(p - p0) / L_mean``, weight ``w_fair`` (0.1): keeps the
-  tangential drift, which nothing else limits, small.
+- fairness, per node and axis: ``(p - p0) / L_mean``, weight ``w_fair`` (0.1).
 
-Rounds (at most ``rounds``, each of at most ``iterations`` evaluations, warm-started):
-the surface and the lengths come first. A round that leaves the surface or length
-tolerance multiplies that group's weight by 4; a round within both that misses the
-flatness multiplies the planarity weight by 4. The result is the flattest state found
-within the surface and length tolerances (the input when none is). With a surface the
-foot points and normals are updated between rounds.
-
-A limit of geometry, not of the solver: the faces of a polygon mesh with three members
-at every node (Voronoi, CVT, hexagons) are planar only where the mesh curves in both
-directions (an angle defect at every node); on a single-curved (developable) wall such
-as a cylinder or the SNHM wall the planar faces must bow away from the surface, and the
-larger the cells against the radius the further. Expect the flatness to fall only as far
-as the surface tolerance allows (measured figures in docs/patterns.md).
+The surface and length tolerances are also bounds: the move along N is at most
+``MARGIN`` x the surface tolerance, each tangential move at most ``SLIDE`` x the length
+tolerance x the node's shortest line. Rounds (at most ``rounds`` of ``iterations``
+evaluations, warm-started): a round that misses the length tolerance multiplies the
+length weight by 4, one whose measured surface distance exceeds the tolerance shrinks the
+bounds, one within both that misses the flatness multiplies the planarity weight by 4.
+The result is the flattest state within the surface and length tolerances (the input
+when none is, and when it is already flat).
 
 Fixed and sliding nodes: a node tagged with two sides (a corner: bottom,left ...) is
-fixed; a node tagged with one side (bottom, top, left, right: the supports) slides only
-along the line of its boundary edge (the principal direction of the boundary lines at the
-node joining two nodes with the same tag), so it stays on its boundary curve to second
-order and the supports stay on the ground; a boundary node with no such line, and a node
-in no cell, is fixed. Every other node moves freely in 3-D.
+fixed; a node tagged with one side (bottom, top, left, right: the supports) moves along
+its boundary edge (the principal direction of its same-side lines) and across it and
+along the normal only within the bounds; a boundary node with no such line, and a node
+in no cell, is fixed. Every other node moves in 3-D.
+
+A limit of geometry, not of the solver: the faces of a polygon mesh with three members
+at every node are planar only where the mesh curves in both directions; on a
+single-curved (developable) wall such as a cylinder or the SNHM wall the planar faces
+must bow away from the surface, the more the larger the cells against the radius.
 
 Units: m.
 """
