@@ -234,19 +234,7 @@ def check(
 )
 def planarize(
     input: opt.Input = "-",
-    tolerance: opt.option(
-        "--tolerance", "M", "Cell flatness to reach (m).", float, opt.positive
-    ) = 0.002,
-    surface_tolerance: opt.option(
-        "--surface-tolerance",
-        "M",
-        "Largest node distance from the surface (m).",
-        float,
-        opt.positive,
-    ) = 0.05,
-    length_tolerance: opt.option(
-        "--length-tolerance", "F", "Largest relative member length change.", float, opt.positive
-    ) = 0.05,
+    tolerances: dict = opt.PLANAR_TOLERANCES,
     iterations: opt.option(
         "--iterations", "N", "Most residual evaluations per round.", int, opt.at_least_one
     ) = 100,
@@ -267,28 +255,13 @@ def planarize(
         from cellwall.tools.surface import load_surface
 
         surf = load_surface(surface)
-    m, result = run(
-        model,
-        surf,
-        tolerance=tolerance,
-        surface_tolerance=surface_tolerance,
-        length_tolerance=length_tolerance,
-        iterations=iterations,
-        source=source,
-    )
+    m, result = run(model, surf, **tolerances, iterations=iterations, source=source)
     lines = result.lines()
     if surf is None:
         cli.warn(f"no --surface: {lines[0]}")
     for line in lines[surf is None :]:
         cli.info(line)
-    cli.record(
-        m,
-        "planarize",
-        tolerance=tolerance,
-        surface_tolerance=surface_tolerance,
-        length_tolerance=length_tolerance,
-        iterations=iterations,
-    )
+    cli.record(m, "planarize", **tolerances, iterations=iterations)
     short = result.shortfall()
     if short and strict:
         cli.fail(short, 2)

@@ -234,3 +234,30 @@ Backend = option(
     str,
     choice("auto", "superlu", "cholmod", "pardiso"),
 )
+
+# -- planar glass (cw-mesh planarize) --------------------------------------------------------
+PLANAR_TOLERANCES = Group(
+    (
+        "tolerance",
+        option("--tolerance", "M", "Cell flatness to reach (m).", float, positive),
+        0.002,
+    ),
+    (
+        "surface_tolerance",
+        option(
+            "--surface-tolerance",
+            "M",
+            "Largest node distance from the surface (m).",
+            float,
+            positive,
+        ),
+        0.05,
+    ),
+    (
+        "length_tolerance",
+        option(
+            "--length-tolerance", "F", "Largest relative member length change.", float, positive
+        ),
+        0.05,
+    ),
+)
