@@ -258,3 +258,14 @@ def test_cli_refuses_a_2d_pattern_and_a_broken_file(files, tmp_path):
     one_line_error(
         run(files / "wall.txt", "--surface", tmp_path / "none.txt", "-o", tmp_path / "o.txt")
     )
+
+
+@pytest.mark.slow
+def test_finite_differences_on_the_jacobian_sparsity_reach_the_same_tolerances(small):
+    s, m = small
+    out, res = planarize(m, s, jac="2-point")
+    assert flatness(m).max() > 0.005
+    assert flatness(out).max() <= 0.002
+    r = np.hypot(out.xyz[:, 0], out.xyz[:, 1])
+    assert np.abs(r - 20.0).max() <= 0.05
+    assert length_change(m, out).max() <= 0.05
