@@ -90,6 +90,7 @@ PLANARIZE=${PLANARIZE:-}
 planarize() {
     [ -n "$PLANARIZE" ] || return 0
     step "$1-planar" cw-mesh planarize "$1_wall.txt" --surface 0_surface.txt -o "$1_wall.txt"
+    grep -h 'warning\|after:' "$work/$1-planar.log" | sed "s/^/$prog: $1: /" >&2 || true
 }
 
 # chain NAME GRID_ARGS... -- MESH_ARGS... : surface 0_surface.txt must exist in the folder;

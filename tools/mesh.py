@@ -261,7 +261,7 @@ def planarize(
         cli.warn(f"no --surface: {lines[0]}")
     for line in lines[surf is None :]:
         cli.info(line)
-    cli.record(m, "planarize", **tolerances, iterations=iterations)
+    cli.record(m, "planarize", **tolerances, planarize_iterations=iterations)
     short = result.shortfall()
     if short and strict:
         cli.fail(short, 2)

@@ -202,6 +202,7 @@ def test_cli_planarizes_and_records(files):
     m = read_model(str(out))
     assert flatness(m).max() <= 0.002
     assert "mesh.tolerance=0.002" in m.meta["parameters"]
+    assert "mesh.planarize-iterations=100" in m.meta["parameters"]
     assert m.meta["steps"].endswith("planarize")
 
 
