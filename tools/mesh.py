@@ -216,6 +216,16 @@ def check(
         cli.fail("quality check failed: " + "; ".join(failed), 1)
 
 
+PlanarizeIterations = opt.count("--iterations", "Most residual evaluations per round.")
+Surface = opt.option(
+    "--surface",
+    "FILE",
+    "Surface file from cw-loft (default: the model's own node positions and normals).",
+    str | None,
+)
+Strict = opt.flag("--strict", "Exit 2 when a tolerance is missed.")
+
+
 @cli.command(
     app,
     "Planar glass on a mapped 3-D wall: move the nodes so every cell is planar within "
@@ -228,16 +238,9 @@ def check(
 def planarize(
     input: opt.Input = "-",
     tolerances: dict = opt.PLANAR_TOLERANCES,
-    iterations: opt.option(
-        "--iterations", "N", "Most residual evaluations per round.", int, opt.at_least_one
-    ) = 100,
-    surface: opt.option(
-        "--surface",
-        "FILE",
-        "Surface file from cw-loft (default: the model's own node positions and normals).",
-        str | None,
-    ) = None,
-    strict: opt.option("--strict", None, "Exit 2 when a tolerance is missed.", bool) = False,
+    iterations: PlanarizeIterations = 100,
+    surface: Surface = None,
+    strict: Strict = False,
     io: dict = opt.IO,
 ) -> None:
     from cellwall.tools.patterns.planarize import planarize as run
