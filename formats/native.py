@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import itertools
 import re
-import warnings
 
 import numpy as np
 
@@ -23,26 +22,77 @@ VERSION = 1
 HEADER_RE = re.compile(r"^\[([A-Za-z_][A-Za-z0-9_]*)\](?:[ \t]+(\S+))?[ \t]*\r?$", re.M)
 TEXT_SECTIONS = ("meta", "provenance")
 _HAS_GAPS = re.compile(r"^[ \t]*(#|\r?$)", re.M)
+_GAP_START = re.compile(r"\n[ \t\r\n#]")
 
 
 # -- string escaping -----------------------------------------------------------------------
-def escape(values: list[str]) -> list[str]:
-    out = []
-    for s in values:
-        if s == "":
-            out.append("-")
-        elif s == "-":
-            out.append("%2D")
-        elif "%" in s or "#" in s or any(c.isspace() for c in s):
-            s = s.replace("%", "%25").replace("#", "%23")
-            out.append(re.sub(r"\s", lambda m: f"%{ord(m.group()):02X}", s))
-        else:
-            out.append(s)
-    return out
+# a character a token cannot hold: white space, control characters, the escape and comment marks
+_TOKEN_ESC = re.compile(r"[%#\s\x00-\x1f\x7f]")
+# in a line of text (a meta value, a provenance line) single spaces between words stay
+_LINE_ESC = re.compile(r"[%\x00-\x1f\x7f]|(?! )\s|^ | \Z|(?<= ) ")
+_NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def _pct(ch: str) -> str:
+    """``%XX`` for every UTF-8 byte of ``ch``."""
+    return "".join(f"%{b:02X}" for b in ch.encode("utf-8", "surrogatepass"))
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def escape_token(s: str, number_like: bool = False) -> str:
+    """One text value as a token: ``-`` for empty, ``%XX`` (UTF-8) for white space,
+    control characters, ``%`` and ``#``, and for a leading ``[`` (a header line); with
+    ``number_like`` the first character of a text that reads as a number too."""
+    if s == "":
+        return "-"
+    if s == "-":
+        return "%2D"
+    t = _TOKEN_ESC.sub(lambda m: _pct(m.group()), s)
+    if t[0] == "[" or (number_like and _is_number(t)):
+        t = _pct(t[0]) + t[1:]
+    return t
+
+
+def escape(values: list[str], number_like: bool = False) -> list[str]:
+    return [escape_token(s, number_like) for s in values]
+
+
+def escape_line(s: str, start: bool = False) -> str:
+    """A line of free text: ``%``, control characters, white space other than single
+    spaces between words escaped; with ``start`` (the text begins the line) a leading
+    ``[`` or ``#`` too, and ``-`` for the empty text."""
+    t = _LINE_ESC.sub(lambda m: _pct(m.group()), str(s))
+    if start:
+        if t == "":
+            return "-"
+        if t == "-" or t[0] in "[#":
+            t = _pct(t[0]) + t[1:]
+    return t
+
+
+def unescape_line(s: str, start: bool = False) -> str:
+    from urllib.parse import unquote
+
+    if start and s == "-":
+        return ""
+    return unquote(s) if "%" in s else s
+
+
+def unescape_token(s: str) -> str:
+    from urllib.parse import unquote
+
+    return "" if s == "-" else unquote(s) if "%" in s else s
 
 
 def unescape(col) -> np.ndarray:
-    """Tokens -> strings: ``-`` is empty, ``%XX`` escapes decoded."""
+    """Tokens -> strings: ``-`` is empty, ``%XX`` escapes decoded (UTF-8)."""
     col = list(col)
     special = {u for u in set(col) if u == "-" or "%" in u}
     if special:
@@ -60,20 +110,29 @@ def dumps(model: Model) -> str:
     if model.meta:
         parts.append("[meta]\n")
         for k, v in model.meta.items():
-            parts.append(f"{k} {' '.join(str(v).split())}\n")
+            parts.append(f"{escape_token(str(k))} {escape_line(v)}\n")
     for name, table in model.tables.items():
         parts.append(_dump_table(name, table))
     if model.provenance:
         parts.append("[provenance]\n")
         for line in model.provenance:
-            parts.append(" ".join(line.split()) + "\n")
+            parts.append(escape_line(line, start=True) + "\n")
     parts.append("[end]\n")
     return "".join(parts)
+
+
+def _check_names(name: str, names: list[str]) -> None:
+    if not _NAME_RE.match(name) or name in ("end", *TEXT_SECTIONS):
+        raise ValueError(f"table name {name!r} cannot be written (letters, digits, _)")
+    for c in names:
+        if not c or _TOKEN_ESC.search(c) or c[0] == "[":
+            raise ValueError(f"[{name}] column name {c!r} cannot be written (no spaces, #, %)")
 
 
 def _dump_table(name: str, table: Table) -> str:
     n = len(table)
     names = table.names
+    _check_names(name, names)
     units = [unit_of(name, c) for c in names]
     out = [f"[{name}] {n}\n"]
     if any(u != "-" for u in units):
@@ -92,7 +151,8 @@ def _dump_table(name: str, table: Table) -> str:
             continue
         if kind in ("str", "tags"):
             uniq, inv = np.unique(np.asarray(v, dtype=str), return_inverse=True)
-            esc = escape(uniq.tolist())
+            # a column the schema does not know is read back by its values' kind
+            esc = escape(uniq.tolist(), number_like=_unknown(name, c))
             cols.append([esc[k] for k in inv.ravel().tolist()])
         elif kind == "int":
             cols.append(np.asarray(v, dtype=np.int64).tolist())
@@ -113,6 +173,21 @@ def _dump_table(name: str, table: Table) -> str:
 
 
 # -- reading -------------------------------------------------------------------------------
+def _headers(text: str) -> list[tuple[str, str | None, int, int, int]]:
+    """(name, count, start, end, line) of every header line: a line starting with ``[``."""
+    out = []
+    pos, line = 0, 1
+    while True:
+        k = text.find("\n[", pos)
+        if k < 0:
+            return out
+        line += text.count("\n", pos, k + 1)
+        pos = k + 1
+        m = HEADER_RE.match(text, pos)
+        if m:
+            out.append((m.group(1), m.group(2), m.start(), m.end(), line))
+
+
 def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
     """Parse native text; raise :class:`InputError` naming ``source`` and the line."""
     if "\x00" in text[:4096]:
@@ -129,13 +204,12 @@ def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
         raise InputError(
             f"format version {parts[1]} is newer than this program reads ({VERSION})", source, 1
         )
-    heads = list(HEADER_RE.finditer(text))
-    line_of = _line_counter(text)
-    if not heads or heads[-1].group(1) != "end":
+    heads = _headers(text)
+    if not heads or heads[-1][0] != "end":
         nlines = text.count("\n") + (0 if text.endswith("\n") else 1)
         raise InputError("file is truncated (no closing [end] line)", source, nlines)
     # anything but comments and blanks between the magic line and the first header?
-    pre = text[len(first) : heads[0].start()]
+    pre = text[len(first) : heads[0][2]]
     for k, ln in enumerate(pre.split("\n")[1:], start=2):
         if ln.strip() and not ln.lstrip().startswith("#"):
             raise InputError("text outside any [section]", source, k)
@@ -144,12 +218,11 @@ def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
     row_lines: dict[str, object] = {}
     seen: set[str] = set()
     for h, nxt in zip(heads[:-1], heads[1:], strict=True):
-        name, count = h.group(1), h.group(2)
-        hline = line_of(h.start())
+        name, count, _, hend, hline = h
         if name in seen:
             raise InputError(f"section [{name}] appears twice", source, hline)
         seen.add(name)
-        body = text[h.end() + 1 : nxt.start()] if h.end() < nxt.start() else ""
+        body = text[hend + 1 : nxt[2]] if hend < nxt[2] else ""
         if name == "end":
             raise InputError("[end] before the end of the file", source, hline)
         if name in TEXT_SECTIONS:
@@ -157,9 +230,9 @@ def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
             if name == "meta":
                 for ln in lines:
                     k, _, v = ln.strip().partition(" ")
-                    model.meta[k] = v.strip()
+                    model.meta[unescape_token(k)] = unescape_line(v.strip())
             else:
-                model.provenance.extend(ln.strip() for ln in lines)
+                model.provenance.extend(unescape_line(ln.strip(), start=True) for ln in lines)
             continue
         if count is None or not count.isdigit():
             raise InputError(f"section [{name}] needs a row count: '[{name}] N'", source, hline)
@@ -178,16 +251,14 @@ def loads(text: str, source: str = "<stdin>", validate: bool = True) -> Model:
     return model
 
 
-def _line_counter(text: str):
-    nl = np.flatnonzero(np.frombuffer(text.encode("utf-8", "surrogatepass"), np.uint8) == 10)
-    encoded_offsets = None if text.isascii() else True
-
-    def line_of(pos: int) -> int:
-        if encoded_offsets:
-            pos = len(text[:pos].encode("utf-8", "surrogatepass"))
-        return int(np.searchsorted(nl, pos, side="right")) + 1
-
-    return line_of
+def _has_gaps(rest: str) -> bool:
+    """Comment or blank lines (or indented rows) among a table's rows?"""
+    end = len(rest) - 1 if rest.endswith("\n") else len(rest)
+    if end <= 0:
+        return False
+    if rest[0] in " \t\r\n#" or _GAP_START.search(rest, 0, end):
+        return bool(_HAS_GAPS.search(rest, 0, end))
+    return False
 
 
 def _read_table(name: str, count: int, body: str, start: int, source: str):
@@ -218,7 +289,7 @@ def _read_table(name: str, count: int, body: str, start: int, source: str):
     rest = body[pos:]
     first_row_line = header_line + 1
     lines_no = None
-    if _HAS_GAPS.search(rest, 0, len(rest) - 1 if rest.endswith("\n") else len(rest)):
+    if _has_gaps(rest):
         # comments or blank lines among the rows: keep their line numbers
         raw = rest.split("\n")
         if raw and raw[-1] == "":
@@ -242,8 +313,7 @@ def _read_table(name: str, count: int, body: str, start: int, source: str):
     def row_line(r: int) -> int:
         return int(lines_no[r]) if lines_no is not None else first_row_line + r
 
-    kinds = [kind_of(name, c, None) for c in names]
-    inferred = [c for c in names if _unknown(name, c)]
+    kinds = [kind_of(name, c, None) if not _unknown(name, c) else "infer" for c in names]
     if "ragged" in kinds:
         if kinds[-1] != "ragged" or kinds.count("ragged") > 1:
             raise InputError("a ragged column must be the last one", source, header_line)
@@ -251,8 +321,6 @@ def _read_table(name: str, count: int, body: str, start: int, source: str):
         table = _parse_ragged(name, names, kinds, rows, row_line, source)
     else:
         table = _parse_fixed(name, names, kinds, rest, nrows, row_line, source)
-    for c in inferred:
-        table.columns[c] = _infer(table[c])
     return table, row_line
 
 
@@ -262,14 +330,15 @@ def _unknown(table: str, column: str) -> bool:
     return column_spec(table, column) is None
 
 
-def _infer(col: np.ndarray) -> np.ndarray:
-    """Kind of a column the schema does not know: int, else float, else str."""
+def _infer(col: list[str]) -> np.ndarray:
+    """Kind of a column the schema does not know, from its tokens: int, else float, else
+    text (an escaped token is always text)."""
     for dt in (np.int64, np.float64):
         try:
-            return col.astype(dt)
+            return np.array(col, dtype=dt)
         except (ValueError, OverflowError):
             continue
-    return col
+    return unescape(col)
 
 
 def _parse_fixed(name, names, kinds, text, n, row_line, source) -> Table:
@@ -294,26 +363,30 @@ def _convert(col: list[str], kind: str, table: str, cname: str, row_line, source
     """Convert one column of tokens; locate the first bad token on failure."""
     if kind in ("str", "tags"):
         return unescape(col)
+    if kind == "infer":
+        return _infer(col)
     dt = np.int64 if kind == "int" else np.float64
-    if not col:
-        return np.zeros(0, dtype=dt)
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")
-            a = np.fromstring(" ".join(col), dtype=dt, sep=" ")
-        if len(a) == len(col):
-            return a
-    except (ValueError, DeprecationWarning, OverflowError):
+        return np.array(col, dtype=dt) if col else np.zeros(0, dtype=dt)
+    except (ValueError, OverflowError):
         pass
     for r, s in enumerate(col):
-        try:
-            float(s) if kind == "float" else int(s)
-        except (ValueError, OverflowError):
+        if not _token_ok(s, kind):
             what = "an integer" if kind == "int" else "a number"
             raise InputError(
                 f"[{table}] column '{cname}' must be {what}, got {s!r}", source, row_line(r)
             ) from None
-    return np.array(col, dtype=dt)
+    raise AssertionError("unreachable: a column failed to convert but no token is bad")
+
+
+def _token_ok(s: str, kind: str) -> bool:
+    try:
+        if kind == "float":
+            float(s)
+            return True
+        return -(2**63) <= int(s) < 2**63
+    except (ValueError, OverflowError):
+        return False
 
 
 def _parse_ragged(name, names, kinds, rows, row_line, source) -> Table:
