@@ -98,3 +98,12 @@ register(
         write="cellwall.formats.ifc:write_ifc",
     )
 )
+register(
+    Carrier(
+        "cwz",
+        (".cwz",),
+        "binary (numpy .npz of columns + JSON layout): every table, meta and provenance",
+        read="cellwall.formats.binary:read_cwz",
+        write="cellwall.formats.binary:write_cwz",
+    )
+)

@@ -8,6 +8,8 @@ xlsx of a solved wall: the 19,682-node model of ``pipelines/snhm.sh``'s steps at
 ``cw-grid tri -L 1.25`` (built once, kept in ``$CELLWALL_BENCH_CACHE`` or the temporary
 folder), written by ``formats.workbook`` and by the openpyxl writer it replaced
 (``old_xlsx_writer.py``, in the same run), and read back. ``--xlsx-only`` runs just that.
+The same wall in native text, in the binary ``.cwz`` carrier and as a bare numpy ``.npz``:
+``--solved-only``.
 """
 
 from __future__ import annotations
@@ -107,8 +109,38 @@ def xlsx_rows(tmp: str) -> list[tuple[str, str, str, str, str]]:
     return rows
 
 
+def solved_rows(tmp: str) -> list[tuple[str, str, str, str, str]]:
+    """The solved wall in native text, in the binary .cwz carrier and as a bare numpy
+    .npz of its numeric columns (the floor), timed in the same run."""
+    cache = Path(os.environ.get("CELLWALL_BENCH_CACHE", Path(tempfile.gettempdir()) / "cw-bench"))
+    m = read_model(str(solved_wall(cache)))
+    what = f"{len(m.nodes):,} nodes solved"
+    rows = []
+    for name, ext in (("native .txt (target 1 s)", "txt"), ("binary .cwz", "cwz")):
+        p = os.path.join(tmp, f"solved.{ext}")
+        w = timed(lambda p=p: write_model(m, p), 2)
+        r = timed(lambda p=p: read_model(p), 2)
+        rows.append((name, what, w, r, f"{os.path.getsize(p) / 2**20:.0f} MiB"))
+    cols = {
+        f"{t}.{c}": m.tables[t][c]
+        for t in m.tables
+        for c in m.tables[t].names
+        if isinstance(m.tables[t][c], np.ndarray) and m.tables[t][c].dtype.kind in "if"
+    }
+    p = os.path.join(tmp, "solved.npz")
+    w = timed(lambda: np.savez(p, **cols), 2)
+    r = timed(lambda: dict(np.load(p)), 2)
+    rows.append(("numpy .npz (numbers only)", what, w, r, f"{os.path.getsize(p) / 2**20:.0f} MiB"))
+    return rows
+
+
 def main() -> None:
     rows: list[tuple[str, str, str, str, str]] = []
+    if "--solved-only" in sys.argv:
+        with tempfile.TemporaryDirectory() as tmp:
+            rows += solved_rows(tmp)
+        print_table(rows)
+        return
     if "--xlsx-only" in sys.argv:
         with tempfile.TemporaryDirectory() as tmp:
             rows += xlsx_rows(tmp)
@@ -138,6 +170,7 @@ def main() -> None:
             name = {"nodes": "pair .nodes/.conn"}.get(ext, f".{ext}")
             rows.append((name, what, w, r, f"{size / 2**20:.0f} MiB"))
         rows += xlsx_rows(tmp)
+        rows += solved_rows(tmp)
     start = cw_convert_help()
     print_table(rows)
     print(f"cw-convert --help start-up, median of 5: {start:.3f} s (target 0.25 s)")
