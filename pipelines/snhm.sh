@@ -27,14 +27,15 @@ step solve    cw-solve 4_loaded.txt -o 5_solved.txt --report results.xlsx --vtu 
 step members  cw-members 5_solved.txt -o 6_designed.txt --report members.xlsx --dxf members.dxf
 step check    cw-mesh check 3_wall.txt -o quality.xlsx
 name="SNHM hex L=$L m RSc=$RSC"
-step plot-pattern  cw-plot 3_wall.txt --kind pattern --name "$name" -o pattern.png
-step plot-stress   cw-plot 5_solved.txt --kind stress --case ULS --name "$name" -o stress.png
-step plot-deformed cw-plot 5_solved.txt --kind deformed --case SLS --scale 100 --name "$name" \
-                   -o deformed.png
-step plot-buckling cw-plot 5_solved.txt --kind buckling --case ULS --mode 1 --name "$name" \
-                   -o buckling.png
-step plot-groups   cw-plot 6_designed.txt --kind groups --name "$name, member design" -o groups.png
-step plot-segments cw-plot 0_surface.txt --kind segments --name "SNHM surface" -o segments.png
+# the six pictures in one cw-plot run (one start of matplotlib, each model read once)
+step plots cw-plot --batch - <<EOF
+3_wall.txt --kind pattern --name "$name" -o pattern.png
+5_solved.txt --kind stress --case ULS --name "$name" -o stress.png
+5_solved.txt --kind deformed --case SLS --scale 100 --name "$name" -o deformed.png
+5_solved.txt --kind buckling --case ULS --mode 1 --name "$name" -o buckling.png
+6_designed.txt --kind groups --name "$name, member design" -o groups.png
+0_surface.txt --kind segments --name "SNHM surface" -o segments.png
+EOF
 step view     cw-view 5_solved.txt --name "$name" -o wall.html
 step compare  cw-compare 5_solved.txt 6_designed.txt --name uniform --name designed \
               -o summary.csv --md summary.md

@@ -97,11 +97,43 @@ def quality_of(dom, x, fixed, field):
     )
 
 
+def scaling(dom, sizes=(1_000, 3_000, 10_000, 30_000, 100_000)) -> None:
+    """CPU seconds of springs and of 30 CVT steps against the point count, the share of
+    Qhull (the Delaunay triangulation of every step) and the fitted exponent t ~ n^p."""
+    from scipy.spatial import Delaunay
+
+    rows = []
+    for n in sizes:
+        field = smooth_field(dom, hmin_for(dom, n))
+        (x, fixed, _), s_sp = timed(springs, dom, field, 1)
+        (y, _, it), s_cvt = timed(cvt, x, fixed, dom, field, iterations=30)
+        _, s_q = timed(Delaunay, y)
+        rows.append((len(y), s_sp.cpu, s_cvt.cpu, it, s_q.cpu * it / max(s_cvt.cpu, 1e-9)))
+        print(f"  scaling: {len(y)} points done", file=sys.stderr, flush=True)
+    print("| points | springs CPU s | cvt CPU s | cvt steps | Qhull share of cvt |")
+    print("|---:|---:|---:|---:|---:|")
+    for n, a, b, it, q in rows:
+        print(f"| {n} | {a:.2f} | {b:.2f} | {it} | {q:.0%} |")
+    n = np.log([r[0] for r in rows])
+    for k, what in ((1, "springs"), (2, "cvt")):
+        t = np.log([r[k] for r in rows])
+        p_all = np.polyfit(n, t, 1)[0]
+        p_top = (t[-1] - t[-2]) / (n[-1] - n[-2])
+        print(
+            f"{what}: exponent {p_all:.2f} over {rows[0][0]}-{rows[-1][0]} points, "
+            f"{p_top:.2f} over the last step"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="skip the 100k unstructured runs")
+    ap.add_argument("--scaling", action="store_true", help="only the 1k-100k scaling table")
     args = ap.parse_args()
     dom = default_domain()
+    if args.scaling:
+        scaling(dom)
+        return
     print(f"domain {dom.source}: area {dom.area:.1f} m2", file=sys.stderr)
 
     tri_grid(dom, 20.0)  # warm up: imports and caches outside the timings

@@ -62,3 +62,39 @@ def test_missing_results_and_bad_kind(solved, tmp_path):
     )
     assert r.returncode == 2 and "no results for case 'X'" in r.stderr
     assert not (tmp_path / "a.png").exists()
+
+
+@pytest.mark.slow
+def test_a_batch_draws_the_same_pictures_as_single_runs(solved, tmp_path):
+    one = tmp_path / "one.png"
+    r = subprocess.run(
+        ["cw-plot", str(solved), "--kind", "stress", "--name", "a b", "-o", str(one)],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    lines = (
+        f"# pictures\n{solved} --kind stress --name 'a b' -o {tmp_path / 's.png'}\n\n"
+        f"{solved} --kind deformed --case ULS -o {tmp_path / 'd.png'}\n"
+    )
+    r = subprocess.run(["cw-plot", "--batch", "-"], input=lines, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "s.png").read_bytes() == one.read_bytes()
+    assert (tmp_path / "d.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    "line, words",
+    [
+        ("{m} --kind stress --case NOPE -o {d}/x.png", "<stdin>:2: no results for case 'NOPE'"),
+        ("{m} --bogus -o {d}/x.png", "<stdin>:2: No such option: --bogus"),
+        ("{m} -o {d}/x.png --name 'open", "<stdin>:2: No closing quotation"),
+        ("- --kind pattern -o {d}/x.png", "<stdin>:2: a --batch line names its model file"),
+    ],
+)
+def test_a_bad_batch_line_is_named(solved, tmp_path, line, words):
+    text = "# line 1 is a comment\n" + line.format(m=solved, d=tmp_path)
+    r = subprocess.run(["cw-plot", "--batch", "-"], input=text, capture_output=True, text=True)
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines()[-1].startswith(f"cw-plot: error: {words}")
+    assert "Traceback" not in r.stderr
