@@ -202,17 +202,8 @@ def nodal(xy: np.ndarray, values: np.ndarray, rule: tuple[np.ndarray, np.ndarray
     """A node field (values at points ``xy``) interpolated linearly over the domain
     (nearest value outside the points' hull), mapped to a distance by ``rule`` (x, d):
     piecewise linear, clamped."""
-    from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
+    from .interp import NodeField
 
-    lin = LinearNDInterpolator(xy, values)
-    nn = NearestNDInterpolator(xy, values)
+    field = NodeField(xy, values)
     x, d = rule
-
-    def raw(q):
-        val = lin(q)
-        bad = ~np.isfinite(val)
-        if bad.any():
-            val[bad] = nn(q[bad])
-        return np.interp(val, x, d)
-
-    return raw
+    return lambda q: np.interp(field(q), x, d)

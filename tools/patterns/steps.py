@@ -61,19 +61,10 @@ def need_domain_space(model: Model, source: str, what: str) -> None:
 
 def nodal_sizes(xy: np.ndarray, h: np.ndarray):
     """The size function through the nodes' sizes ``h``: linear inside their hull,
-    nearest node outside."""
-    from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
+    nearest node outside (the triangulation built once)."""
+    from .interp import NodeField
 
-    lin, nn = LinearNDInterpolator(xy, h), NearestNDInterpolator(xy, h)
-
-    def raw(q):
-        v = lin(q)
-        bad = ~(v == v)
-        if bad.any():
-            v[bad] = nn(q[bad])
-        return v
-
-    return raw
+    return NodeField(xy, h)
 
 
 def size_field_of(model: Model, dom: Domain, grade: float = sf.GRADE, **options):
