@@ -7,11 +7,17 @@ records are picked out of the tag stream by position, which is some ten times fa
 building ezdxf entities; the drawing aids (cell outlines, texts, the paper sheet) are
 skipped. Anything else returns ``None`` and the caller reads the file with
 ezdxf.
+
+:func:`parse_file` streams the file: the ENTITIES section is read in pieces of
+:data:`CHUNK_BYTES`, cut at entity boundaries, and each piece's records become numpy
+arrays at once, so the memory is the model's arrays plus one piece's tags (a 1M-node
+model reads in well under 4 GiB).
 """
 
 from __future__ import annotations
 
 import functools
+import itertools
 
 import numpy as np
 
@@ -40,20 +46,15 @@ def mesh_codes(c: int) -> list[str]:
     return _ENTITY + body + _codes("94 95 90") + _XD + ["1071"] * c
 
 
+CHUNK_BYTES = 16 << 20
+_START = b"\n  2\nENTITIES\n"
+_END = b"  0\nENDSEC\n"
+
+
 def parse(text: str):
     """The records of a cellwall DXF text, or ``None`` (see :func:`_parse`)."""
     from ._convert import no_gc
 
-    with no_gc():  # millions of small objects and no cycles: the collector only slows this
-        return _parse(text)
-
-
-def _parse(text: str):
-    """``(nodes, lines, cells)`` record lists of a cellwall DXF text, or ``None``.
-
-    nodes: ``(handles, ids, x, y, z, tags)``; lines: ``(handles, ids, i, j, sections)``;
-    cells: ``(handles, ids, vertex lists)``; strings still escaped.
-    """
     start = text.find("\n  2\nENTITIES\n")
     if start < 0:
         return None
@@ -61,7 +62,181 @@ def _parse(text: str):
     end = text.find("  0\nENDSEC\n", start)
     if end < 0:
         return None
-    pairs = text[start:end].split("\n")
+    with no_gc():  # millions of small objects and no cycles: the collector only slows this
+        return _parse(text[start:end])
+
+
+def parse_file(path: str):
+    """``(model, where, counts, header pairs)`` of an untouched cellwall DXF at ``path``,
+    or ``None`` when the file is anything else (then ezdxf reads it).
+
+    ``where`` maps a table to ``(entity kind, handles)`` for error places; ``counts`` the
+    entities read by type; ``header pairs`` the header's custom properties.
+    """
+    from ._convert import no_gc
+    from .dxf_meta import header_pairs
+
+    try:
+        f = open(path, "rb")
+    except OSError:
+        return None
+    with f, no_gc():
+        head = f.read(1 << 20)
+        at = head.find(_START)
+        while at < 0 and len(head) < (64 << 20):
+            more = f.read(1 << 20)
+            if not more:
+                return None
+            head += more
+            at = head.find(_START)
+        if at < 0 or b"\nAC1024\n" not in head[:20000] or b"\nCELLWALL\n" not in head[:at]:
+            return None
+        try:
+            pairs = header_pairs(head[:at].decode("utf-8"))
+        except UnicodeDecodeError:
+            return None
+        f.seek(-16, 2)
+        if not f.read().rstrip().endswith(b"\n  0\nEOF"):
+            return None  # cut short: the structure check names the place
+        f.seek(at + len(_START))
+        parts = _Parts()
+        rest = b""
+        while True:
+            block = f.read(CHUNK_BYTES)
+            buf = rest + block
+            end = buf.find(_END)
+            if end >= 0 and (end == 0 or buf[end - 1 : end] == b"\n"):
+                piece, rest = buf[:end], None
+            elif not block:
+                return None
+            else:
+                cut = buf.rfind(b"\n  0\n")
+                if cut < 0:
+                    rest = buf
+                    continue
+                piece, rest = buf[: cut + 1], buf[cut + 1 :]
+            if piece:
+                try:
+                    ok = parts.add(piece.decode("utf-8"))
+                except UnicodeDecodeError:
+                    return None
+                if not ok:
+                    return None
+            if rest is None:
+                break
+    return parts.model(), parts.where(), parts.counts(), pairs
+
+
+class _Parts:
+    """Records of the pieces of an ENTITIES section, as numpy arrays."""
+
+    def __init__(self):
+        self.nodes, self.lines, self.cells = [], [], []
+
+    def add(self, text: str) -> bool:
+        parsed = _parse(text)
+        if parsed is None:
+            return False
+        from .dxf import _unesc
+
+        (nh, nid, x, y, z, tags), (lh, lid, li, lj, sec), (ch, cid, verts) = parsed
+        try:
+            tag_map = {u: _unesc(u) for u in set(tags)}
+            sec_map = {u: _unesc(u) for u in set(sec)}
+            self.nodes.append(
+                (
+                    to_hex(nh),
+                    to_int(nid),
+                    np.column_stack([to_float(x), to_float(y), to_float(z)]),
+                    np.asarray([tag_map[t] for t in tags] or [""], str)[: len(tags)],
+                )
+            )
+            self.lines.append(
+                (
+                    to_hex(lh),
+                    np.column_stack([to_int(lid), to_int(li), to_int(lj)]).reshape(-1, 3),
+                    np.asarray([sec_map[u] for u in sec] or [""], str)[: len(sec)],
+                )
+            )
+            counts = np.fromiter(map(len, verts), np.int64, len(verts))
+            flat = to_int(list(itertools.chain.from_iterable(verts)))
+            self.cells.append((to_hex(ch), to_int(cid), counts, flat))
+        except ValueError:
+            return False
+        return True
+
+    def model(self):
+        from .model import Model, Ragged, Table
+
+        def cat(rows, k, empty):
+            parts = [r[k] for r in rows if len(r[k])]
+            return np.concatenate(parts) if parts else empty
+
+        xyz = cat(self.nodes, 2, np.zeros((0, 3)))
+        ijk = cat(self.lines, 1, np.zeros((0, 3), np.int64))
+        counts = cat(self.cells, 2, np.zeros(0, np.int64))
+        offsets = np.zeros(len(counts) + 1, np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        nodes = Table(
+            {
+                "id": cat(self.nodes, 1, np.zeros(0, np.int64)),
+                "x": np.ascontiguousarray(xyz[:, 0]),
+                "y": np.ascontiguousarray(xyz[:, 1]),
+                "z": np.ascontiguousarray(xyz[:, 2]),
+                "tags": _strings([r[3] for r in self.nodes]),
+            }
+        )
+        lines = Table(
+            {
+                "id": np.ascontiguousarray(ijk[:, 0]),
+                "i": np.ascontiguousarray(ijk[:, 1]),
+                "j": np.ascontiguousarray(ijk[:, 2]),
+                "section": _strings([r[2] for r in self.lines]),
+            }
+        )
+        cells = Table(
+            {
+                "id": cat(self.cells, 1, np.zeros(0, np.int64)),
+                "nodes": Ragged(offsets, cat(self.cells, 3, np.zeros(0, np.int64))),
+            }
+        )
+        return Model({"nodes": nodes, "lines": lines, "cells": cells})
+
+    def where(self) -> dict:
+        empty = np.zeros(0, np.int64)
+        return {
+            "nodes": ("POINT", np.concatenate([r[0] for r in self.nodes] or [empty])),
+            "lines": ("LINE", np.concatenate([r[0] for r in self.lines] or [empty])),
+            "cells": ("face", np.concatenate([r[0] for r in self.cells] or [empty])),
+        }
+
+    def counts(self):
+        from collections import Counter
+
+        c = Counter(
+            POINT=sum(len(r[0]) for r in self.nodes),
+            LINE=sum(len(r[0]) for r in self.lines),
+            **{"3DFACE/MESH": sum(len(r[0]) for r in self.cells)},
+        )
+        return Counter({k: v for k, v in c.items() if v})
+
+
+def _strings(parts: list[np.ndarray]) -> np.ndarray:
+    parts = [p for p in parts if len(p)]
+    if not parts:
+        return np.zeros(0, dtype="<U1")
+    width = max(p.dtype.itemsize for p in parts) // 4
+    return np.concatenate([p.astype(f"<U{max(width, 1)}") for p in parts])
+
+
+def _parse(text: str):
+    """``(nodes, lines, cells)`` record lists of the entities ``text`` (whole entities
+    of a cellwall DXF's ENTITIES section), or ``None``.
+
+    nodes: ``(handles, ids, x, y, z, tags)``; lines: ``(handles, ids, i, j, sections)``;
+    cells: ``(handles, ids, vertex lists)``; strings still escaped.
+    """
+    pairs = text.split("\n")
     if pairs and pairs[-1] == "":
         pairs.pop()
     if len(pairs) % 2:
@@ -142,6 +317,10 @@ def _count_back(codes: list[str], s: int, e: int) -> int:
 
 def to_int(tokens: list[str]) -> np.ndarray:
     return np.fromiter(map(int, tokens), np.int64, len(tokens))
+
+
+def to_hex(tokens: list[str]) -> np.ndarray:
+    return np.fromiter((int(t, 16) for t in tokens), np.int64, len(tokens))
 
 
 def to_float(tokens: list[str]) -> np.ndarray:

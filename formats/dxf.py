@@ -29,7 +29,7 @@ from __future__ import annotations
 import io
 import itertools
 import re
-from pathlib import Path
+from collections import Counter
 
 import numpy as np
 
@@ -70,13 +70,23 @@ def _unesc(s: str) -> str:
 
 # -- writing -------------------------------------------------------------------------------
 def write_dxf(model: Model, path: str) -> None:
-    """Write ``model`` as a DXF R2010 file at ``path``."""
-    Path(path).write_text(dxf_text(model), encoding="utf-8")
+    """Write ``model`` as a DXF R2010 file at ``path`` (the entities in chunks of
+    :data:`CHUNK_ROWS` rows, so memory stays a few times the model's own)."""
+    with open(path, "w", encoding="utf-8", newline="\n") as f:
+        for part in dxf_parts(model):
+            f.write(part)
 
 
 def dxf_text(model: Model) -> str:
     """The DXF text of ``model``."""
+    return "".join(dxf_parts(model))
+
+
+def dxf_parts(model: Model):
+    """The DXF text of ``model`` in pieces: header to ENTITIES, entity chunks, the rest."""
     import ezdxf
+
+    from .dxf_meta import properties, warn_dropped
 
     for name in ("nodes", "lines", "cells"):
         ids = model.tables[name]["id"]
@@ -90,9 +100,13 @@ def dxf_text(model: Model) -> str:
                 f"{table} {col} {long[0][:40]!r}... is longer than the {XDATA_TEXT} bytes "
                 "a DXF XDATA string holds"
             )
+    props = properties(model)
+    warn_dropped(model)
     doc = ezdxf.new("R2010", setup=False)
     doc.header["$INSUNITS"] = INSUNITS_METRES
     doc.header["$MEASUREMENT"] = 1
+    for tag, value in props:
+        doc.header.custom_vars.append(tag, value)
     doc.appids.add(APPID)
     sections = np.asarray(model.lines["section"], dtype=str)
     uniq, sec_idx = np.unique(sections, return_inverse=True)
@@ -106,12 +120,17 @@ def dxf_text(model: Model) -> str:
     buf = io.StringIO()
     doc.write(buf)
     text = buf.getvalue()
+    del buf
     m = re.search(r"\$HANDSEED\n  5\n([0-9A-Fa-f]+)\n", text)
     seed = int(m.group(1), 16)
-    parts, seed = _entities(model, owner, seed, np.asarray(layers)[sec_idx.ravel()])
-    text = text[: m.start(1)] + f"{seed:X}" + text[m.end(1) :]
+    n_handles = len(model.nodes) + len(model.lines) + len(model.cells)
+    n_handles += int(np.sum(model.cells["nodes"].counts + 2))
+    text = text[: m.start(1)] + f"{seed + n_handles:X}" + text[m.end(1) :]
     at = text.index("ENTITIES\n") + len("ENTITIES\n")
-    return text[:at] + parts + text[at:]
+    yield text[:at]
+    end = yield from _entities(model, owner, seed, np.asarray(layers)[sec_idx.ravel()])
+    assert end == seed + n_handles
+    yield text[at:]
 
 
 def _dress(doc, model: Model, sections: list[str]) -> None:
@@ -124,6 +143,11 @@ def _dress(doc, model: Model, sections: list[str]) -> None:
     if len(sections) > 20:
         legend.append(f"... {len(sections) - 20} more LINES_ layers")
     legend += ["CELLS  cell faces", f"{OUTLINE_LAYER}  cell outlines"]
+    from .dxf_meta import LEGEND_MARK
+
+    legend.append(f"{LEGEND_MARK}: ids, tags and sections in {APPID} XDATA")
+    if model.meta.get("space"):
+        legend.append(f"space: {model.meta['space']}")
     dxf_sheet.finish(doc, model.xyz, rows + legend, sheet_rows=rows)
 
 
@@ -140,47 +164,68 @@ def _coordinate_strings(model: Model) -> np.ndarray:
     return out
 
 
-def _entities(model: Model, owner: str, seed: int, line_layers: np.ndarray) -> tuple[str, int]:
+CHUNK_ROWS = 50_000  # entities formatted at a time
+
+
+def _entities(model: Model, owner: str, seed: int, line_layers: np.ndarray):
+    """Yield the entity text chunk by chunk; return the next free handle."""
     nodes, lines, cells = model.nodes, model.lines, model.cells
-    out = []
     n = len(nodes)
     sxyz = _coordinate_strings(model)  # formatted once, picked by index for lines and faces
-    if n:
-        tmpl = _HEAD.format(kind="POINT", owner=owner, sub="AcDbPoint") + (
-            f" 10\n%s\n 20\n%s\n 30\n%s\n{_XD}1000\nnode\n1071\n%d\n1000\n%s\n"
+    tmpl = _HEAD.format(kind="POINT", owner=owner, sub="AcDbPoint") + (
+        f" 10\n%s\n 20\n%s\n 30\n%s\n{_XD}1000\nnode\n1071\n%d\n1000\n%s\n"
+    )
+    for a in range(0, n, CHUNK_ROWS):
+        b = min(a + CHUNK_ROWS, n)
+        ids = nodes["id"][a:b].tolist()
+        tags = _esc(nodes["tags"][a:b].tolist())
+        coords = [sxyz[a:b, q].tolist() for q in range(3)]
+        yield (tmpl * (b - a)) % _chain(
+            range(seed + a, seed + b), ["NODES"] * (b - a), *coords, ids, tags
         )
-        handles = range(seed, seed + n)
-        seed += n
-        ids = nodes["id"].tolist()
-        tags = _esc(nodes["tags"].tolist())
-        coords = [sxyz[:, q].tolist() for q in range(3)]
-        out.append((tmpl * n) % _chain(handles, ["NODES"] * n, *coords, ids, tags))
+    seed += n
     m = len(lines)
-    if m:
-        ends = model.line_nodes()
-        tmpl = _HEAD.format(kind="LINE", owner=owner, sub="AcDbLine") + (
-            " 10\n%s\n 20\n%s\n 30\n%s\n 11\n%s\n 21\n%s\n 31\n%s\n"
-            f"{_XD}1000\nline\n1071\n%d\n1071\n%d\n1071\n%d\n1000\n%s\n"
+    ends = model.line_nodes() if m else np.zeros((0, 2), np.int64)
+    tmpl = _HEAD.format(kind="LINE", owner=owner, sub="AcDbLine") + (
+        " 10\n%s\n 20\n%s\n 30\n%s\n 11\n%s\n 21\n%s\n 31\n%s\n"
+        f"{_XD}1000\nline\n1071\n%d\n1071\n%d\n1071\n%d\n1000\n%s\n"
+    )
+    for a in range(0, m, CHUNK_ROWS):
+        b = min(a + CHUNK_ROWS, m)
+        cols = [sxyz[ends[a:b, e], q].tolist() for e in (0, 1) for q in range(3)]
+        sec = _esc(np.asarray(lines["section"][a:b], str).tolist())
+        ij = [lines[c][a:b].tolist() for c in ("id", "i", "j")]
+        yield (tmpl * (b - a)) % _chain(
+            range(seed + a, seed + b), line_layers[a:b].tolist(), *cols, *ij, sec
         )
-        handles = range(seed, seed + m)
-        seed += m
-        cols = [sxyz[ends[:, e], q].tolist() for e in (0, 1) for q in range(3)]
-        sec = _esc(np.asarray(lines["section"], str).tolist())
-        ij = [lines["id"].tolist(), lines["i"].tolist(), lines["j"].tolist()]
-        out.append((tmpl * m) % _chain(handles, line_layers.tolist(), *cols, *ij, sec))
-    if len(cells):
-        out.append(_cells_text(model, owner, seed, sxyz))
-        seed += len(cells)
-        text, seed = _outlines_text(model, owner, seed, sxyz)
-        out.append(text)
-    return "".join(out), seed
+    seed += m
+    nc = len(cells)
+    rag: Ragged = cells["nodes"]
+    vidx = model.node_index(rag.values) if nc else np.zeros(0, np.int64)
+    for a in range(0, nc, CHUNK_ROWS):
+        b = min(a + CHUNK_ROWS, nc)
+        yield _cells_text(_rows(rag, a, b), vidx, cells["id"][a:b], owner, seed + a, sxyz)
+    seed += nc
+    for a in range(0, nc, CHUNK_ROWS):
+        b = min(a + CHUNK_ROWS, nc)
+        text, seed = _outlines_text(_rows(rag, a, b), vidx, owner, seed, sxyz)
+        yield text
+    return seed
 
 
-def _outlines_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> tuple[str, int]:
-    """Each cell as a closed 3D POLYLINE (VERTEX ... SEQEND) on the outline layer."""
-    rag: Ragged = model.cells["nodes"]
-    counts = rag.counts
-    vidx = model.node_index(rag.values).tolist()
+def _rows(rag: Ragged, a: int, b: int) -> Ragged:
+    """Rows ``a:b`` of ``rag``, offsets still into ``rag.values``."""
+    return Ragged(rag.offsets[a : b + 1], rag.values)
+
+
+def _outlines_text(
+    rag: Ragged, vidx_all: np.ndarray, owner: str, seed: int, sxyz: np.ndarray
+) -> tuple[str, int]:
+    """Each cell of ``rag`` as a closed 3D POLYLINE (VERTEX ... SEQEND) on the outline
+    layer (``rag.offsets`` index ``vidx_all``, the node rows of every cell vertex)."""
+    counts = np.diff(rag.offsets)
+    offs = rag.offsets - rag.offsets[0]
+    vidx = vidx_all[rag.offsets[0] : rag.offsets[-1]].tolist()
     n_cells, n_vert = len(counts), len(vidx)
     # handles: polyline, its vertices, its seqend, cell after cell
     first = seed + np.concatenate([[0], np.cumsum(counts + 2)[:-1]]).astype(np.int64)
@@ -189,8 +234,8 @@ def _outlines_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> tup
     vert = head + (
         "100\nAcDbVertex\n100\nAcDb3dPolylineVertex\n 10\n%s\n 20\n%s\n 30\n%s\n 70\n32\n"
     )
-    row = rag.row_ids()
-    vh = (first[row] + 1 + (np.arange(n_vert) - rag.offsets[row])).tolist()
+    row = np.repeat(np.arange(n_cells), counts)
+    vh = (first[row] + 1 + (np.arange(n_vert) - offs[row])).tolist()
     owners = [f"{h:X}" for h in first[row].tolist()]
     vtext = (vert * n_vert) % _chain(
         ["VERTEX"] * n_vert, vh, owners, *(sxyz[vidx, q].tolist() for q in range(3))
@@ -205,7 +250,7 @@ def _outlines_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> tup
         ["SEQEND"] * n_cells, seq_h, [f"{h:X}" for h in first.tolist()]
     )
     sparts = ["  0\nSEQEND\n" + t for t in seqs.split("  0\nSEQEND\n")[1:]]
-    offs = rag.offsets.tolist()
+    offs = offs.tolist()
     out = [
         "  0\nPOLYLINE\n" + pparts[k] + "".join(vparts[offs[k] : offs[k + 1]]) + sparts[k]
         for k in range(n_cells)
@@ -213,19 +258,19 @@ def _outlines_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> tup
     return "".join(out), seed + int(np.sum(counts + 2))
 
 
-def _cells_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> str:
-    """3DFACE / MESH entities in the cells' order (formatted a vertex count at a time)."""
-    cells = model.cells
-    rag: Ragged = cells["nodes"]
-    counts = rag.counts
-    vidx = model.node_index(rag.values)
-    ids = cells["id"]
-    texts = np.empty(len(cells), dtype=object)
-    handles = np.arange(seed, seed + len(cells))
+def _cells_text(
+    rag: Ragged, vidx_all: np.ndarray, ids: np.ndarray, owner: str, seed: int, sxyz: np.ndarray
+) -> str:
+    """3DFACE / MESH entities of the cells ``rag`` (formatted a vertex count at a time)."""
+    counts = np.diff(rag.offsets)
+    starts = rag.offsets[:-1]
+    texts = np.empty(len(counts), dtype=object)
+    handles = np.arange(seed, seed + len(counts))
     for c in np.unique(counts).tolist():
         rows = np.flatnonzero(counts == c)
-        conn = vidx[rag.offsets[rows][:, None] + np.arange(c)]
-        vids = rag.values[rag.offsets[rows][:, None] + np.arange(c)]
+        at = starts[rows][:, None] + np.arange(c)
+        conn = vidx_all[at]
+        vids = rag.values[at]
         xd = f"{_XD}1000\ncell\n1071\n%d\n1070\n{c}\n" + "1071\n%d\n" * c
         if c <= 4:
             kind = "3DFACE"
@@ -250,94 +295,122 @@ def _cells_text(model: Model, owner: str, seed: int, sxyz: np.ndarray) -> str:
 
 
 # -- reading -------------------------------------------------------------------------------
-def read_dxf(path: str, tol: float = 1e-6) -> Model:
-    """Read a DXF: exactly when written by cellwall, else by merging end points within ``tol``."""
-    fast = _read_fast(path)
+# entity types the drawing reader makes model data of (the rest is ignored and counted)
+MODEL_KINDS = frozenset(
+    {"POINT", "LINE", "3DFACE", "MESH", "LWPOLYLINE", "POLYLINE", "INSERT"}
+    | {"ARC", "CIRCLE", "ELLIPSE", "SPLINE"}
+)
+
+
+def read_dxf(
+    path: str,
+    tol: float | None = None,
+    units: str | None = None,
+    chord: float | None = None,
+    notes: list[str] | None = None,
+) -> Model:
+    """Read a DXF: exactly when written by cellwall, else as a drawing (see
+    :mod:`.dxf_drawing`): ``tol`` merge tolerance (m, default relative to the drawing's
+    size), ``units`` the drawing unit overriding ``$INSUNITS``, ``chord`` the chord
+    tolerance of curves (m). ``notes`` receives what was read and ignored."""
+    from .dxf_units import drawing_scale
+
+    notes = [] if notes is None else notes
+    fast = _read_fast(path, notes)
     if fast is not None:
-        return fast
+        return _scaled(fast, units, path)
     doc = _open(path)
     msp = doc.modelspace()
-    kinds = ("POINT", "LINE", "3DFACE", "MESH", "LWPOLYLINE", "POLYLINE")
-    entities = [e for e in msp if e.dxftype() in kinds]
-    if APPID in doc.appids:  # written by cellwall: outlines, texts are drawing aids
-        entities = [e for e in entities if e.dxf.layer not in DRAWING_LAYERS]
-    if not entities and APPID in doc.appids:
-        return Model()  # an empty cellwall model
-    if not entities:
-        raise InputError(
-            "no POINT, LINE, LWPOLYLINE, POLYLINE, 3DFACE or MESH entities in the model space",
-            path,
-        )
-    tagged = [e.has_xdata(APPID) for e in entities]
-    if all(tagged):
-        return _read_exact(entities, path)
-    return _read_drawn(entities, path, tol, metres_per_unit(doc.header.get("$INSUNITS", 0)))
+    ours = APPID in doc.appids
+    entities, aids = [], 0
+    for e in msp:
+        if ours and e.dxf.get("layer") in DRAWING_LAYERS:
+            aids += 1  # written by cellwall: outlines, texts are drawing aids
+        else:
+            entities.append(e)
+    model_ents = [e for e in entities if e.dxftype() in MODEL_KINDS]
+    from .dxf_meta import from_pairs
+
+    meta, prov = from_pairs(doc.header.custom_vars)
+    if ours and model_ents and all(e.has_xdata(APPID) for e in model_ents):
+        drawing_scale(6, units, path)  # a wrong --units is refused here too
+        model = _read_exact(model_ents, path)
+        model.meta, model.provenance = meta, prov
+        counts = Counter(e.dxftype() for e in model_ents)
+        ignored = Counter(e.dxftype() for e in entities if e.dxftype() not in MODEL_KINDS)
+        notes.append(_listing(counts, ignored, aids))
+        return _scaled(model, units, path)
+    if ours and not entities:
+        notes.append(_listing(Counter(), Counter(), aids))
+        return _scaled(Model(meta=meta, provenance=prov), units, path)
+    from .dxf_drawing import read_drawing, warn_lost_xdata
+
+    model, report = read_drawing(doc, entities, path, tol, units, chord)
+    warn_lost_xdata(doc, model.xyz, path)
+    model.meta.update(meta)
+    model.provenance.extend(prov)
+    notes.extend(report.lines())
+    return model
 
 
-def _read_fast(path: str) -> Model | None:
+def _listing(counts: Counter, ignored: Counter, aids: int) -> str:
+    from .dxf_drawing import DrawingReport
+
+    text = DrawingReport(read=counts, ignored=ignored).entity_line()
+    return (
+        text + f" ({APPID} XDATA: ids kept" + (f"; {aids} drawing aids skipped)" if aids else ")")
+    )
+
+
+def _scaled(model: Model, units: str | None, path: str) -> Model:
+    """A cellwall DXF is in metres; ``units`` (when given) overrides that."""
+    if units is None or units == "m":
+        return model
+    from .dxf_units import drawing_scale
+
+    scale, _ = drawing_scale(6, units, path)
+    model.set_xyz(model.xyz * scale)
+    return model
+
+
+def _read_fast(path: str, notes: list[str]) -> Model | None:
     """An untouched cellwall DXF, read by position (see :mod:`._dxf_fast`); else ``None``."""
     from . import _dxf_fast as fast
 
-    try:
-        text = Path(path).read_bytes().decode("utf-8")
-    except (UnicodeDecodeError, OSError):
-        return None
-    head = text[:20000]
-    if "\nAC1024\n" not in head or f"\n{APPID}\n" not in text[: text.find("ENTITIES")]:
-        return None
-    parsed = fast.parse(text)
+    parsed = fast.parse_file(path)
     if parsed is None:
         return None
-    (nh, nid, x, y, z, tags), (lh, lid, li, lj, sec), (ch, cid, verts) = parsed
-    tag_map = {u: _unesc(u) for u in set(tags)}
-    try:
-        nodes = Table(
-            {
-                "id": fast.to_int(nid),
-                "x": fast.to_float(x),
-                "y": fast.to_float(y),
-                "z": fast.to_float(z),
-                "tags": np.asarray([tag_map[t] for t in tags] or [""], str)[: len(tags)],
-            }
-        )
-        secs = {u: _unesc(u) for u in set(sec)}
-        lines = Table(
-            {
-                "id": fast.to_int(lid),
-                "i": fast.to_int(li),
-                "j": fast.to_int(lj),
-                "section": np.asarray([secs[u] for u in sec] or [""], str)[: len(sec)],
-            }
-        )
-        counts = np.fromiter(map(len, verts), np.int64, len(verts))
-        offsets = np.zeros(len(verts) + 1, np.int64)
-        np.cumsum(counts, out=offsets[1:])
-        flat = list(itertools.chain.from_iterable(verts))
-        cells = Table({"id": fast.to_int(cid), "nodes": Ragged(offsets, fast.to_int(flat))})
-    except ValueError:
-        return None  # let ezdxf read it and name the bad entity
-    model = Model({"nodes": nodes, "lines": lines, "cells": cells})
+    model, where, counts, pairs = parsed
     from ._convert import require_consistent
+    from .dxf_meta import from_pairs
 
-    where = {"nodes": ("POINT", nh), "lines": ("LINE", lh), "cells": ("face", ch)}
+    model.meta, model.provenance = from_pairs(pairs)
 
     def locate(table: str, row: int):
-        kind, handles = where.get(table, ("entity", []))
-        place = f"{kind} entity #{handles[row]}" if 0 <= row < len(handles) else None
+        kind, handles = where.get(table, ("entity", np.zeros(0, np.int64)))
+        place = f"{kind} entity #{int(handles[row]):X}" if 0 <= row < len(handles) else None
         return path, place
 
-    return require_consistent(model, locate)
+    model = require_consistent(model, locate)
+    notes.append(_listing(counts, Counter(), 0))
+    return model
 
 
 def _open(path: str):
     import ezdxf
 
+    from ._dxf_scan import check_structure
+
     with open(path, "rb") as f:
-        head = f.read(4096)
-    if b"\x00" in head and not head.startswith(b"AutoCAD Binary DXF"):
-        raise InputError("not a DXF file (binary data)", path, 1)
-    if not head.strip():
+        data = f.read()
+    if not data.strip():
         raise InputError("empty file (expected a DXF drawing)", path)
+    binary = data.startswith(b"AutoCAD Binary DXF")
+    if not binary:
+        if b"\x00" in data[:4096]:
+            raise InputError("not a DXF file (binary data)", path, 1)
+        check_structure(path, data)
+    del data
     try:
         return ezdxf.readfile(path)
     except ezdxf.DXFStructureError as e:
@@ -350,6 +423,8 @@ def _open(path: str):
         msg = " ".join(str(e).split()) or type(e).__name__
         if "is not a DXF file" in msg:
             msg = "no DXF group code / value structure found"
+        if binary:
+            raise InputError(f"damaged binary DXF ({msg})", path, "binary DXF") from None
         raise InputError(f"not a readable DXF file: {msg}", path) from None
 
 
@@ -415,83 +490,4 @@ def _read_exact(entities, path: str) -> Model:
     )
 
 
-# $INSUNITS code -> metres per drawing unit (0, unitless, is taken as metres)
-UNIT_METRES = {0: 1.0, 1: 0.0254, 2: 0.3048, 4: 1e-3, 5: 1e-2, 6: 1.0, 7: 1e3, 14: 0.1}
-
-
-def metres_per_unit(insunits) -> float:
-    """The length of one drawing unit in metres, from the ``$INSUNITS`` header code."""
-    try:
-        code = int(insunits)
-    except (TypeError, ValueError):
-        code = 0
-    return UNIT_METRES.get(code, 1.0)
-
-
-def _read_drawn(entities, path: str, tol: float, scale: float = 1.0) -> Model:
-    from .clean import merge_nodes
-
-    pts: list[tuple[float, float, float]] = []
-    segs: list[tuple[int, int]] = []
-    seg_layer: list[str] = []
-    faces: list[list[int]] = []
-
-    def add(p) -> int:
-        pts.append((float(p[0]), float(p[1]), float(p[2]) if len(p) > 2 else 0.0))
-        return len(pts) - 1
-
-    for e in entities:
-        t = e.dxftype()
-        layer = e.dxf.layer
-        if t == "POINT":
-            add(e.dxf.location)
-        elif t == "LINE":
-            segs.append((add(e.dxf.start), add(e.dxf.end)))
-            seg_layer.append(layer)
-        elif t in ("LWPOLYLINE", "POLYLINE"):
-            if t == "POLYLINE" and (e.is_poly_face_mesh or e.is_polygon_mesh):
-                continue
-            vs = list(e.vertices_in_wcs()) if t == "LWPOLYLINE" else list(e.points_in_wcs())
-            ks = [add(v) for v in vs]
-            if e.is_closed and len(ks) > 2:
-                ks.append(ks[0])
-            for a, b in itertools.pairwise(ks):
-                segs.append((a, b))
-                seg_layer.append(layer)
-        elif t == "3DFACE":
-            vs = [e.dxf.get(f"vtx{k}") for k in range(4)]
-            uniq = [v for k, v in enumerate(vs) if v is not None and (k == 0 or v != vs[k - 1])]
-            if len(uniq) > 1 and uniq[-1] == uniq[0]:
-                uniq.pop()
-            faces.append([add(v) + 1 for v in uniq])
-        elif t == "MESH":
-            vs = list(e.vertices)
-            for face in e.faces:
-                faces.append([add(vs[k]) + 1 for k in face])
-        if pts and not all(np.isfinite(pts[-1])):
-            raise InputError("non-finite coordinate", path, _where(e))
-    n = len(pts)
-    ids = np.arange(1, n + 1)
-    segs_a = np.asarray(segs, np.int64).reshape(-1, 2) + 1
-    model = Model.from_arrays(
-        ids,
-        np.asarray(pts, float).reshape(-1, 3) * scale,
-        lines=segs_a,
-        cells=faces,
-        section=seg_layer,
-    )
-    model, _ = merge_nodes(model, tol)
-    # renumber the surviving nodes 1.. in drawing order
-    old = model.nodes["id"]
-    new = np.arange(1, len(old) + 1)
-    remap = np.zeros(n + 1, np.int64)
-    remap[old] = new
-    model.nodes["id"] = new
-    if len(model.lines):
-        model.lines["i"] = remap[model.lines["i"]]
-        model.lines["j"] = remap[model.lines["j"]]
-        model.lines["id"] = np.arange(1, len(model.lines) + 1)
-    if len(model.cells):
-        model.cells["nodes"] = model.cells["nodes"].map_values(lambda v: remap[v])
-        model.cells["id"] = np.arange(1, len(model.cells) + 1)
-    return model
+from .dxf_units import metres_per_unit  # noqa: E402,F401  (kept for callers)

@@ -12,7 +12,12 @@ HELP = (
     "Convert a cellwall model between carriers, by extension or --from/--to.\n\n"
     "Carriers: native text (.txt/.cw, streams through pipes), the thesis's node + "
     "connectivity pair (.nodes with .conn beside it), DXF (.dxf), Excel (.xlsx), "
-    "VTK/ParaView (.vtu, .vtk). Units: m, kN, kNm, kN/m2; stresses MPa."
+    "VTK/ParaView (.vtu, .vtk). Units: m, kN, kNm, kN/m2; stresses MPa.\n\n"
+    "A DXF drawn in a CAD program (no cellwall XDATA) is read as a drawing: coordinates "
+    "scaled to metres by --units or its $INSUNITS, end points within the merge tolerance "
+    "merged (default 1e-6 of the drawing's diagonal), lines split where another line ends "
+    "on them, curves cut into chords (--chord), blocks exploded, POINTs on a layer "
+    "TAG_<name> tagged <name>; what was read and ignored is listed (docs/formats.md)."
 )
 
 
@@ -24,16 +29,20 @@ def convert(
         "--merge",
         "TOL",
         "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
-        "DXF without ids always merges (default 1e-6 m).",
+        "DXF without ids always merges (default 1e-6 of the drawing's bounding-box diagonal).",
         float | None,
         opt.non_negative,
     ) = None,
+    units: opt.Units = None,
+    chord: opt.Chord = None,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
-    options = {"tol": merge} if merge is not None and cli_format(input, from_) == "dxf" else {}
+    options = dxf_options(input, from_, merge, units, chord)
     bar = cli.progress("conversion", 3)
     bar.phase(0, "reading")
     model = cli.read_input(input, from_, **options)
+    for note in options.get("notes", []):
+        cli.info(note)
     if merge is not None:
         from cellwall.formats.clean import merge_nodes
 
@@ -43,6 +52,17 @@ def convert(
     bar.phase(2, "writing")
     cli.write_output(model, output, to)
     bar.done()
+
+
+def dxf_options(path: str, from_: str | None, merge, units, chord) -> dict:
+    """The DXF reader's options; --units and --chord are refused for other inputs."""
+    if cli_format(path, from_) != "dxf":
+        if units is not None or chord is not None:
+            from cellwall.formats.errors import InputError
+
+            raise InputError("--units and --chord apply to DXF input only", path)
+        return {}
+    return {"tol": merge, "units": units, "chord": chord, "notes": []}
 
 
 def cli_format(path: str, explicit: str | None) -> str:

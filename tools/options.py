@@ -19,6 +19,8 @@ from typing import Annotated
 
 import typer
 
+from cellwall.formats.dxf_units import UNIT_NAMES
+
 from .cli import Group, click
 
 UsageError = click.exceptions.UsageError
@@ -92,6 +94,23 @@ IO = Group(("output", Output, None), ("from_", From, None), ("to", To, None))
 Report = option("--report", "PATH", "Also write this command's report workbook (.xlsx).", Str)
 Dxf = option("--dxf", "PATH", "Also write a DXF drawing of the result.", Str)
 Vtu = option("--vtu", "PATH", "Also write a ParaView file (.vtu).", Str)
+Units = option(
+    "--units",
+    "|".join(UNIT_NAMES),
+    "Unit of the input DXF's coordinates; overrides its $INSUNITS header (a drawing without "
+    "one is taken as metres, and the command says so).",
+    Str,
+    choice(*UNIT_NAMES),
+)
+Chord = option(
+    "--chord",
+    "M",
+    "Chord tolerance (m) for reading DXF curves (ARC, CIRCLE, ELLIPSE, SPLINE, polyline "
+    "bulges) as straight pieces: no chord lies farther than this from its curve "
+    "[default: 0.001].",
+    Num,
+    positive,
+)
 Seed = option("--seed", "N", "Seed of the random generator: same seed, same bytes.", int)
 
 # -- grid and size fields --------------------------------------------------------------------

@@ -142,7 +142,7 @@ def test_no_entities(tmp_path):
     doc = ezdxf.new("R2010")
     p = str(tmp_path / "blank.dxf")
     doc.saveas(p)
-    with pytest.raises(InputError, match="no POINT, LINE"):
+    with pytest.raises(InputError, match="no model in the drawing: read nothing"):
         read_model(p)
 
 
@@ -163,13 +163,13 @@ def test_ezdxf_reading_gives_the_same_model(tmp_path, monkeypatch):
     doc = ezdxf.readfile(p)
     doc.saveas(str(tmp_path / "resaved.dxf"))
     calls = []
-    parse = fast.parse
-    monkeypatch.setattr(fast, "parse", lambda text: calls.append(parse(text)) or calls[-1])
+    parse = fast.parse_file
+    monkeypatch.setattr(fast, "parse_file", lambda path: calls.append(parse(path)) or calls[-1])
     for name in ("m.dxf", "resaved.dxf"):
         back = read_model(str(tmp_path / name))
         assert model_differences(m, back, GEOMETRY) == []
     assert calls[0] is not None  # the untouched file took the fast path
-    monkeypatch.setattr(fast, "parse", lambda text: None)  # force ezdxf
+    monkeypatch.setattr(fast, "parse_file", lambda path: None)  # force ezdxf
     assert model_differences(m, read_model(p), GEOMETRY) == []
 
 
