@@ -59,7 +59,7 @@ class DrawingReport:
         return [
             self.entity_line(),
             f"unit {self.unit}; merged {self.merged} end points within {self.tol:.3g} m; "
-            f"split {self.split} lines at T-junctions",
+            f"split lines at {self.split} T-junctions",
         ]
 
 

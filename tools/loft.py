@@ -17,8 +17,8 @@ HELP = (
     "file that cw-grid, cw-mesh, cw-uvmap and cw-loads read.\n\n"
     "Curves: two control-point files BOTTOM TOP (one 'x y z' per line, in sequence along "
     "the curve, both in the same direction, as exported from Rhino), or one DXF holding "
-    "both (SPLINE, POLYLINE or LINE chain; layers BOTTOM and TOP unless --bottom-layer/"
-    "--top-layer). No curves: the built-in SNHM reconstruction. Curves are B-splines by "
+    "both (SPLINE, POLYLINE, ARC or LINE chain; layers BOTTOM and TOP unless --bottom-layer/"
+    "--top-layer; in the unit of its $INSUNITS, or --units). No curves: the built-in SNHM reconstruction. Curves are B-splines by "
     "poles with clamped uniform knots. Units: m."
 )
 
@@ -72,6 +72,8 @@ def loft(
         "--segments-dxf", "PATH", "Pieces to DXF, one layer per piece.", str | None
     ) = None,
     to: opt.To = None,
+    units: opt.Units = None,
+    chord: opt.Chord = None,
     segments_xlsx: Annotated[str | None, typer.Option("--segments-xlsx", hidden=True)] = None,
 ) -> None:
     from cellwall.formats.errors import InputError
@@ -86,7 +88,8 @@ def loft(
     if segments is not None and min(segments) < 1:
         raise InputError("--segments NU NV must be positive integers")
     target = cli.resolve_output(output)
-    surface = _surface(curves or [], degree, top_law, roof_span, bottom_layer, top_layer)
+    layers = (bottom_layer, top_layer, units, chord)
+    surface = _surface(curves or [], degree, top_law, roof_span, layers)
 
     from cellwall.tools.surface.file import to_model
 
@@ -162,7 +165,8 @@ def _write_all(model, surface, target, to, dxf, pieces, segments_xlsx, segments_
         cli.info(f"wrote {p}")
 
 
-def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
+def _surface(curves, degree, top_law, roof_span, layers):
+    """The lofted surface; ``layers``: the DXF's bottom and top layers, units, chord."""
     from cellwall.formats.errors import InputError
     from cellwall.tools.surface.build import loft as build
     from cellwall.tools.surface.build import read_law
@@ -190,13 +194,15 @@ def _surface(curves, degree, top_law, roof_span, bottom_layer, top_layer):
     if len(curves) == 1 and curves[0].lower().endswith(".dxf"):
         from cellwall.tools.surface.curves import reverse, reversed_against
 
-        bottom, top = read_dxf_curves(curves[0], bottom_layer, top_layer, degree)
+        bottom, top = read_dxf_curves(curves[0], *layers[:2], degree, *layers[2:])
         for c in (bottom, top):
             if c.note:
                 cli.warn(c.note)
         if reversed_against(bottom, top):  # DXF curves have no reliable direction
             top = reverse(top)
             cli.detail("top curve reversed to run the same way as the bottom curve")
+    elif layers[2] is not None or layers[3] is not None:
+        raise InputError("--units and --chord apply to a DXF of the curves only")
     elif len(curves) == 2:
         bottom, top = read_point_file(curves[0]), read_point_file(curves[1])
     else:

@@ -316,7 +316,7 @@ def test_broken_dxf_and_two_curves_on_a_layer(tmp_path):
     junk = tmp_path / "junk.dxf"
     junk.write_text("this is not a drawing\n")
     out = tmp_path / "o.txt"
-    assert_clean_failure(run(junk, "-o", out), out, "junk.dxf", "not a readable DXF")
+    assert_clean_failure(run(junk, "-o", out), out, "junk.dxf:1:", "not a DXF file")
     doc = ezdxf.new()
     msp = doc.modelspace()
     for z in (0.0, 1.0):

@@ -63,34 +63,56 @@ def read_point_file(path: str) -> CurvePoints:
     return CurvePoints(np.array(pts, dtype=float), path, lines)
 
 
-def read_dxf_curves(
-    path: str, bottom_layer: str, top_layer: str, degree: int = 3
-) -> tuple[CurvePoints, ...]:
-    """The bottom and top curves of a DXF, each the single curve on its layer."""
-    import ezdxf
+CURVE_KINDS = ("SPLINE", "POLYLINE", "LWPOLYLINE", "LINE", "ARC", "ELLIPSE")
 
-    try:
-        doc = ezdxf.readfile(path)
-    except (OSError, ezdxf.DXFStructureError) as e:
-        raise InputError(f"not a readable DXF ({e})", path) from None
+
+def read_dxf_curves(
+    path: str,
+    bottom_layer: str,
+    top_layer: str,
+    degree: int = 3,
+    units: str | None = None,
+    chord: float | None = None,
+) -> tuple[CurvePoints, ...]:
+    """The bottom and top curves of a DXF, each the single curve on its layer, in metres
+    (``units`` overrides the drawing's ``$INSUNITS``); an ARC or ELLIPSE becomes the
+    points of its chords within ``chord`` metres (default 1 mm)."""
+    from cellwall.formats.dxf import _open
+    from cellwall.formats.dxf_drawing import CHORD_M
+    from cellwall.formats.dxf_units import check_extent, drawing_scale
+
+    doc = _open(path)
+    scale, unit = drawing_scale(doc.header.get("$INSUNITS"), units, path)
+    chord_units = (CHORD_M if chord is None else chord) / scale
     msp = doc.modelspace()
     found = {}
     layers = sorted({e.dxf.layer for e in msp})
     for role, layer in (("bottom", bottom_layer), ("top", top_layer)):
         ents = [e for e in msp if e.dxf.layer.lower() == layer.lower()]
-        ents = [e for e in ents if e.dxftype() in ("SPLINE", "POLYLINE", "LWPOLYLINE", "LINE")]
+        ents = [e for e in ents if e.dxftype() in CURVE_KINDS]
         if not ents:
             raise InputError(
-                f"no {role} curve: no SPLINE, POLYLINE or LINE on layer {layer!r} "
+                f"no {role} curve: no SPLINE, POLYLINE, ARC or LINE on layer {layer!r} "
                 f"(layers present: {', '.join(layers) or 'none'}; "
                 f"choose with --{role}-layer)",
                 path,
             )
-        found[role] = _entities_to_points(ents, path, degree)
+        found[role] = _entities_to_points(ents, path, degree, scale, chord_units)
+    both = np.vstack([found["bottom"].points, found["top"].points])
+    check_extent(float(np.linalg.norm(np.ptp(both, axis=0))), unit, path)
     return found["bottom"], found["top"]
 
 
-def _entities_to_points(ents, path: str, degree: int = 3) -> CurvePoints:
+def _entities_to_points(
+    ents, path: str, degree: int = 3, scale: float = 1.0, chord: float = 1e-3
+) -> CurvePoints:
+    """The poles of the curve ``ents`` (drawing units times ``scale``: metres)."""
+    c = _unscaled_points(ents, path, degree, scale, chord)
+    c.points = c.points * scale
+    return c
+
+
+def _unscaled_points(ents, path: str, degree: int, scale: float, chord: float) -> CurvePoints:
     kinds = {e.dxftype() for e in ents}
     if kinds != {"LINE"} and len(ents) > 1:
         names = ", ".join(f"{e.dxftype()} #{e.dxf.handle}" for e in ents[:4])
@@ -98,7 +120,9 @@ def _entities_to_points(ents, path: str, degree: int = 3) -> CurvePoints:
     e = ents[0]
     where = f"{e.dxftype()} entity #{e.dxf.handle}"
     if e.dxftype() == "SPLINE":
-        return _spline_poles(e, path, where, degree)
+        return _spline_poles(e, path, where, degree, 1e-4 / scale)
+    elif e.dxftype() in ("ARC", "ELLIPSE"):
+        pts = np.array([tuple(p) for p in e.flattening(chord)], dtype=float)
     elif e.dxftype() == "LWPOLYLINE":
         z = float(e.dxf.elevation)
         pts = np.array([(p[0], p[1], z) for p in e.get_points("xy")], dtype=float)
@@ -216,7 +240,7 @@ def reverse(curve: CurvePoints) -> CurvePoints:
     return CurvePoints(curve.points[::-1].copy(), curve.source, curve.places[::-1])
 
 
-def _spline_poles(e, path: str, where: str, degree: int) -> CurvePoints:
+def _spline_poles(e, path: str, where: str, degree: int, within: float = 1e-4) -> CurvePoints:
     """Poles of a DXF SPLINE: its control points when it is already a clamped uniform
     B-spline of ``degree``; else a least-squares refit of the exact curve (NURBS, other
     knots or degree) on clamped uniform knots, with the deviation in ``note``."""
@@ -254,11 +278,11 @@ def _spline_poles(e, path: str, where: str, degree: int) -> CurvePoints:
     while True:  # more poles until the refit is within 0.1 mm (or the samples run out)
         poles = fit_poles(t, exact, m, degree)
         dev = float(np.linalg.norm(curve_by_poles(poles, degree)(t) - exact, axis=1).max())
-        if dev < 1e-4 or 2 * m > len(t) // 8:
+        if dev < within or 2 * m > len(t) // 8:
             break
         m *= 2
     note = (
         f"{where} on layer {e.dxf.layer!r} is not a clamped uniform degree-{degree} B-spline: "
-        f"refitted with {m} poles (largest deviation {dev:.2g} m)"
+        f"refitted with {m} poles (largest deviation {dev * 1e-4 / within:.2g} m)"
     )
     return CurvePoints(poles, path, [where] * m, note)
