@@ -112,7 +112,8 @@ def _check_sections(path, zero, zval, code, values, truncated) -> None:
             raise InputError(f"unexpected {v[:30]!r} in the HEADER section", path, 2 * k + 1)
     last = 2 * len(values) + (1 if truncated else 0)
     where = f" inside section {section}" if section else ""
-    ent = _last_entity(values, code, zero, zval, len(code)) if section else ""
+    inside = section in ("ENTITIES", "BLOCKS", "OBJECTS", "TABLES")
+    ent = _last_entity(values, code, zero, zval, len(code)) if inside else ""
     raise InputError(
         f"truncated: the file ends{where}{ent} without the EOF marker", path, last or 1
     )

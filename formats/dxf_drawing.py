@@ -102,17 +102,19 @@ def _where(e) -> str:
     return f"{e.dxftype()} entity #{handle}"
 
 
-def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0) -> None:
-    """Add entity ``e`` (drawn on ``layer``) to ``c``."""
+def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0, root=None) -> None:
+    """Add entity ``e`` (drawn on ``layer``; in the block of INSERT ``root``) to ``c``."""
     t = e.dxftype()
+    root = root or e
+    where = _where(root) + ("" if root is e else f" ({t} in its block)")
     try:
         if t == "INSERT":
             if depth >= MAX_NESTING:
-                raise InputError(f"blocks nested deeper than {MAX_NESTING}", path, _where(e))
+                raise InputError(f"blocks nested deeper than {MAX_NESTING}", path, where)
             c.report.read["INSERT"] += depth == 0
             for v in e.virtual_entities():
                 vl = v.dxf.get("layer", "0")
-                _visit(v, c, path, layer if vl == "0" else vl, depth + 1)
+                _visit(v, c, path, layer if vl == "0" else vl, depth + 1, root)
             return
         if t == "POINT":
             k = c.add(e.dxf.location)
@@ -131,7 +133,7 @@ def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0) -> None:
 
                 mesh = MeshBuilder.from_polyface(e)
                 for face in mesh.faces:
-                    c.face([mesh.vertices[k] for k in face], _where(e))
+                    c.face([mesh.vertices[k] for k in face], where)
             elif any(v.dxf.get("bulge", 0) for v in e.vertices):
                 _flatten_path(e, c, layer)
             else:
@@ -140,11 +142,11 @@ def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0) -> None:
             pts = list(e.flattening(c.chord))
             c.chain(pts, layer, closed=t == "CIRCLE")
         elif t == "3DFACE":
-            c.face([v for k in range(4) if (v := e.dxf.get(f"vtx{k}")) is not None], _where(e))
+            c.face([v for k in range(4) if (v := e.dxf.get(f"vtx{k}")) is not None], where)
         elif t == "MESH":
             vs = list(e.vertices)
             for f in e.faces:
-                c.face([vs[k] for k in f], _where(e))
+                c.face([vs[k] for k in f], where)
         else:
             c.report.ignored[t] += 1
             return
@@ -152,11 +154,11 @@ def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0) -> None:
         raise
     except Exception as err:  # ezdxf raises several kinds for a damaged entity
         msg = " ".join(str(err).split()) or type(err).__name__
-        raise InputError(f"unreadable {t} ({msg})", path, _where(e)) from None
+        raise InputError(f"unreadable {t} ({msg})", path, where) from None
     if depth == 0:
         c.report.read[t] += 1
     if c.pts and not np.isfinite(c.pts[-1]).all():
-        raise InputError("non-finite coordinate", path, _where(e))
+        raise InputError("non-finite coordinate", path, where)
 
 
 def _flatten_path(e, c: _Collector, layer: str) -> None:
