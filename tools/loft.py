@@ -18,8 +18,8 @@ HELP = (
     "Curves: two control-point files BOTTOM TOP (one 'x y z' per line, in sequence along "
     "the curve, both in the same direction, as exported from Rhino), or one DXF holding "
     "both (SPLINE, POLYLINE, ARC or LINE chain; layers BOTTOM and TOP unless --bottom-layer/"
-    "--top-layer; in the unit of its $INSUNITS, or --units). No curves: the built-in SNHM reconstruction. Curves are B-splines by "
-    "poles with clamped uniform knots. Units: m."
+    "--top-layer; in the unit of its $INSUNITS, or --units). No curves: the built-in SNHM "
+    "reconstruction. Curves are B-splines by poles with clamped uniform knots. Units: m."
 )
 
 

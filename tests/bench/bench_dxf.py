@@ -36,7 +36,9 @@ def quad_model(side):
     xyz = np.column_stack([ii.ravel() * 0.75, 0.3 * np.sin(ii.ravel() / 7.0), jj.ravel() * 0.65])
     h = np.column_stack([k[:, :-1].ravel(), k[:, 1:].ravel()])
     v = np.column_stack([k[:-1, :].ravel(), k[1:, :].ravel()])
-    q = np.column_stack([k[:-1, :-1].ravel(), k[:-1, 1:].ravel(), k[1:, 1:].ravel(), k[1:, :-1].ravel()])
+    q = np.column_stack(
+        [k[:-1, :-1].ravel(), k[:-1, 1:].ravel(), k[1:, 1:].ravel(), k[1:, :-1].ravel()]
+    )
     ids = np.arange(1, side * side + 1)
     m = Model.from_arrays(ids, xyz, lines=np.concatenate([h, v]) + 1, cells=q + 1)
     tags = np.full(side * side, "", dtype=object)
