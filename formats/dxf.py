@@ -321,10 +321,13 @@ def read_dxf(
         return _scaled(fast, units, path)
     doc = _open(path)
     msp = doc.modelspace()
+    from .dxf_drawing import cellwall_layout, read_drawing, warn_lost_xdata
+
     ours = APPID in doc.appids
+    layout = ours or cellwall_layout(doc)
     entities, aids = [], 0
     for e in msp:
-        if ours and e.dxf.get("layer") in DRAWING_LAYERS:
+        if layout and e.dxf.get("layer") in DRAWING_LAYERS:
             aids += 1  # written by cellwall: outlines, texts are drawing aids
         else:
             entities.append(e)
@@ -343,10 +346,12 @@ def read_dxf(
     if ours and not entities:
         notes.append(_listing(Counter(), Counter(), aids))
         return _scaled(Model(meta=meta, provenance=prov), units, path)
-    from .dxf_drawing import read_drawing, warn_lost_xdata
-
-    model, report = read_drawing(doc, entities, path, tol, units, chord)
-    warn_lost_xdata(doc, model.xyz, path)
+    prefix = "LINES_" if layout else ""
+    model, report = read_drawing(doc, entities, path, tol, units, chord, prefix)
+    if layout:
+        warn_lost_xdata(doc, model.xyz, path, partly=any(e.has_xdata(APPID) for e in model_ents))
+    if aids:
+        report.ignored["drawing aids"] = aids
     model.meta.update(meta)
     model.provenance.extend(prov)
     notes.extend(report.lines())

@@ -19,6 +19,7 @@ merge tolerance become one node, end points on another line's interior split tha
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections import Counter
 from dataclasses import dataclass, field
@@ -50,7 +51,9 @@ class DrawingReport:
 
     def entity_line(self) -> str:
         def listing(c: Counter) -> str:
-            return ", ".join(f"{n} {k}" for k, n in sorted(c.items(), key=lambda kv: -kv[1]))
+            return ", ".join(
+                f"{n} {k}" for k, n in sorted(c.items(), key=lambda kv: (-kv[1], kv[0]))
+            )
 
         text = f"read {listing(self.read) or 'nothing'}"
         return text + (f"; ignored {listing(self.ignored)}" if self.ignored else "")
@@ -162,10 +165,31 @@ def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0, root=None) -
 
 
 def _flatten_path(e, c: _Collector, layer: str) -> None:
-    from ezdxf import path as dxfpath
+    """A 2-D polyline with bulges: each bulged segment an exact circular arc, cut into
+    chords within the chord tolerance; coordinates from the entity's OCS to the WCS."""
+    from ezdxf.math import ConstructionArc, Vec2, bulge_to_arc
 
-    p = dxfpath.make_path(e)
-    c.chain(list(p.flattening(c.chord)), layer)
+    if e.dxftype() == "LWPOLYLINE":
+        xyb = [(p[0], p[1], p[2]) for p in e.get_points("xyb")]
+        z, closed = float(e.dxf.elevation), e.closed
+    else:
+        xyb = [(*tuple(v.dxf.location)[:2], v.dxf.get("bulge", 0.0)) for v in e.vertices]
+        z, closed = float(e.dxf.elevation[2]), e.is_closed
+    if closed and len(xyb) > 1:
+        xyb.append((xyb[0][0], xyb[0][1], 0.0))
+    pts = [Vec2(xyb[0][:2])]
+    for (x0, y0, bulge), (x1, y1, _) in zip(xyb[:-1], xyb[1:], strict=True):
+        start, end = Vec2(x0, y0), Vec2(x1, y1)
+        if bulge and start != end:
+            centre, a0, a1, r = bulge_to_arc(start, end, bulge)
+            arc = ConstructionArc(centre, r, math.degrees(a0), math.degrees(a1))
+            arc_pts = [Vec2(p) for p in arc.flattening(c.chord)]
+            if (arc_pts[0] - start).magnitude > (arc_pts[-1] - start).magnitude:
+                arc_pts.reverse()  # a negative bulge runs clockwise
+            pts += arc_pts[1:-1]
+        pts.append(end)
+    ocs = e.ocs()
+    c.chain([ocs.to_wcs((p.x, p.y, z)) for p in pts], layer)
 
 
 def default_tolerance(xyz: np.ndarray) -> float:
@@ -185,12 +209,14 @@ def read_drawing(
     tol: float | None = None,
     units: str | None = None,
     chord: float | None = None,
+    section_prefix: str = "",
 ) -> tuple[Model, DrawingReport]:
     """The model drawn by ``entities`` of ``doc``, and what reading it did.
 
     ``tol`` (m): merge tolerance, default :func:`default_tolerance`; ``units``: the
     drawing unit (overrides ``$INSUNITS``); ``chord`` (m): chord tolerance of curves,
-    default :data:`CHORD_M`.
+    default :data:`CHORD_M`; ``section_prefix``: taken off layer names for sections
+    (``LINES_`` for a cellwall DXF re-saved without its XDATA).
     """
     from .clean import merge_nodes
 
@@ -220,7 +246,10 @@ def read_drawing(
         xyz,
         lines=np.asarray(c.segs, np.int64).reshape(-1, 2) + 1,
         cells=c.faces,
-        section=c.seg_layer,
+        section=[
+            s[len(section_prefix) :] if section_prefix and s.startswith(section_prefix) else s
+            for s in c.seg_layer
+        ],
     )
     model.nodes["tags"] = tags.astype(str)
     tol_m = default_tolerance(xyz) if tol is None else float(tol)
@@ -248,13 +277,24 @@ def split_t_junctions(model: Model, tol: float) -> tuple[Model, int]:
     a, b = xyz[ij[:, 0]], xyz[ij[:, 1]]
     d = b - a
     length = np.linalg.norm(d, axis=1)
+    # long lines are queried piece by piece, so that no ball holds half the drawing
+    piece = max(4.0 * float(np.median(length)), 8.0 * tol)
+    pieces = np.maximum(np.ceil(length / piece), 1).astype(np.int64)
+    owner = np.repeat(np.arange(m), pieces)
+    first = np.repeat(np.cumsum(pieces) - pieces, pieces)
+    k = np.arange(len(owner)) - first
+    f0, f1 = k / pieces[owner], (k + 1) / pieces[owner]
+    centre = a[owner] + ((f0 + f1) / 2)[:, None] * d[owner]
+    radius = length[owner] / pieces[owner] / 2 + tol
     tree = cKDTree(xyz[ends])
-    near = tree.query_ball_point((a + b) / 2, length / 2 + tol, return_sorted=False)
-    counts = np.fromiter(map(len, near), np.int64, m)
+    near = tree.query_ball_point(centre, radius, return_sorted=False)
+    counts = np.fromiter(map(len, near), np.int64, len(owner))
     if counts.sum() == 0:
         return model, 0
-    line = np.repeat(np.arange(m), counts)
+    line = np.repeat(owner, counts)
     node = ends[np.concatenate([np.asarray(v, np.int64) for v in near if v])]
+    pair = np.unique(line * len(xyz) + node)  # a node near two pieces of one line
+    line, node = pair // len(xyz), pair % len(xyz)
     keep = (node != ij[line, 0]) & (node != ij[line, 1])
     line, node = line[keep], node[keep]
     rel = xyz[node] - a[line]
@@ -299,31 +339,48 @@ def _renumbered(model: Model, n: int) -> Model:
     return model
 
 
-def warn_lost_xdata(doc, xyz: np.ndarray, path: str) -> None:
-    """Warn when a drawing looks like a cellwall DXF re-saved by a program that drops
-    XDATA (LibreCAD, ...): ids and tags are then renumbered/lost; and when such a drawing
-    is flat (every z = 0) although the model it came from was 3-D."""
-    layers = {layer.dxf.name for layer in doc.layers}
-    legend = (
-        [t.dxf.text for t in doc.modelspace().query("TEXT MTEXT") if t.dxf.layer == "LEGEND"]
-        if "LEGEND" in layers
-        else []
-    )
-    from .dxf_meta import LEGEND_MARK, header_meta
+def cellwall_layout(doc) -> bool:
+    """Whether a drawing has the layers of a model DXF cellwall writes (``NODES`` and
+    ``LINES_<section>``, or the legend mark), whatever program saved it last."""
+    from .dxf_meta import LEGEND_MARK
 
-    meta = header_meta(doc)
-    ours = any(str(t).startswith(LEGEND_MARK) for t in legend) or (
-        "NODES" in layers and any(n.startswith("LINES_") for n in layers)
-    )
-    if not ours:
-        return
-    warnings.warn(
-        f"{path}: a cellwall DXF without its CELLWALL XDATA (re-saved by another CAD "
-        "program?): ids renumbered 1.. in drawing order, node tags and sections from layers",
-        stacklevel=2,
-    )
-    space = meta.get("space") or next(
-        (str(t).split(":", 1)[1].strip() for t in legend if str(t).startswith("space:")), None
+    layers = {layer.dxf.name for layer in doc.layers}
+    if "NODES" in layers and any(n.startswith("LINES_") for n in layers):
+        return True
+    return any(str(t).startswith(LEGEND_MARK) for t in _legend(doc))
+
+
+def _legend(doc) -> list[str]:
+    return [
+        str(t.dxf.text)
+        for t in doc.modelspace().query("TEXT MTEXT")
+        if t.dxf.get("layer") == "LEGEND"
+    ]
+
+
+def warn_lost_xdata(doc, xyz: np.ndarray, path: str, partly: bool) -> None:
+    """Warn that a cellwall model DXF is read as a drawing: its CELLWALL XDATA is gone
+    (re-saved by a program that drops XDATA, e.g. LibreCAD) or, ``partly``, missing on
+    entities added by hand; ids are then renumbered. Warn too when such a drawing is flat
+    (every z = 0) although its model was 3-D (``space 3d`` in its meta or legend)."""
+    from .dxf_meta import header_meta
+
+    if partly:
+        warnings.warn(
+            f"{path}: a cellwall DXF with entities that carry no CELLWALL XDATA (added by "
+            "hand?): read as a drawing, ids renumbered 1.. in drawing order",
+            stacklevel=2,
+        )
+    else:
+        warnings.warn(
+            f"{path}: a cellwall DXF without its CELLWALL XDATA (re-saved by another CAD "
+            "program?): ids renumbered 1.. in drawing order, node tags lost, sections from "
+            "the LINES_ layers",
+            stacklevel=2,
+        )
+    legend = _legend(doc)
+    space = header_meta(doc).get("space") or next(
+        (t.split(":", 1)[1].strip() for t in legend if t.startswith("space:")), None
     )
     if space == "3d" and len(xyz) and not np.any(xyz[:, 2]):
         warnings.warn(

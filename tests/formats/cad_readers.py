@@ -112,3 +112,36 @@ def pdf_segments(pdf: bytes) -> int:
             text = m.group(1)
         n += len(re.findall(rb"\sl\s", text))
     return n
+
+
+def resaved_flat_without_xdata(dxf: Path, out: Path) -> Path:
+    """``dxf`` as a 2-D CAD program that keeps no XDATA re-saves it (what LibreCAD does to
+    a cellwall DXF: its GUI is the only way to save, so this is made with ezdxf): every
+    CELLWALL XDATA, the application id and the header's custom properties gone, every z
+    set to 0, 3DFACE and MESH entities dropped; layers, texts and polylines kept."""
+    import ezdxf
+
+    doc = ezdxf.readfile(dxf)
+    msp = doc.modelspace()
+    for e in list(msp):
+        kind = e.dxftype()
+        if kind in ("3DFACE", "MESH"):
+            msp.delete_entity(e)
+            continue
+        e.discard_xdata("CELLWALL")
+        if kind == "POINT":
+            x, y, _ = e.dxf.location
+            e.dxf.location = (x, y, 0.0)
+        elif kind == "LINE":
+            e.dxf.start = (*tuple(e.dxf.start)[:2], 0.0)
+            e.dxf.end = (*tuple(e.dxf.end)[:2], 0.0)
+        elif kind == "POLYLINE":
+            for v in e.vertices:
+                v.dxf.location = (*tuple(v.dxf.location)[:2], 0.0)
+        elif kind in ("TEXT", "MTEXT"):
+            x, y, _ = e.dxf.insert
+            e.dxf.insert = (x, y, 0.0)
+    doc.header.custom_vars.clear()
+    doc.appids.discard("CELLWALL")
+    doc.saveas(out)
+    return out
