@@ -54,11 +54,12 @@ def layer_name(section: str) -> str:
 
 
 def _esc(values) -> list[str]:
-    """Native-format escapes of ``values``, each distinct string escaped once."""
-    from .native import escape
+    """DXF-safe escapes of ``values`` (see :func:`.dxf_meta.dxf_escape`), each distinct
+    string escaped once."""
+    from .dxf_meta import dxf_escape
 
     uniq, inv = np.unique(np.asarray(values, dtype=str), return_inverse=True)
-    esc = escape(uniq.tolist())
+    esc = dxf_escape(uniq.tolist())
     return [esc[k] for k in inv.ravel().tolist()]
 
 

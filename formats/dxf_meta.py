@@ -27,10 +27,22 @@ _PROP = re.compile(
 )
 
 
-def _esc(s: str) -> str:
-    from .native import escape
+def dxf_escape(values: list[str]) -> list[str]:
+    """The native format's escapes, and ``%XX`` (UTF-8 bytes) for every character a DXF
+    string cannot hold as it is: control characters, DXF's ``^`` and ``\\`` escapes."""
+    from .native import _percent, escape
 
-    return escape([s])[0]
+    out = []
+    for s in escape(values):
+        if s.isprintable() and "^" not in s and "\\" not in s:
+            out.append(s)
+        else:
+            out.append("".join(c if c.isprintable() and c not in "^\\" else _percent(c) for c in s))
+    return out
+
+
+def _esc(s: str) -> str:
+    return dxf_escape([s])[0]
 
 
 def _unesc(s: str) -> str:

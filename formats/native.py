@@ -35,10 +35,15 @@ def escape(values: list[str]) -> list[str]:
             out.append("%2D")
         elif "%" in s or "#" in s or any(c.isspace() for c in s):
             s = s.replace("%", "%25").replace("#", "%23")
-            out.append(re.sub(r"\s", lambda m: f"%{ord(m.group()):02X}", s))
+            out.append(re.sub(r"\s", lambda m: _percent(m.group()), s))
         else:
             out.append(s)
     return out
+
+
+def _percent(ch: str) -> str:
+    """``%XX`` of each UTF-8 byte of ``ch`` (what :func:`unescape` decodes)."""
+    return "".join(f"%{b:02X}" for b in ch.encode("utf-8"))
 
 
 def unescape(col) -> np.ndarray:
