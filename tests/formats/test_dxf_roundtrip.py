@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from cellwall.formats import _dxf_fast
@@ -18,6 +18,7 @@ from cellwall.formats._samples import model_differences
 from cellwall.formats.errors import InputError
 from cellwall.formats.io import read_model, write_model
 from cellwall.formats.model import Model, Table
+from cellwall.formats.validate import check
 
 GEOMETRY = ("nodes", "lines", "cells")
 # text a user may type, and what breaks naive carriers: no-break and other spaces, line
@@ -61,6 +62,7 @@ def models(draw) -> Model:
     )
     m.meta = draw(st.dictionaries(TEXT, TEXT, max_size=4))
     m.provenance = draw(st.lists(TEXT, max_size=3))
+    assume(not check(m))  # a valid model (e.g. no zero-length line: two nodes at one place)
     return m
 
 
@@ -109,7 +111,9 @@ def test_what_dxf_cannot_carry_is_warned_about(tmp_path):
     m = Model.from_arrays([1, 2], [(0, 0, 0), (1, 0, 0)], lines=[(1, 2)])
     m.tables["supports"] = Table({"node": np.array([1]), "dofs": np.array(["111111"])})
     m.nodes["u"] = np.array([0.0, 1.0])
-    with pytest.warns(UserWarning, match="DXF does not carry nodes columns u; table supports: dropped"):
+    with pytest.warns(
+        UserWarning, match="DXF does not carry nodes columns u; table supports: dropped"
+    ):
         write_model(m, str(tmp_path / "m.dxf"))
 
 

@@ -115,6 +115,35 @@ def test_dxf_input_by_layer_gives_the_same_poles(arcs, tmp_path):
     np.testing.assert_allclose(xyz[cur["curve"] == "top"], arc_points(R2, H), atol=1e-9)
 
 
+def test_dxf_curves_in_millimetres_and_units_option(tmp_path):
+    """A DXF drawn in millimetres gives the poles in metres; --units overrides the header."""
+    import ezdxf
+
+    def drawn(insunits: int, name: str):
+        doc = ezdxf.new()
+        doc.header["$INSUNITS"] = insunits
+        msp = doc.modelspace()
+        mm = [tuple(1000 * p) for p in arc_points(R1, 0.0)]
+        msp.add_polyline3d(mm, dxfattribs={"layer": "BOTTOM"})
+        msp.add_polyline3d(
+            [tuple(1000 * p) for p in arc_points(R2, H)], dxfattribs={"layer": "TOP"}
+        )
+        doc.saveas(tmp_path / name)
+        return tmp_path / name
+
+    for args in ([drawn(4, "mm.dxf")], [drawn(0, "none.dxf"), "--units", "mm"]):
+        out = tmp_path / "o.txt"
+        r = run(*args, "-o", out)
+        assert r.returncode == 0, r.stderr
+        cur = read_model(str(out)).tables["curves"]
+        xyz = np.column_stack([cur["x"], cur["y"], cur["z"]])
+        np.testing.assert_allclose(xyz[cur["curve"] == "bottom"], arc_points(R1, 0.0), atol=1e-9)
+        np.testing.assert_allclose(xyz[cur["curve"] == "top"], arc_points(R2, H), atol=1e-9)
+    # read as metres (no unit declared): 1000 times too large, said and warned about
+    r = run(tmp_path / "none.dxf", "-o", tmp_path / "big.txt")
+    assert "taken as metres" in r.stderr and "give --units mm" in r.stderr
+
+
 def test_top_law_imposes_heights_along_the_plan_length(tmp_path):
     bottom = write_points(tmp_path / "b.txt", arc_points(60.0, 0.0, 40, math.pi))
     top = write_points(tmp_path / "t.txt", arc_points(62.0, 20.0, 40, math.pi))
