@@ -107,6 +107,14 @@ def bad_spline(doc, msp):
 
 
 T = cellwall_text()
+
+
+def edited(old: str, new: str) -> bytes:
+    """The cellwall DXF ``T`` with the first ``old`` replaced by ``new``."""
+    assert old in T, old
+    return T.replace(old, new, 1).encode()
+
+
 G = drawing(frame)
 
 # (case id, input bytes or builder of tmp, extra arguments, expected place pattern or
@@ -236,41 +244,37 @@ CASES = [
     ("unusable SPLINE", drawing(bad_spline), [], re.compile(r"SPLINE entity #\w+"), ["SPLINE"]),
     (
         "cellwall id is text",
-        T.replace("1000\nline\n1071\n4\n", "1000\nline\n1071\nfour\n", 1).encode(),
+        edited("1000\nline\n1071\n4\n", "1000\nline\n1071\nfour\n"),
         [],
         re.compile(r"\d+"),
         ["four"],
     ),
     (
         "cellwall line names a missing node",
-        T.replace(
-            "1000\nline\n1071\n1\n1071\n10\n", "1000\nline\n1071\n1\n1071\n777\n", 1
-        ).encode(),
+        edited("1000\nline\n1071\n1\n1071\n10\n", "1000\nline\n1071\n1\n1071\n777\n"),
         [],
         re.compile(r"LINE entity #[0-9A-F]+"),
         ["777"],
     ),
     (
         "cellwall duplicate node id",
-        T.replace("1000\nnode\n1071\n11\n", "1000\nnode\n1071\n10\n", 1).encode(),
+        edited("1000\nnode\n1071\n11\n", "1000\nnode\n1071\n10\n"),
         [],
         re.compile(r"POINT entity #[0-9A-F]+"),
         ["10"],
     ),
     (
         "cellwall cell names a missing node",
-        T.replace(
-            "1000\ncell\n1071\n50\n1070\n3\n1071\n21\n",
-            "1000\ncell\n1071\n50\n1070\n3\n1071\n5\n",
-            1,
-        ).encode(),
+        edited(
+            "1000\ncell\n1071\n50\n1070\n3\n1071\n21\n", "1000\ncell\n1071\n50\n1070\n3\n1071\n5\n"
+        ),
         [],
         re.compile(r"face entity #[0-9A-F]+"),
         ["5"],
     ),
     (
         "cellwall unknown record kind",
-        T.replace("1000\nnode\n1071\n11\n", "1000\nknot\n1071\n11\n", 1).encode(),
+        edited("1000\nnode\n1071\n11\n", "1000\nknot\n1071\n11\n"),
         [],
         re.compile(r"POINT entity #[0-9A-F]+"),
         ["knot"],
