@@ -33,10 +33,11 @@ register(
     Carrier(
         "dxf",
         (".dxf",),
-        "CAD: nodes, lines (a layer per section), cells, ids and tags in XDATA",
+        "CAD: nodes, lines (a layer per section), cells, ids and tags in XDATA, meta and "
+        "provenance in the header; drawings from CAD programs too",
         read="cellwall.formats.dxf:read_dxf",
         write="cellwall.formats.dxf:write_dxf",
-        read_options=("tol",),
+        read_options=("tol", "units", "chord", "notes"),
     )
 )
 register(
