@@ -539,6 +539,24 @@ class _Sheet:
                     self.place(self.col[base], 1),
                 )
 
+    def named(self, r: int, row: tuple, base: str, names, sheet: str) -> str:
+        """The cell's text if it names a row of ``sheet`` (one of ``names``)."""
+        v = self.get(r, row, base)
+        if v not in names:
+            raise InputError(
+                f"{base.lower()} {v!r} is not on {sheet}", self.path, self.where(r, base)
+            )
+        return v
+
+    def one_of(self, r: int, row: tuple, base: str, allowed: tuple[str, ...], what: str) -> str:
+        """The one of ``allowed`` the cell names (in any letter case), else an error saying
+        ``what``."""
+        v = self.get(r, row, base)
+        low = [a.lower() for a in allowed]
+        if str(v).lower() not in low:
+            raise InputError(f"{base} {v!r}: {what}", self.path, self.where(r, base))
+        return allowed[low.index(str(v).lower())]
+
     def get(self, r: int, row: tuple, base: str, kind: str = "str", required: bool = True):
         k = self.col.get(base)
         v = row[k] if k is not None and k < len(row) else None
@@ -612,23 +630,16 @@ def read_saf(path: str) -> Model:
 
 
 def _check_model_sheet(rows: list[tuple], path: str) -> None:
+    required = {"System of units": "Metric", "Global coordinate system": "Z vertical"}
     for k, r in enumerate(rows):
-        if r and r[0] == "System of units":
-            v = r[1] if len(r) > 1 else None
-            if str(v).strip().lower() != "metric":
-                raise InputError(
-                    f"System of units is {v!r}; this reader takes Metric SAF",
-                    path,
-                    f"sheet 'Model' cell B{k + 1}",
-                )
-        if r and r[0] == "Global coordinate system":
-            v = r[1] if len(r) > 1 else None
-            if str(v).strip().lower() != "z vertical":
-                raise InputError(
-                    f"Global coordinate system is {v!r}; this reader takes Z vertical",
-                    path,
-                    f"sheet 'Model' cell B{k + 1}",
-                )
+        want = required.get(r[0]) if r else None
+        if want is None:
+            continue
+        v = r[1] if len(r) > 1 else None
+        if str(v).strip().lower() != want.lower():
+            raise InputError(
+                f"{r[0]} is {v!r}; this reader takes {want}", path, f"sheet 'Model' cell B{k + 1}"
+            )
 
 
 def _model_from(sheets: dict[str, _Sheet], path: str) -> Model:
@@ -667,11 +678,7 @@ def _model_from(sheets: dict[str, _Sheet], path: str) -> Model:
     srows = []
     for r, row in sh.rows:
         name = sh.get(r, row, "Name")
-        mat = sh.get(r, row, "Material")
-        if mat not in mat_names:
-            raise InputError(
-                f"material {mat!r} is not on StructuralMaterial", path, sh.where(r, "Material")
-            )
+        mat = sh.named(r, row, "Material", mat_names, "StructuralMaterial")
         ctype = sh.get(r, row, "Cross-section type")
         shape = sh.get(r, row, "Shape")
         if ctype != "Parametric" or shape != "Box":
@@ -728,13 +735,7 @@ def _model_from(sheets: dict[str, _Sheet], path: str) -> Model:
     lrows = []
     for r, row in sh.rows:
         lid = _ref_id(sh.get(r, row, "Name"), "B", sh, r, "Name")
-        sec = sh.get(r, row, "Cross section")
-        if sec not in sec_names:
-            raise InputError(
-                f"cross section {sec!r} is not on StructuralCrossSection",
-                path,
-                sh.where(r, "Cross section"),
-            )
+        sec = sh.named(r, row, "Cross section", sec_names, "StructuralCrossSection")
         ends = [p.strip() for p in sh.get(r, row, "Nodes").split(";")]
         if len(ends) != 2 or sh.get(r, row, "Segments") != "Line":
             raise InputError(
@@ -821,13 +822,7 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
             name = sh.get(r, row, "Name")
             action = sh.get(r, row, "Action type")
             ltype = sh.get(r, row, "Load type")
-            group = sh.get(r, row, "Load group")
-            if group not in kind_of_group:
-                raise InputError(
-                    f"load group {group!r} is not on StructuralLoadGroup",
-                    path,
-                    sh.where(r, "Load group"),
-                )
+            sh.named(r, row, "Load group", kind_of_group, "StructuralLoadGroup")
             kind = {
                 "Permanent": "dead",
                 "Accidental": "accidental",
@@ -848,13 +843,7 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
             if ltype == "Self weight":
                 grav.append(name)
     if names:
-        tables["cases"] = Table(
-            {
-                "name": np.array(names, str),
-                "kind": np.array(kinds, str),
-                "title": np.array(titles, str),
-            }
-        )
+        tables["cases"] = ex.cases_from(names, kinds, titles)
     if grav:
         n = len(grav)
         tables["gravity"] = Table(
@@ -868,28 +857,15 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
     known = set(names)
 
     def case(sh: _Sheet, r: int, row: tuple) -> str:
-        c = sh.get(r, row, "Load case")
-        if c not in known:
-            raise InputError(
-                f"load case {c!r} is not on StructuralLoadCase", path, sh.where(r, "Load case")
-            )
-        return c
+        return sh.named(r, row, "Load case", known, "StructuralLoadCase")
 
     if "StructuralPointAction" in sheets:
         sh = sheets["StructuralPointAction"]
         acc: dict[tuple[str, int], np.ndarray] = {}
         for r, row in sh.rows:
-            if sh.get(r, row, "Force action") != "In node":
-                raise InputError(
-                    "this reader knows point actions 'In node'", path, sh.where(r, "Force action")
-                )
-            if sh.get(r, row, "Coordinate system") != "Global":
-                raise InputError(
-                    "this reader knows Global point actions", path, sh.where(r, "Coordinate system")
-                )
-            d = sh.get(r, row, "Direction")
-            if d not in ("X", "Y", "Z"):
-                raise InputError(f"Direction {d!r}: X, Y or Z", path, sh.where(r, "Direction"))
+            sh.one_of(r, row, "Force action", ("In node",), "this reader knows 'In node' ones")
+            sh.one_of(r, row, "Coordinate system", ("Global",), "this reader knows Global ones")
+            d = sh.one_of(r, row, "Direction", ("X", "Y", "Z"), "X, Y or Z")
             node = _ref_id(sh.get(r, row, "Reference node"), "N", sh, r, "Reference node")
             a = acc.setdefault((case(sh, r, row), node), np.zeros(6))
             a["XYZ".index(d)] += sh.get(r, row, "Value", "float")
@@ -930,14 +906,9 @@ def _read_loads(sheets: dict[str, _Sheet], tables: dict[str, Table], path: str) 
                     path,
                     sh.where(r, "Start point"),
                 )
-            axes = sh.get(r, row, "Coordinate system").lower()
-            if axes not in ("global", "local"):
-                raise InputError(
-                    "Coordinate system: Global or Local", path, sh.where(r, "Coordinate system")
-                )
-            d = sh.get(r, row, "Direction")
-            if d not in ("X", "Y", "Z"):
-                raise InputError(f"Direction {d!r}: X, Y or Z", path, sh.where(r, "Direction"))
+            cs = ("Global", "Local")
+            axes = sh.one_of(r, row, "Coordinate system", cs, "Global or Local").lower()
+            d = sh.one_of(r, row, "Direction", ("X", "Y", "Z"), "X, Y or Z")
             line = _ref_id(sh.get(r, row, "Member"), "B", sh, r, "Member")
             a = lacc.setdefault((case(sh, r, row), line, axes), np.zeros(3))
             a["XYZ".index(d)] += sh.get(r, row, "Value 1", "float")

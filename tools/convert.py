@@ -21,18 +21,21 @@ HELP = (
 )
 
 
+Merge = opt.option(
+    "--merge",
+    "TOL",
+    "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
+    "DXF without ids always merges (default 1e-6 of the drawing's bounding-box diagonal).",
+    float | None,
+    opt.non_negative,
+)
+
+
 @cli.command(app, HELP)
 def convert(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    merge: opt.option(
-        "--merge",
-        "TOL",
-        "Merge nodes closer than TOL metres and drop duplicate lines/cells (thesis 7.1). Reading a "
-        "DXF without ids always merges (default 1e-6 of the drawing's bounding-box diagonal).",
-        float | None,
-        opt.non_negative,
-    ) = None,
+    merge: Merge = None,
     units: opt.Units = None,
     chord: opt.Chord = None,
 ) -> None:

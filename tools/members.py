@@ -26,69 +26,67 @@ passing uniform start never gets heavier. Criteria (--criteria): von Mises <= --
 global one: the thinnest candidate is raised until it passes), under --case (ULS); add
 'deflection' for span / --deflection-ratio under SLS. Writes the sized and re-analysed
 model; --report writes a workbook with groups, weights, utilisation histogram and
-iterations; --dxf a drawing with a layer and colour per thickness group."""
+iterations; --dxf a drawing with a layer and colour per thickness group. --lower-bound
+also sizes every line on its own, continuously between the thinnest and thickest
+candidate (a fully stressed design with buckling and deflection), and the 3, 4 and
+6-group designs over that range: the report says how much heavier each is."""
+
+
+Method = opt.choose("--method", "stress|region|zone|line", "How lines are grouped (see above).")
+Thicknesses = opt.option(
+    "--thicknesses", "MM,...", "Candidate wall thicknesses in mm, comma separated.", str
+)
+Uniform = opt.flag("--uniform", "Design principle of 7.7: reduce a uniform section (D/t fixed).")
+Criteria = opt.option(
+    "--criteria", "KEY,...", "Criteria sized against: stress, buckling, deflection, ...", str
+)
+MaxIter = opt.count(
+    "--max-iter", "Most sizing rounds (each re-analyses the wall) before a criterion is raised."
+)
+Regions = opt.count("--regions", "Number of regions for --method region.")
+RegionAxis = opt.choose("--region-axis", "z|u|x|y", "Region bands along this axis.")
+StartCandidate = opt.flag(
+    "--start-candidate/--no-start-candidate",
+    "Keep the start thickness (--t or the model's) as a candidate, so a passing uniform start "
+    "never gets heavier; --no-start-candidate: only --thicknesses (the thesis's groups).",
+)
+MatchWeight = opt.path(
+    "--match-weight",
+    "Uniform section of the same D whose steel weight equals that of a solved MODEL (thesis "
+    "7.5: comparisons at equal self-weight); then re-analyse.",
+    "MODEL",
+)
+LowerBound = opt.flag(
+    "--lower-bound",
+    "Also the fully stressed continuous sizing (a lower bound) and the 3, 4, 6-group "
+    "designs, and how much heavier each is than the bound.",
+)
+GroupDxf = opt.path("--dxf", "Also write a DXF with a layer per thickness group.")
+
+
+Case = opt.option("--case", "CASE", "Design case or combination.", str)
 
 
 @cli.command(app, HELP)
 def members(
     input: opt.Input = "-",
     io: dict = opt.IO,
-    method: opt.option(
-        "--method",
-        "stress|region|zone|line",
-        "How lines are grouped (see above).",
-        str,
-        opt.choice("stress", "region", "zone", "line"),
-    ) = "stress",
-    thicknesses: opt.option(
-        "--thicknesses", "MM,...", "Candidate wall thicknesses in mm, comma separated.", str
-    ) = "24,18,14,8",
-    uniform: opt.option(
-        "--uniform", None, "Design principle of 7.7: reduce a uniform section (D/t fixed).", bool
-    ) = False,
+    method: Method = "stress",
+    thicknesses: Thicknesses = "24,18,14,8",
+    uniform: Uniform = False,
     section: dict = opt.SECTION,
     limits: dict = opt.CRITERIA,
-    criteria: opt.option(
-        "--criteria", "KEY,...", "Criteria sized against: stress, buckling, deflection, ...", str
-    ) = "stress,buckling",
-    case: opt.option("--case", "CASE", "Design case or combination.", str) = "ULS",
-    max_iter: opt.option(
-        "--max-iter",
-        "N",
-        "Most sizing rounds (each re-analyses the wall) before a criterion is raised.",
-        int,
-        opt.at_least_one,
-    ) = 10,
-    regions: opt.option(
-        "--regions", "N", "Number of regions for --method region.", int, opt.at_least_one
-    ) = 3,
-    region_axis: opt.option(
-        "--region-axis",
-        "z|u|x|y",
-        "Region bands along this axis.",
-        str,
-        opt.choice("z", "u", "x", "y"),
-    ) = "z",
-    stress: opt.Stress = "thin-walled",
-    start_candidate: opt.option(
-        "--start-candidate/--no-start-candidate",
-        None,
-        "Keep the start thickness (--t or the model's) as a candidate, so a passing uniform "
-        "start never gets heavier; --no-start-candidate: only --thicknesses (the thesis's "
-        "groups).",
-        bool,
-    ) = True,
-    match_weight: opt.option(
-        "--match-weight",
-        "MODEL",
-        "Uniform section of the same D whose steel weight equals that of a solved MODEL (thesis "
-        "7.5: comparisons at equal self-weight); then re-analyse.",
-        str | None,
-    ) = None,
+    criteria: Criteria = "stress,buckling",
+    case: Case = "ULS",
+    max_iter: MaxIter = 10,
+    regions: Regions = 3,
+    region_axis: RegionAxis = "z",
+    convention: opt.Stress = "thin-walled",
+    start_candidate: StartCandidate = True,
+    match_weight: MatchWeight = None,
+    lower_bound: LowerBound = False,
     report: opt.Report = None,
-    dxf: opt.option(
-        "--dxf", "PATH", "Also write a DXF with a layer per thickness group.", str | None
-    ) = None,
+    dxf: GroupDxf = None,
 ) -> None:
     output, from_, to = io["output"], io["from_"], io["to"]
     import numpy as np
@@ -122,7 +120,7 @@ def members(
         max_iter=max_iter,
         regions=regions,
         region_axis=region_axis,
-        convention="gsa" if stress == "gsa" else "thin_walled",
+        convention=convention,
         criteria=chosen,
         start_candidate=start_candidate,
     )
@@ -181,8 +179,11 @@ def members(
     cli.info("groups:\n" + R.groups_text(groups))
     cli.info("summary:\n" + R.summary_text(out.tables["summary"]))
     cli.info("criteria:\n" + R.criteria_text(crit))
+    lower = (
+        _lower_bound(model, default, settings, cands, A.steel_weight(an)) if lower_bound else None
+    )
     if report:
-        sheets = R.members_tables(groups, iterations, an, case, allowable)
+        sheets = R.members_tables(groups, iterations, an, case, allowable, lower)
         cli.save_tables(sheets, report, "the design report (--report)")
     if dxf:
         R.write_group_dxf(out, thickness, dxf)
@@ -196,6 +197,26 @@ def _log(it, bar) -> None:
         f"iteration {it.number}: {it.weight:.1f} t, max vM {it.max_von_mises:.1f} MPa, "
         f"buckling {it.buckling:.2f}, {it.changed} lines changed"
     )
+
+
+def _lower_bound(model, default, settings, cands, weight: float):
+    from .design import fsd
+    from .design import report as R
+
+    res, table = fsd.lower_bound(
+        model, default, settings, (min(cands), max(cands)), {"this design": weight}
+    )
+    if res.converged and not res.note:
+        state = "converged: every criterion within 0.1 % of its limit"
+    else:
+        state = "converged" if res.converged else "stopped at the iteration cap"
+    cli.info(
+        f"lower bound (fully stressed, {len(res.iterations)} analyses, {state}"
+        + (f"; {res.note}" if res.note else "")
+        + "):\n"
+        + R.lower_bound_text(table)
+    )
+    return table
 
 
 def _thicknesses(text: str) -> tuple[float, ...]:
