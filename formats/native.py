@@ -15,6 +15,15 @@ import numpy as np
 from .errors import InputError
 from .model import Model, Ragged, Table
 from .schema import kind_of, missing_columns, unit_of
+from .strings import (
+    TOKEN_ESC,
+    escape,
+    escape_line,
+    escape_token,
+    unescape,
+    unescape_line,
+    unescape_token,
+)
 from .validate import require_valid
 
 MAGIC = "cellwall-model"
@@ -23,84 +32,7 @@ HEADER_RE = re.compile(r"^\[([A-Za-z_][A-Za-z0-9_]*)\](?:[ \t]+(\S+))?[ \t]*\r?$
 TEXT_SECTIONS = ("meta", "provenance")
 _HAS_GAPS = re.compile(r"^[ \t]*(#|\r?$)", re.M)
 _GAP_START = re.compile(r"\n[ \t\r\n#]")
-
-
-# -- string escaping -----------------------------------------------------------------------
-# a character a token cannot hold: white space, control characters, the escape and comment marks
-_TOKEN_ESC = re.compile(r"[%#\s\x00-\x1f\x7f]")
-# in a line of text (a meta value, a provenance line) single spaces between words stay
-_LINE_ESC = re.compile(r"[%\x00-\x1f\x7f]|(?! )\s|^ | \Z|(?<= ) ")
 _NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-
-
-def _pct(ch: str) -> str:
-    """``%XX`` for every UTF-8 byte of ``ch``."""
-    return "".join(f"%{b:02X}" for b in ch.encode("utf-8", "surrogatepass"))
-
-
-def _is_number(s: str) -> bool:
-    try:
-        float(s)
-    except ValueError:
-        return False
-    return True
-
-
-def escape_token(s: str, number_like: bool = False) -> str:
-    """One text value as a token: ``-`` for empty, ``%XX`` (UTF-8) for white space,
-    control characters, ``%`` and ``#``, and for a leading ``[`` (a header line); with
-    ``number_like`` the first character of a text that reads as a number too."""
-    if s == "":
-        return "-"
-    if s == "-":
-        return "%2D"
-    t = _TOKEN_ESC.sub(lambda m: _pct(m.group()), s)
-    if t[0] == "[" or (number_like and _is_number(t)):
-        t = _pct(t[0]) + t[1:]
-    return t
-
-
-def escape(values: list[str], number_like: bool = False) -> list[str]:
-    return [escape_token(s, number_like) for s in values]
-
-
-def escape_line(s: str, start: bool = False) -> str:
-    """A line of free text: ``%``, control characters, white space other than single
-    spaces between words escaped; with ``start`` (the text begins the line) a leading
-    ``[`` or ``#`` too, and ``-`` for the empty text."""
-    t = _LINE_ESC.sub(lambda m: _pct(m.group()), str(s))
-    if start:
-        if t == "":
-            return "-"
-        if t == "-" or t[0] in "[#":
-            t = _pct(t[0]) + t[1:]
-    return t
-
-
-def unescape_line(s: str, start: bool = False) -> str:
-    from urllib.parse import unquote
-
-    if start and s == "-":
-        return ""
-    return unquote(s) if "%" in s else s
-
-
-def unescape_token(s: str) -> str:
-    from urllib.parse import unquote
-
-    return "" if s == "-" else unquote(s) if "%" in s else s
-
-
-def unescape(col) -> np.ndarray:
-    """Tokens -> strings: ``-`` is empty, ``%XX`` escapes decoded (UTF-8)."""
-    col = list(col)
-    special = {u for u in set(col) if u == "-" or "%" in u}
-    if special:
-        from urllib.parse import unquote
-
-        table = {u: ("" if u == "-" else unquote(u)) for u in special}
-        col = [table.get(u, u) for u in col]
-    return np.array(col, dtype=str) if col else np.zeros(0, dtype="<U1")
 
 
 # -- writing -------------------------------------------------------------------------------
@@ -125,7 +57,7 @@ def _check_names(name: str, names: list[str]) -> None:
     if not _NAME_RE.match(name) or name in ("end", *TEXT_SECTIONS):
         raise ValueError(f"table name {name!r} cannot be written (letters, digits, _)")
     for c in names:
-        if not c or _TOKEN_ESC.search(c) or c[0] == "[":
+        if not c or TOKEN_ESC.search(c) or c[0] == "[":
             raise ValueError(f"[{name}] column name {c!r} cannot be written (no spaces, #, %)")
 
 
