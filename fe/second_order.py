@@ -135,12 +135,21 @@ def second_order(
         )
     res = linear
     changes: list[float] = []
+    symbolic = st.fac.symbolic
     for it in range(1, max_iter + 1):
         kg = element_geometric_stiffness(es, res, geometric)
         A = (st.K + assemble(es, dm, k_local=kg)).tocsc()
         A.sort_indices()
-        fac = factorize(A, backend=st.backend, preordered=(st.ordering == "nd"))
-        if fac.singular:
+        fac = factorize(
+            A,
+            backend=st.backend,
+            preordered=(st.ordering == "nd"),
+            blocks=st.blocks,
+            symbolic=symbolic,
+        )
+        symbolic = fac.symbolic  # the pattern of K + Kg stays from one iterate to the next
+        # a Cholesky that fails (fallback) means K + Kg is not positive definite
+        if fac.singular or fac.fallback:
             raise SecondOrderError(
                 f"{load}: the second-order stiffness is singular or not positive definite at "
                 f"iteration {it} (the load reaches the critical load)"

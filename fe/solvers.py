@@ -1,11 +1,20 @@
 """Sparse factorisation of the free-DOF stiffness matrix.
 
-Backends: ``"superlu"`` (scipy ``splu`` in symmetric mode: MMD on A+A^T,
-diagonal pivoting, SymmetricMode), ``"cholmod"`` (scikit-sparse, if
-importable), ``"pardiso"`` (pypardiso, if importable). ``"auto"`` takes
-CHOLMOD, then PARDISO, then SuperLU. With ``pivots=True`` SuperLU and
+Backends: ``"multifrontal"`` (the supernodal Cholesky of
+:mod:`cellwall.fe.multifrontal` on the blocks of a nested dissection; numpy
+and scipy's LAPACK only, always installed), ``"superlu"`` (scipy ``splu`` in
+symmetric mode: MMD on A+A^T, diagonal pivoting, SymmetricMode),
+``"cholmod"`` (scikit-sparse, if importable), ``"pardiso"`` (pypardiso, if
+importable). ``"auto"`` takes CHOLMOD if installed, else the multifrontal
+Cholesky when the DOFs come in nested-dissection blocks, else SuperLU (see
+docs/solvers.md for the measurements behind this choice). The multifrontal
+Cholesky needs a positive definite matrix: when a pivot is not positive
+(a mechanism, or K + Kg past a critical load) the matrix is factorised
+again with SuperLU, which also factors indefinite matrices, and
+``Factorization.fallback`` says why. With ``pivots=True`` SuperLU and
 CHOLMOD also return the pivots as ``pivot_ratio`` = diag(K)_i / pivot_i
-(Nastran MAXRATIO style); this copies the factor and costs time.
+(Nastran MAXRATIO style); this copies the factor and costs time. The
+multifrontal Cholesky always returns them (they cost nothing there).
 """
 
 from __future__ import annotations
@@ -19,10 +28,16 @@ from .errors import SolverMemoryError
 __all__ = ["Factorization", "factorize", "available_backends"]
 
 
+BACKENDS = ("multifrontal", "superlu", "cholmod", "pardiso")
+
+
 def available_backends() -> list[str]:
+    """Installed backends, the one ``"auto"`` takes first (SuperLU stands in for
+    the multifrontal Cholesky when no nested-dissection blocks are given)."""
     out = []
     if importlib.util.find_spec("sksparse") is not None:
         out.append("cholmod")
+    out.append("multifrontal")
     if importlib.util.find_spec("pypardiso") is not None:
         out.append("pardiso")
     out.append("superlu")
@@ -34,7 +49,10 @@ class Factorization:
 
     ``solve(b)`` for b (nf,) or (nf, k); ``backend`` names what ran;
     ``pivot_ratio`` (nf,) diag(K)/pivot per DOF (NaN if not available);
-    ``singular`` is True when the factorisation itself reported singularity.
+    ``singular`` is True when the factorisation itself reported singularity;
+    ``fallback`` says why another backend than the one asked for ran (else "");
+    ``symbolic``: the multifrontal block structure, reusable for a matrix of the
+    same pattern (``factorize(..., symbolic=fac.symbolic)``).
     """
 
     def __init__(self, K, backend: str):
@@ -42,6 +60,8 @@ class Factorization:
         self.backend = backend
         self.pivot_ratio = np.full(K.shape[0], np.nan)
         self.singular = False
+        self.fallback = ""
+        self.symbolic = None
         self._solve = None
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -102,6 +122,27 @@ def _cholmod(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
         fac.pivot_ratio = ratio
 
 
+def _multifrontal(K, fac: Factorization, blocks, symbolic) -> bool:
+    """Factorise with the multifrontal Cholesky; False if a pivot is not positive."""
+    from .multifrontal import Cholesky, NotPositiveDefiniteError, analyse
+
+    K = K.tocsc()
+    if not K.has_sorted_indices:
+        K.sort_indices()
+    if symbolic is None or not symbolic.matches(K):
+        symbolic = analyse(K, blocks)
+    fac.symbolic = symbolic
+    try:
+        ch = Cholesky(K, symbolic)
+    except NotPositiveDefiniteError as exc:
+        fac.fallback = f"not positive definite (pivot at DOF {exc.dof})"
+        return False
+    fac._solve = ch.solve
+    d = np.abs(K.diagonal())
+    fac.pivot_ratio = d / np.maximum(ch.pivots, np.finfo(float).tiny)
+    return True
+
+
 def _pardiso(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
     import pypardiso
 
@@ -116,9 +157,20 @@ def _pardiso(K, fac: Factorization, pivots: bool, preordered: bool) -> None:
 
 
 def factorize(
-    K, backend: str = "auto", pivots: bool = False, preordered: bool = False
+    K,
+    backend: str = "auto",
+    pivots: bool = False,
+    preordered: bool = False,
+    blocks: np.ndarray | None = None,
+    symbolic=None,
 ) -> Factorization:
     """Factorise the free-DOF stiffness K (scipy sparse, symmetric).
+
+    blocks: boundaries (b+1,) of the nested-dissection blocks of the DOF
+    numbering (:func:`cellwall.fe.ordering.dissection_blocks`, in DOFs) for
+    the multifrontal Cholesky, which "auto" takes when they are given (and
+    CHOLMOD is not installed); symbolic: a block structure from an earlier
+    factorisation of the same pattern, reused when it matches.
 
     preordered: K is already numbered in a fill-reducing order (see
     :mod:`cellwall.fe.ordering`), so SuperLU and CHOLMOD keep it
@@ -132,11 +184,22 @@ def factorize(
     """
     if backend == "auto":
         backend = available_backends()[0]
+        if backend == "multifrontal" and blocks is None and symbolic is None:
+            backend = "superlu"
+    if backend == "multifrontal" and blocks is None and symbolic is None:
+        raise ValueError("backend 'multifrontal' needs the DOF blocks of a nested dissection")
     impl = {"superlu": _superlu, "cholmod": _cholmod, "pardiso": _pardiso}.get(backend)
-    if impl is None:
-        raise ValueError(f"unknown backend {backend!r}; use auto, superlu, cholmod or pardiso")
+    if impl is None and backend != "multifrontal":
+        raise ValueError(f"unknown backend {backend!r}; use auto, {', '.join(BACKENDS)}")
     fac = Factorization(K, backend)
     try:
+        if backend == "multifrontal":
+            if _multifrontal(K, fac, blocks, symbolic):
+                return fac
+            # not positive definite: SuperLU factors it (indefinite or singular) and the
+            # stability checks name the DOFs
+            fac.backend = "superlu"
+            impl = _superlu
         impl(K, fac, pivots, preordered)
     except MemoryError as exc:
         raise SolverMemoryError(

@@ -40,6 +40,10 @@ from .warping import warping_matrix
 
 __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
 
+#: leaf size (nodes) of the nested dissection for the multifrontal Cholesky; measured
+#: fastest of 16, 24, 32, 48 on the 117k-DOF lattice (docs/solvers.md)
+MULTIFRONTAL_LEAF = 24
+
 
 @dataclass
 class CaseResult:
@@ -134,8 +138,10 @@ class LinearStatic:
     the nodes (:mod:`cellwall.fe.ordering`) and the backend keeps that order;
     ``ordering="backend"`` leaves ordering to the backend (SuperLU: MMD on
     A^T + A; CHOLMOD: its default, AMD/METIS); ``"auto"`` (default) takes
-    "nd" for SuperLU and PARDISO and "backend" for CHOLMOD, the faster
-    choices measured on the lattice benchmark; ``solve_case(case)``
+    "nd" for the multifrontal Cholesky, SuperLU and PARDISO and "backend"
+    for CHOLMOD, the faster choices measured on the lattice benchmark (the
+    multifrontal Cholesky orders by "nd" in either case: its blocks are the
+    leaves and separators, ``blocks``); ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
     Sections with a warping constant add the warping stiffness of
     :mod:`cellwall.fe.warping` (``Kw``, over all 6n DOFs, else None).
@@ -157,14 +163,19 @@ class LinearStatic:
         self.frame = frame
         if backend == "auto":
             backend = available_backends()[0]
-        if ordering == "auto":
+        if ordering == "auto" or (backend == "multifrontal" and ordering == "backend"):
+            # the multifrontal Cholesky's own ordering is the nested dissection
             ordering = "backend" if backend == "cholmod" else "nd"
         self.ordering = ordering
         self.es: ElementSet = element_set(frame)
+        self.blocks: np.ndarray | None = None  # DOF blocks of the nested dissection
         if ordering == "nd":
-            from .ordering import nested_dissection
+            from .ordering import dissection_blocks, dof_blocks
 
-            self.dm: DofMap = dof_map(frame, nested_dissection(frame.nodes, frame.elements))
+            leaf = MULTIFRONTAL_LEAF if backend == "multifrontal" else 48
+            order, starts = dissection_blocks(frame.nodes, frame.elements, leaf)
+            self.dm: DofMap = dof_map(frame, order)
+            self.blocks = dof_blocks(self.dm.free, order, starts)
         elif ordering == "backend":
             self.dm = dof_map(frame)
         else:
@@ -193,7 +204,11 @@ class LinearStatic:
         t1 = time.perf_counter()
         check_before_factorization(frame, self.dm, self.K)
         self.fac: Factorization = factorize(
-            self.K, backend=backend, pivots=pivots, preordered=(ordering == "nd")
+            self.K,
+            backend=backend,
+            pivots=pivots,
+            preordered=(ordering == "nd"),
+            blocks=self.blocks,
         )
         self.strict = strict
         if check or self.fac.singular:
@@ -357,7 +372,7 @@ def solve_static(
 ) -> StaticResults:
     """Assemble, factorise once, solve every load case and combination of ``frame``.
 
-    backend: "auto" | "superlu" | "cholmod" | "pardiso"; pivots: add the
+    backend: "auto" | "multifrontal" | "superlu" | "cholmod" | "pardiso"; pivots: add the
     pivot-ratio mechanism test (slower); ordering: "auto" | "nd" | "backend"
     (see LinearStatic). Raises UnstableModelError,
     GeometryError, SolverMemoryError.

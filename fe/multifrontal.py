@@ -1,0 +1,216 @@
+"""Supernodal sparse Cholesky K = L L^T over blocks of consecutive DOFs.
+
+The free DOFs are split into blocks of consecutive numbers (the leaves and
+separators of a nested dissection, :func:`cellwall.fe.ordering.nested_dissection`,
+in elimination order). Each block is factorised as a dense panel with LAPACK
+(``potrf``, ``trsm``, ``syrk`` through scipy) in a multifrontal sweep: the
+front of a block holds its own DOFs and the later DOFs its columns reach
+(``struct``); its Schur complement is added into the front of its parent, the
+block holding its first later DOF. The block structure is exact for dense
+blocks whatever the partition; a good ordering only makes it small.
+
+The symbolic part (:class:`Symbolic`: fronts, parents, index maps) depends on
+the sparsity pattern only and is reused by :meth:`Cholesky.refactor` when
+only the values change (re-analyses with new member sizes). Memory: the
+factor stores sum(m_b * p_b) floats (m_b front size, p_b block size) plus
+indices; the update matrices waiting for their parent are freed as
+soon as the parent is assembled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["NotPositiveDefiniteError", "Symbolic", "Cholesky", "analyse", "block_starts"]
+
+
+class NotPositiveDefiniteError(ArithmeticError):
+    """A pivot was not positive: the matrix is not (numerically) positive definite.
+
+    ``dof`` is the free DOF (row of K) at which the factorisation stopped."""
+
+    def __init__(self, dof: int):
+        super().__init__(f"matrix not positive definite at DOF {dof}")
+        self.dof = dof
+
+
+@dataclass
+class Symbolic:
+    """Block structure of the Cholesky factor of an n x n pattern.
+
+    starts (b+1,): block b owns DOFs starts[b]:starts[b+1]; struct[b]: sorted
+    later DOFs its columns reach; parent (b,): block receiving its
+    update (-1 for roots); children[b]: blocks whose updates it receives;
+    factor_size: stored factor entries (sum over blocks of m_b * p_b).
+    """
+
+    n: int
+    starts: np.ndarray
+    struct: list[np.ndarray]
+    parent: np.ndarray
+    children: list[list[int]]
+    factor_size: int
+    pattern: tuple[np.ndarray, np.ndarray]  # (indptr, indices) the analysis was made for
+
+    def matches(self, K) -> bool:
+        """True if K (CSC) has the pattern this analysis was made for."""
+        ip, ix = self.pattern
+        return (
+            K.shape == (self.n, self.n)
+            and len(K.indices) == len(ix)
+            and np.array_equal(K.indptr, ip)
+            and np.array_equal(K.indices, ix)
+        )
+
+
+def block_starts(n: int, starts: np.ndarray, max_block: int | None = None) -> np.ndarray:
+    """Sorted, unique block boundaries 0 = s_0 < ... < s_b = n from the given starts,
+    blocks longer than ``max_block`` split evenly (bounds the dense panel size)."""
+    s = np.unique(np.clip(np.r_[0, np.asarray(starts, dtype=np.int64), n], 0, n))
+    if max_block:
+        parts = [s[:1]]
+        for a, b in zip(s[:-1], s[1:], strict=True):
+            k = -(-(b - a) // max_block)
+            parts.append(np.linspace(a, b, k + 1).round().astype(np.int64)[1:])
+        s = np.unique(np.concatenate(parts))
+    return s
+
+
+def analyse(K, starts: np.ndarray) -> Symbolic:
+    """Symbolic factorisation of the symmetric CSC matrix K (both triangles
+    stored, sorted indices) for the block boundaries ``starts`` (see
+    :func:`block_starts`)."""
+    n = K.shape[0]
+    starts = np.asarray(starts, dtype=np.int64)
+    nb = len(starts) - 1
+    block_of = np.repeat(np.arange(nb), np.diff(starts))
+    indptr, indices = K.indptr, K.indices
+    struct: list[np.ndarray] = [np.zeros(0, np.intp)] * nb
+    parent = np.full(nb, -1, dtype=np.int64)
+    children: list[list[int]] = [[] for _ in range(nb)]
+    size = 0
+    for b in range(nb):
+        a, e = int(starts[b]), int(starts[b + 1])
+        rows = indices[indptr[a] : indptr[e]]
+        parts = [rows[rows >= e]] + [struct[c][struct[c] >= e] for c in children[b]]
+        s = np.unique(np.concatenate(parts)).astype(np.intp)
+        struct[b] = s
+        p = e - a
+        size += p * (p + len(s))
+        if len(s):
+            parent[b] = block_of[s[0]]
+            children[parent[b]].append(b)
+    # the update matrices of finished children are only needed by their parent
+    return Symbolic(
+        n=n,
+        starts=starts,
+        struct=struct,
+        parent=parent,
+        children=children,
+        factor_size=size,
+        pattern=(indptr.copy(), indices.copy()),
+    )
+
+
+class Cholesky:
+    """K = L L^T of a symmetric positive definite CSC matrix on a :class:`Symbolic`.
+
+    ``solve(b)`` for b (n,) or (n, k); ``pivots`` (n,) the pivots L_ii^2 (the D
+    of K = L D L^T with unit L); ``refactor(K)`` factorises new values on the
+    same pattern. Raises NotPositiveDefiniteError.
+    """
+
+    def __init__(self, K, symbolic: Symbolic):
+        self.symbolic = symbolic
+        self.diag: list[np.ndarray] = []  # L11 of each block (p, p), lower
+        self.below: list[np.ndarray] = []  # L21 of each block (q, p)
+        self.pivots = np.empty(symbolic.n)
+        self._factor(K)
+
+    def refactor(self, K) -> None:
+        """New values, same pattern (checked: ValueError otherwise)."""
+        if not self.symbolic.matches(K):
+            raise ValueError("refactor: the matrix pattern differs from the analysed one")
+        self._factor(K)
+
+    def _factor(self, K) -> None:
+        from scipy.linalg.blas import dsyrk, dtrsm
+        from scipy.linalg.lapack import dpotrf
+
+        sy = self.symbolic
+        starts = sy.starts
+        indptr, indices, data = K.indptr, K.indices, K.data
+        nb = len(starts) - 1
+        empty = np.zeros((0, 0))
+        diag: list[np.ndarray] = [empty] * nb
+        below: list[np.ndarray] = [empty] * nb
+        updates: dict[int, np.ndarray] = {}
+        for b in range(nb):
+            a, e = int(starts[b]), int(starts[b + 1])
+            p = e - a
+            s = sy.struct[b]
+            q = len(s)
+            front = np.concatenate([np.arange(a, e, dtype=np.int64), s])
+            m = p + q
+            F = np.zeros((m, m), order="F")
+            Ff = F.reshape(-1, order="F")  # a view: column j starts at j * m
+            i0, i1 = indptr[a], indptr[e]
+            rows = indices[i0:i1]
+            cols = np.repeat(np.arange(0, p * m, m), np.diff(indptr[a : e + 1]))
+            keep = rows >= a
+            Ff[np.searchsorted(front, rows[keep]) + cols[keep]] = data[i0:i1][keep]
+            for c in sy.children[b]:
+                # extend-add: np.add.at on flat positions is ~5x faster than F[ix_] +=
+                loc = np.searchsorted(front, sy.struct[c])
+                # U (Fortran) entry (i, j) is flat i + q j and goes to loc[i] + m loc[j]
+                dest = ((m * loc)[:, None] + loc).ravel()
+                np.add.at(Ff, dest, updates.pop(c).ravel(order="F"))
+            if p == 0:
+                updates[b] = F
+                continue
+            del Ff
+            L11, info = dpotrf(F[:p, :p], lower=1, clean=1, overwrite_a=0)
+            if info != 0:
+                raise NotPositiveDefiniteError(a + (info - 1 if info > 0 else 0))
+            self.pivots[a:e] = np.diag(L11) ** 2
+            diag[b] = L11
+            if q:
+                L21 = dtrsm(1.0, L11, F[p:, :p], side=1, lower=1, trans_a=1)
+                below[b] = L21
+                U = np.asfortranarray(F[p:, p:])
+                F = None  # free the front before the update is formed
+                updates[b] = dsyrk(-1.0, L21, beta=1.0, c=U, lower=1, overwrite_c=1)
+        self.diag, self.below = diag, below
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Solve K x = b; b (n,) or (n, k)."""
+        from scipy.linalg.blas import dtrsm
+
+        sy = self.symbolic
+        b = np.asarray(b, dtype=float)
+        y = np.array(b.reshape(sy.n, -1), order="C")
+        starts = sy.starts.tolist()
+        nb = len(starts) - 1
+        # rows a:e of the C-ordered y, transposed, are a Fortran block that dtrsm
+        # overwrites in place: L11 x = z is solved as x^T L11^T = z^T
+        for i in range(nb):
+            a, e = starts[i], starts[i + 1]
+            if a == e:
+                continue
+            yt = y[a:e]
+            dtrsm(1.0, self.diag[i], yt.T, side=1, lower=1, trans_a=1, overwrite_b=1)
+            s = sy.struct[i]
+            if len(s):
+                y[s] -= self.below[i] @ yt
+        for i in range(nb - 1, -1, -1):
+            a, e = starts[i], starts[i + 1]
+            if a == e:
+                continue
+            yt = y[a:e]
+            s = sy.struct[i]
+            if len(s):
+                yt -= self.below[i].T @ y[s]
+            dtrsm(1.0, self.diag[i], yt.T, side=1, lower=1, trans_a=0, overwrite_b=1)
+        return y.reshape(b.shape)

@@ -1,0 +1,134 @@
+"""The multifrontal Cholesky (cellwall.fe.multifrontal) and its use as a backend.
+
+References: solutions built from a chosen x (b = K x), numpy's dense LAPACK
+Cholesky for the pivots, Euler's critical load for buckling (Timoshenko & Gere,
+Theory of Elastic Stability, ch. 2) and the buckling factor of a cantilever
+column for the second-order analysis past it.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from cellwall.fe import Frame, LoadCase, SecondOrderError, linear_buckling, rhs, second_order
+from cellwall.fe.multifrontal import (
+    Cholesky,
+    NotPositiveDefiniteError,
+    analyse,
+    block_starts,
+)
+from cellwall.fe.solvers import available_backends, factorize
+
+
+def grid_laplacian(nx: int, ny: int, shift: float = 0.1) -> sp.csc_matrix:
+    """5-point Laplacian of an nx x ny grid plus shift * I (positive definite)."""
+    lap1 = lambda n: sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(n, n))  # noqa: E731
+    K = sp.kron(sp.eye(ny), lap1(nx)) + sp.kron(lap1(ny), sp.eye(nx))
+    K = (K + shift * sp.eye(nx * ny)).tocsc()
+    K.sort_indices()
+    return K
+
+
+PARTITIONS = {
+    "one block": lambda n: [0, n],
+    "single DOFs": lambda n: np.arange(n + 1),
+    "uneven": lambda n: [0, 3, 4, 17, 18, 40, n - 5, n],
+    "blocks of 7": lambda n: np.arange(0, n, 7),
+}
+
+
+@pytest.mark.parametrize("partition", list(PARTITIONS))
+def test_solves_a_chosen_solution_for_any_partition(partition):
+    K = grid_laplacian(9, 7)
+    n = K.shape[0]
+    x = np.random.default_rng(1).standard_normal((n, 3))
+    starts = block_starts(n, PARTITIONS[partition](n))
+    ch = Cholesky(K, analyse(K, starts))
+    got = ch.solve(K @ x)
+    assert np.abs(got - x).max() < 1e-11 * np.abs(x).max()
+    assert ch.solve(K @ x[:, 0]).shape == (n,)
+
+
+def test_pivots_are_the_dense_cholesky_diagonal_squared():
+    K = grid_laplacian(6, 5, shift=0.3)
+    K = K + sp.diags(np.linspace(1.0, 4.0, K.shape[0]))  # unequal diagonal
+    K = sp.csc_matrix(K)
+    K.sort_indices()
+    ch = Cholesky(K, analyse(K, block_starts(K.shape[0], [0, 5, 11, 20])))
+    ref = np.diag(np.linalg.cholesky(K.toarray())) ** 2
+    assert np.abs(ch.pivots - ref).max() < 1e-12 * ref.max()
+
+
+def test_block_starts_split_long_blocks():
+    s = block_starts(100, [0, 10, 90], max_block=25)
+    assert s[0] == 0 and s[-1] == 100 and np.all(np.diff(s) <= 25)
+    assert {10, 90} <= set(s.tolist())
+
+
+def test_refactor_reuses_the_structure_and_checks_the_pattern():
+    K = grid_laplacian(8, 8)
+    n = K.shape[0]
+    sym = analyse(K, block_starts(n, np.arange(0, n, 8)))
+    ch = Cholesky(K, sym)
+    K2 = K.copy()
+    K2.data = K2.data * 3.0  # same pattern, new values
+    ch.refactor(K2)
+    x = np.arange(n, dtype=float)
+    assert np.abs(ch.solve(K2 @ x) - x).max() < 1e-10 * n
+    with pytest.raises(ValueError, match="pattern"):
+        ch.refactor(grid_laplacian(8, 8) + sp.eye(n, k=9, format="csc") * 0.01)
+
+
+def test_indefinite_matrix_raises_and_the_backend_falls_back_to_superlu():
+    K = grid_laplacian(5, 5, shift=-1.0)  # eigenvalues 3 - 2 cos(i pi/6) - 2 cos(j pi/6)
+    n = K.shape[0]
+    assert np.linalg.eigvalsh(K.toarray()).min() < 0
+    with pytest.raises(NotPositiveDefiniteError):
+        Cholesky(K, analyse(K, block_starts(n, [0, 10, n])))
+    fac = factorize(K, backend="multifrontal", blocks=block_starts(n, [0, 10, n]))
+    assert fac.backend == "superlu" and "not positive definite" in fac.fallback
+    x = np.linspace(-1.0, 2.0, n)
+    assert np.abs(fac.solve(K @ x) - x).max() < 1e-10
+
+
+def test_multifrontal_is_the_default_and_listed():
+    assert "multifrontal" in available_backends()
+    assert "superlu" in available_backends()
+    with pytest.raises(ValueError, match="blocks"):
+        factorize(grid_laplacian(3, 3), backend="multifrontal")
+
+
+SEC = rhs(0.3, 0.008, 0.2)
+L = 5.0
+
+
+def cantilever(n: int, P: float) -> Frame:
+    z = np.linspace(0, L, n + 1)
+    fixed = np.zeros((n + 1, 6), bool)
+    fixed[0] = True
+    F = np.zeros((n + 1, 6))
+    F[-1, 2] = -P
+    F[-1, 1] = 1.0
+    return Frame(
+        np.c_[0 * z, 0 * z, z],
+        np.c_[np.arange(n), np.arange(1, n + 1)],
+        SEC,
+        fixed=fixed,
+        load_cases={"P": LoadCase(nodal=F)},
+    )
+
+
+def test_buckling_runs_on_the_multifrontal_factor():
+    """Cantilever: P_cr = pi^2 E I / (2 L)^2."""
+    res = linear_buckling(cantilever(16, 1.0), "P", n_modes=2)
+    assert res.backend == "multifrontal"
+    ref = np.pi**2 * 210e6 * SEC.Iz / (2 * L) ** 2
+    assert abs(res.factors[0] - ref) / ref < 1e-4
+
+
+def test_second_order_past_the_critical_load_is_refused_by_the_cholesky():
+    """With a (wrong) critical factor given, K + Kg at 1.5 P_cr is indefinite: the
+    Cholesky fails and the analysis says so instead of iterating on."""
+    Pcr = np.pi**2 * 210e6 * SEC.Iz / (2 * L) ** 2
+    with pytest.raises(SecondOrderError, match="not positive definite"):
+        second_order(cantilever(8, 1.5 * Pcr), "P", critical_factor=10.0, backend="multifrontal")
