@@ -57,12 +57,11 @@ class Symbolic:
     def matches(self, K) -> bool:
         """True if K (CSC) has the pattern this analysis was made for."""
         ip, ix = self.pattern
-        return (
-            K.shape == (self.n, self.n)
-            and len(K.indices) == len(ix)
-            and np.array_equal(K.indptr, ip)
-            and np.array_equal(K.indices, ix)
-        )
+        if K.shape != (self.n, self.n) or len(K.indices) != len(ix):
+            return False
+        if K.indices is ix and K.indptr is ip:
+            return True
+        return np.array_equal(K.indptr, ip) and np.array_equal(K.indices, ix)
 
 
 def block_starts(n: int, starts: np.ndarray, max_block: int | None = None) -> np.ndarray:
@@ -110,7 +109,7 @@ def analyse(K, starts: np.ndarray) -> Symbolic:
         parent=parent,
         children=children,
         factor_size=size,
-        pattern=(indptr.copy(), indices.copy()),
+        pattern=(indptr, indices),  # references, not copies (memory at 1M DOF)
     )
 
 
@@ -147,6 +146,10 @@ class Cholesky:
         diag: list[np.ndarray] = [empty] * nb
         below: list[np.ndarray] = [empty] * nb
         updates: dict[int, np.ndarray] = {}
+        # one workspace for every front: fresh large arrays would each be mapped and
+        # page-faulted anew (system time comparable to the arithmetic at 1M DOF)
+        m_max = max((starts[b + 1] - starts[b] + len(sy.struct[b]) for b in range(nb)), default=0)
+        work = np.empty(int(m_max) ** 2)
         for b in range(nb):
             a, e = int(starts[b]), int(starts[b + 1])
             p = e - a
@@ -154,8 +157,9 @@ class Cholesky:
             q = len(s)
             front = np.concatenate([np.arange(a, e, dtype=np.int64), s])
             m = p + q
-            F = np.zeros((m, m), order="F")
-            Ff = F.reshape(-1, order="F")  # a view: column j starts at j * m
+            Ff = work[: m * m]  # column j of the front starts at j * m
+            Ff.fill(0.0)
+            F = Ff.reshape((m, m), order="F")
             i0, i1 = indptr[a], indptr[e]
             rows = indices[i0:i1]
             cols = np.repeat(np.arange(0, p * m, m), np.diff(indptr[a : e + 1]))
@@ -168,9 +172,8 @@ class Cholesky:
                 dest = ((m * loc)[:, None] + loc).ravel()
                 np.add.at(Ff, dest, updates.pop(c).ravel(order="F"))
             if p == 0:
-                updates[b] = F
+                updates[b] = F.copy(order="F")
                 continue
-            del Ff
             L11, info = dpotrf(F[:p, :p], lower=1, clean=1, overwrite_a=0)
             if info != 0:
                 raise NotPositiveDefiniteError(a + (info - 1 if info > 0 else 0))
@@ -179,8 +182,7 @@ class Cholesky:
             if q:
                 L21 = dtrsm(1.0, L11, F[p:, :p], side=1, lower=1, trans_a=1)
                 below[b] = L21
-                U = np.asfortranarray(F[p:, p:])
-                F = None  # free the front before the update is formed
+                U = np.array(F[p:, p:], order="F")
                 updates[b] = dsyrk(-1.0, L21, beta=1.0, c=U, lower=1, overwrite_c=1)
         self.diag, self.below = diag, below
 

@@ -41,8 +41,8 @@ from .warping import warping_matrix
 __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
 
 #: leaf size (nodes) of the nested dissection for the multifrontal Cholesky; measured
-#: fastest of 16, 24, 32, 48 on the 117k-DOF lattice (docs/solvers.md)
-MULTIFRONTAL_LEAF = 24
+#: fastest of 4, 8, 12, 16, 24 on the 117k-DOF lattice, and a smaller factor (docs/solvers.md)
+MULTIFRONTAL_LEAF = 8
 
 
 @dataclass
@@ -122,6 +122,19 @@ class StaticResults:
         return list(self.cases) + list(self.combinations)
 
 
+def _same_graph(prev: LinearStatic, frame: Frame, ordering: str) -> bool:
+    """Whether ``prev`` has the numbering ``frame`` would get: same ordering, node count,
+    members and supports (sections, loads and springs may differ)."""
+    f = prev.frame
+    return (
+        prev.ordering == ordering
+        and f.n_nodes == frame.n_nodes
+        and np.array_equal(f.elements, frame.elements)
+        and np.array_equal(f.fixed, frame.fixed)
+        and np.array_equal(f.nodes, frame.nodes)
+    )
+
+
 def _moment_about_origin(x: np.ndarray, f6: np.ndarray) -> np.ndarray:
     return np.concatenate([f6[:, :3].sum(0), np.cross(x, f6[:, :3]).sum(0) + f6[:, 3:].sum(0)])
 
@@ -145,6 +158,9 @@ class LinearStatic:
     returns a CaseResult; ``run()`` solves every case and combination.
     Sections with a warping constant add the warping stiffness of
     :mod:`cellwall.fe.warping` (``Kw``, over all 6n DOFs, else None).
+    ``reuse``: an earlier LinearStatic of the same geometry, members and
+    supports (a re-analysis with other sections): its DOF numbering and, when
+    K's pattern is the same, its symbolic factorisation are reused.
     """
 
     def __init__(
@@ -156,6 +172,7 @@ class LinearStatic:
         check: bool = True,
         ordering: str = "auto",
         strict: bool = False,
+        reuse: LinearStatic | None = None,
     ):
         from .solvers import available_backends
 
@@ -169,7 +186,13 @@ class LinearStatic:
         self.ordering = ordering
         self.es: ElementSet = element_set(frame)
         self.blocks: np.ndarray | None = None  # DOF blocks of the nested dissection
-        if ordering == "nd":
+        symbolic = None
+        if reuse is not None and _same_graph(reuse, frame, ordering):
+            # same nodes, members and supports (e.g. new member sizes): keep the
+            # numbering and the symbolic factorisation (checked against K's pattern)
+            self.dm, self.blocks = reuse.dm, reuse.blocks
+            symbolic = reuse.fac.symbolic
+        elif ordering == "nd":
             from .ordering import dissection_blocks, dof_blocks
 
             leaf = MULTIFRONTAL_LEAF if backend == "multifrontal" else 48
@@ -209,6 +232,7 @@ class LinearStatic:
             pivots=pivots,
             preordered=(ordering == "nd"),
             blocks=self.blocks,
+            symbolic=symbolic,
         )
         self.strict = strict
         if check or self.fac.singular:

@@ -132,3 +132,29 @@ def test_second_order_past_the_critical_load_is_refused_by_the_cholesky():
     Pcr = np.pi**2 * 210e6 * SEC.Iz / (2 * L) ** 2
     with pytest.raises(SecondOrderError, match="not positive definite"):
         second_order(cantilever(8, 1.5 * Pcr), "P", critical_factor=10.0, backend="multifrontal")
+
+
+def test_reanalysis_with_new_sections_reuses_the_numbering_and_structure():
+    """Cantilever of 16 elements along X, tip load: P L^3 / (3 E I) (Roark T8.1 case 1a)
+    for the first section and for a thicker one analysed with ``reuse``."""
+    from cellwall.fe import LinearStatic
+
+    n, P = 16, 10.0
+    x = np.linspace(0.0, L, n + 1)
+    fixed = np.zeros((n + 1, 6), bool)
+    fixed[0] = True
+    F = np.zeros((n + 1, 6))
+    F[-1, 2] = -P
+    loads = {"tip": LoadCase(nodal=F)}
+    els = np.c_[np.arange(n), np.arange(1, n + 1)]
+    nodes = np.c_[x, 0 * x, 0 * x]
+    thin, thick = rhs(0.3, 0.008, 0.2), rhs(0.3, 0.016, 0.2)
+    first = LinearStatic(Frame(nodes, els, thin, fixed=fixed, load_cases=loads))
+    again = LinearStatic(Frame(nodes, els, thick, fixed=fixed, load_cases=loads), reuse=first)
+    assert again.fac.symbolic is first.fac.symbolic and again.dm is first.dm
+    for st, sec in ((first, thin), (again, thick)):
+        w = st.run()["tip"].displacements[-1, 2]
+        ref = -P * L**3 / (3 * 210e6 * sec.Iy)
+        assert abs(w - ref) < 2e-3 * abs(ref)
+    shorter = Frame(nodes[:-1], els[:-1], thick, fixed=fixed[:-1], load_cases={})
+    assert LinearStatic(shorter, reuse=first).fac.symbolic is not first.fac.symbolic
