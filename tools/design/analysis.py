@@ -276,11 +276,14 @@ def solve(
     backend: str = "auto",
     geometric: str = "full",
     strict: bool = False,
+    reuse: Analysis | None = None,
 ) -> Analysis:
     """Run linear statics of every case and combination, stresses and buckling.
 
     geometric: "full" or "axial" geometric stiffness for buckling; strict: near-mechanism
-    and large-displacement warnings are errors. Warnings go to ``an.notes``."""
+    and large-displacement warnings are errors; reuse: an earlier analysis of the same
+    wall with other sections, whose DOF numbering and symbolic factorisation are kept.
+    Warnings go to ``an.notes``."""
     import warnings
 
     from cellwall.fe import LinearStatic, UnstableModelError, von_mises
@@ -290,7 +293,8 @@ def solve(
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            st = LinearStatic(an.frame, backend=backend, strict=strict)
+            prev = reuse.static if reuse is not None else None
+            st = LinearStatic(an.frame, backend=backend, strict=strict, reuse=prev)
             res = st.run()
     except UnstableModelError as e:
         raise InputError(unstable_message(e)) from None
