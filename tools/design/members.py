@@ -113,8 +113,9 @@ def _groups(D, B):
         yield (float(d), float(b)), np.flatnonzero(inv.ravel() == k)
 
 
-def analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
-    """The model with line k of section ``specs[index[k]]``, solved for the criteria."""
+def analyse(model: Model, specs, index, settings: SizingSettings, previous=None) -> A.Analysis:
+    """The model with line k of section ``specs[index[k]]``, solved for the criteria;
+    ``previous``: an analysis of the same wall whose symbolic factorisation is reused."""
     from cellwall.formats.sections import assign
 
     m = model.copy()
@@ -126,6 +127,7 @@ def analyse(model: Model, specs, index, settings: SizingSettings) -> A.Analysis:
         n_modes=settings.n_modes,
         stations=settings.stations,
         convention=settings.convention,
+        reuse=previous,
     )
     return an
 
@@ -210,7 +212,7 @@ def size_members(model: Model, default: SectionSpec, s: SizingSettings, log=None
                 t_new = cycle.max(axis=0)
                 res.oscillation = True
             specs, index = _specs_for(an, t_new)
-            an = analyse(model, specs, index, s)
+            an = analyse(model, specs, index, s, previous=an)
             history.append(t_new)
             t = t_new
             res.iterations.append(
