@@ -12,9 +12,10 @@ blocks whatever the partition; a good ordering only makes it small.
 The symbolic part (:class:`Symbolic`: fronts, parents, index maps) depends on
 the sparsity pattern only and is reused by :meth:`Cholesky.refactor` when
 only the values change (re-analyses with new member sizes). Memory: the
-factor stores sum(m_b * p_b) floats (m_b front size, p_b block size) plus
-indices; the update matrices waiting for their parent are freed as
-soon as the parent is assembled.
+factor is one array of sum(m_b * p_b) floats (m_b front size, p_b block
+size; the panels are views into it, factorised in place), one workspace
+holds the front being assembled, and the update matrices waiting for their
+parent are freed as soon as the parent is assembled.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ class Symbolic:
     children: list[list[int]]
     factor_size: int
     pattern: tuple[np.ndarray, np.ndarray]  # (indptr, indices) the analysis was made for
+    stack_size: int = 0  # floats of pending updates at most, if they come and go LIFO
 
     def matches(self, K) -> bool:
         """True if K (CSC) has the pattern this analysis was made for."""
@@ -101,7 +103,6 @@ def analyse(K, starts: np.ndarray) -> Symbolic:
         if len(s):
             parent[b] = block_of[s[0]]
             children[parent[b]].append(b)
-    # the update matrices of finished children are only needed by their parent
     return Symbolic(
         n=n,
         starts=starts,
@@ -110,7 +111,26 @@ def analyse(K, starts: np.ndarray) -> Symbolic:
         children=children,
         factor_size=size,
         pattern=(indptr, indices),  # references, not copies (memory at 1M DOF)
+        stack_size=_update_stack(struct, parent, children),
     )
+
+
+def _update_stack(struct, parent, children) -> int:
+    """Largest total size of the update matrices waiting for their parents, if each
+    block finds its children's updates on top of a stack (a postorder); else 0."""
+    pending: list[int] = []
+    size = peak = 0
+    for b, ch in enumerate(children):
+        if ch:
+            if pending[-len(ch) :] != ch:
+                return 0
+            del pending[-len(ch) :]
+            size -= sum(len(struct[c]) ** 2 for c in ch)
+        if parent[b] >= 0:
+            pending.append(b)
+            size += len(struct[b]) ** 2
+            peak = max(peak, size)
+    return peak
 
 
 class Cholesky:
@@ -126,6 +146,7 @@ class Cholesky:
         self.diag: list[np.ndarray] = []  # L11 of each block (p, p), lower
         self.below: list[np.ndarray] = []  # L21 of each block (q, p)
         self.pivots = np.empty(symbolic.n)
+        self._store: np.ndarray | None = None  # all panels, reused by refactor
         self._factor(K)
 
     def refactor(self, K) -> None:
@@ -146,10 +167,19 @@ class Cholesky:
         diag: list[np.ndarray] = [empty] * nb
         below: list[np.ndarray] = [empty] * nb
         updates: dict[int, np.ndarray] = {}
+        # the updates live on one stack when they come and go in postorder (fresh
+        # arrays would be mapped and page-faulted anew: system time at 1M DOF)
+        stack = np.empty(sy.stack_size) if sy.stack_size else None
+        top = 0
         # one workspace for every front: fresh large arrays would each be mapped and
         # page-faulted anew (system time comparable to the arithmetic at 1M DOF)
         m_max = max((starts[b + 1] - starts[b] + len(sy.struct[b]) for b in range(nb)), default=0)
         work = np.empty(int(m_max) ** 2)
+        q_max = max((len(x) for x in sy.struct), default=0)
+        iwork = np.empty(q_max**2, dtype=np.intp)  # extend-add positions
+        if self._store is None or len(self._store) != sy.factor_size:
+            self._store = np.empty(sy.factor_size)
+        store, off = self._store, 0
         for b in range(nb):
             a, e = int(starts[b]), int(starts[b + 1])
             p = e - a
@@ -169,21 +199,53 @@ class Cholesky:
                 # extend-add: np.add.at on flat positions is ~5x faster than F[ix_] +=
                 loc = np.searchsorted(front, sy.struct[c])
                 # U (Fortran) entry (i, j) is flat i + q j and goes to loc[i] + m loc[j]
-                dest = ((m * loc)[:, None] + loc).ravel()
+                qc = len(loc)
+                dest = iwork[: qc * qc]
+                np.add((m * loc)[:, None], loc, out=dest.reshape(qc, qc))
                 np.add.at(Ff, dest, updates.pop(c).ravel(order="F"))
+            if stack is not None and sy.children[b]:
+                top -= sum(len(sy.struct[c]) ** 2 for c in sy.children[b])
+
+            def new_update(q: int) -> np.ndarray:
+                nonlocal top
+                if stack is None:
+                    return np.empty((q, q), order="F")
+                u = stack[top : top + q * q].reshape((q, q), order="F")
+                top += q * q
+                return u
+
             if p == 0:
-                updates[b] = F.copy(order="F")
+                if sy.parent[b] >= 0:
+                    U = new_update(q)
+                    U[...] = F
+                    updates[b] = U
                 continue
-            L11, info = dpotrf(F[:p, :p], lower=1, clean=1, overwrite_a=0)
+            # the panels are views into one array: factorised there in place
+            L11 = store[off : off + p * p].reshape((p, p), order="F")
+            L11[...] = F[:p, :p]
+            c, info = dpotrf(L11, lower=1, clean=1, overwrite_a=1)
             if info != 0:
                 raise NotPositiveDefiniteError(a + (info - 1 if info > 0 else 0))
+            if not np.shares_memory(c, L11):
+                L11[...] = c
+            off += p * p
             self.pivots[a:e] = np.diag(L11) ** 2
             diag[b] = L11
             if q:
-                L21 = dtrsm(1.0, L11, F[p:, :p], side=1, lower=1, trans_a=1)
+                L21 = store[off : off + q * p].reshape((q, p), order="F")
+                off += q * p
+                L21[...] = F[p:, :p]
+                c = dtrsm(1.0, L11, L21, side=1, lower=1, trans_a=1, overwrite_b=1)
+                if not np.shares_memory(c, L21):
+                    L21[...] = c
                 below[b] = L21
-                U = np.array(F[p:, p:], order="F")
-                updates[b] = dsyrk(-1.0, L21, beta=1.0, c=U, lower=1, overwrite_c=1)
+                if sy.parent[b] >= 0:
+                    U = new_update(q)
+                    U[...] = F[p:, p:]
+                    c = dsyrk(-1.0, L21, beta=1.0, c=U, lower=1, overwrite_c=1)
+                    if not np.shares_memory(c, U):
+                        U[...] = c
+                    updates[b] = U
         self.diag, self.below = diag, below
 
     def solve(self, b: np.ndarray) -> np.ndarray:
