@@ -229,8 +229,8 @@ Stress = option(
 )
 Backend = option(
     "--backend",
-    "auto|superlu|cholmod|pardiso",
-    "Sparse factorisation.",
+    "auto|multifrontal|superlu|cholmod|pardiso",
+    "Sparse factorisation (auto: CHOLMOD if installed, else multifrontal; docs/solvers.md).",
     str,
-    choice("auto", "superlu", "cholmod", "pardiso"),
+    choice("auto", "multifrontal", "superlu", "cholmod", "pardiso"),
 )
