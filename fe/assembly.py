@@ -18,7 +18,30 @@ from .elements import (
 )
 from .model import Frame
 
-__all__ = ["ElementSet", "element_set", "DofMap", "dof_map", "assemble", "to_global"]
+__all__ = [
+    "ElementSet",
+    "element_set",
+    "DofMap",
+    "dof_map",
+    "assemble",
+    "to_global",
+    "release_freed_memory",
+]
+
+
+def release_freed_memory() -> None:
+    """Hand memory freed by the assembly's temporaries back to the system (glibc keeps
+    freed blocks below its mmap threshold in the heap: ~250 MB at 1M DOF); a no-op
+    where there is no glibc."""
+    import ctypes
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
 
 
 @dataclass

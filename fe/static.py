@@ -24,7 +24,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assembly import DofMap, ElementSet, assemble, dof_map, element_set, to_global, to_local
+from .assembly import (
+    DofMap,
+    ElementSet,
+    assemble,
+    dof_map,
+    element_set,
+    release_freed_memory,
+    to_global,
+    to_local,
+)
 from .elements import apply_condensation, uniform_load_vector
 from .errors import UnstableModelError
 from .model import Frame, LoadCase
@@ -224,6 +233,7 @@ class LinearStatic:
             raise SolverMemoryError(
                 f"out of memory assembling {frame.n_elements} elements"
             ) from exc
+        release_freed_memory()  # before the factor, the largest allocation
         t1 = time.perf_counter()
         check_before_factorization(frame, self.dm, self.K)
         self.fac: Factorization = factorize(
