@@ -8,6 +8,9 @@ Targets (issue: cw-loads, cw-solve, cw-members):
   cw-members on the default wall, converging within 10 iterations              < 30 s
 Times are wall-clock seconds of the commands as a user runs them (process start-up and
 file I/O included), the best of REPEAT runs; the pattern is built once beforehand.
+The last rows time one cw-members re-analysis (statics, stresses, 2 buckling modes with
+thicker walls) in this process: fresh, and reusing the previous analysis's DOF numbering
+and symbolic factorisation as the sizing loop does (wall and CPU seconds, best of REPEAT).
 """
 
 from __future__ import annotations
@@ -45,6 +48,33 @@ def wall(cwd: Path, name: str, L: float, rsc: float) -> int:
     return int(text[k + 8 : text.index("\n", k)])
 
 
+def reanalysis(path: Path, repeat: int) -> list[tuple[str, float, float]]:
+    """One sizing re-analysis of the loaded wall: fresh vs reusing the previous one."""
+    import numpy as np
+
+    from cellwall.formats.io import read_model
+    from cellwall.formats.sections import rhs
+    from cellwall.tools.design import analysis as A
+    from cellwall.tools.design import members as M
+
+    model = read_model(str(path))
+    A.prepare_supports(model, None)  # as cw-members: supports from the domain tags
+    s = M.SizingSettings()
+    start = A.build_frame(model, rhs(0.6, 0.02, 0.6))  # cw-members' default section
+    an0 = M.analyse(model, start.specs, start.section_index, s)
+    t = np.array([an0.specs[k].t for k in an0.section_index]) * 1.25
+    specs, index = M._specs_for(an0, t)
+    rows = []
+    for label, prev in (("fresh", None), ("reusing the previous", an0)):
+        best = (float("inf"), 0.0)
+        for _ in range(repeat):
+            t0, c0 = time.perf_counter(), time.process_time()
+            M.analyse(model, specs, index, s, previous=prev)
+            best = min(best, (time.perf_counter() - t0, time.process_time() - c0))
+        rows.append((f"cw-members re-analysis, {label}", best[0], best[1]))
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true", help="small wall instead of 20k nodes")
@@ -76,6 +106,7 @@ def main() -> None:
             sys.exit(r.stderr)
         line = next(x for x in r.stderr.splitlines() if "member design" in x)
         rows.append(("cw-members (stress groups), SNHM L=11", n_default, t, 30.0))
+        re_rows = reanalysis(cwd / "snhm_loaded.txt", a.repeat)
     print(describe())
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     print()
@@ -84,6 +115,11 @@ def main() -> None:
         print(f"{name:<44} {n:7d} {t:8.2f} {target:7.0f}  {'yes' if t < target else 'NO'}")
     print()
     print("cw-members:", line.split("cw-members: ", 1)[-1])
+    print()
+    print(f"{'one re-analysis per sizing iteration, SNHM L=11':<44} {'wall s':>7} {'cpu s':>7}")
+    for name, w, c in re_rows:
+        print(f"{name:<44} {w:7.3f} {c:7.3f}")
+    print(f"speed-up (cpu): {re_rows[0][2] / re_rows[1][2]:.2f}x")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
     python tests/bench/bench_fe.py            # 5k and 20k nodes, OpenSees, PyNite, 1M DOF
     python tests/bench/bench_fe.py --quick    # small smoke run (seconds)
     python tests/bench/bench_fe.py --stability-only   # the two stability rows below
+    python tests/bench/bench_fe.py --opensees-only    # cellwall vs every OpenSeesPy system
 
 Stability rows (targets): buckling with the full geometric stiffness, 6 modes,
 ~120k DOF, within 1.3x of the axial-only time in the same run; second-order ULS
@@ -93,7 +94,8 @@ def child_cellwall(args) -> dict:
 
 
 def child_compare(args) -> dict:
-    """cellwall and another program on the same model in the same process."""
+    """cellwall and another program on the same model in the same process; for
+    OpenSeesPy every linear-equation system of ``fe_others.OPENSEES_SYSTEMS``."""
     import fe_others
     import numpy as np
     from fe_lattice import lattice_wall
@@ -105,34 +107,51 @@ def child_compare(args) -> dict:
     best_cw, cpu_cw = float("inf"), 0.0
     for _ in range(args.repeat):
         t0, c0 = time.perf_counter(), time.process_time()
-        res = LinearStatic(fr, backend=args.backend).run()
+        st = LinearStatic(fr, backend=args.backend)
+        res = st.run()
         if time.perf_counter() - t0 < best_cw:
             best_cw, cpu_cw = time.perf_counter() - t0, time.process_time() - c0
-    run = fe_others.run_opensees if args.child == "opensees" else fe_others.run_pynite
-    if args.child == "opensees":
-        run(fr)  # warm-up
-    best = None
-    for _ in range(args.repeat if args.child == "opensees" else 1):
-        c0 = time.process_time()
-        o = run(fr)
-        o["cpu"] = time.process_time() - c0
-        if best is None or o["total"] < best["total"]:
-            best = o
-    diff = max(
-        float(
-            np.abs(best["disp"][n] - res[n].displacements).max()
-            / np.abs(res[n].displacements).max()
+
+    def diff(o):
+        return max(
+            float(
+                np.abs(o["disp"][n] - res[n].displacements).max()
+                / np.abs(res[n].displacements).max()
+            )
+            for n in res.names()
         )
-        for n in res.names()
-    )
+
+    others = {}
+    if args.child == "opensees":
+        fe_others.run_opensees(fr)  # warm-up
+        for system in fe_others.OPENSEES_SYSTEMS:
+            best = None
+            try:
+                for _ in range(args.repeat):
+                    c0 = time.process_time()
+                    o = fe_others.run_opensees(fr, system)
+                    o["cpu"] = time.process_time() - c0
+                    if best is None or o["total"] < best["total"]:
+                        best = o
+            except Exception as exc:  # a system this build lacks
+                others[system] = {"error": f"{type(exc).__name__}: {exc}"[:120]}
+                continue
+            others[system] = {k: v for k, v in best.items() if k != "disp"}
+            others[system]["max_rel_diff"] = diff(best)
+    else:
+        c0 = time.process_time()
+        o = fe_others.run_pynite(fr)
+        o["cpu"] = time.process_time() - c0
+        others["PyNite"] = {k: v for k, v in o.items() if k != "disp"}
+        others["PyNite"]["max_rel_diff"] = diff(o)
     return dict(
         nodes=fr.n_nodes,
         elements=fr.n_elements,
         dof=res.n_free,
+        backend=st.backend,
         cellwall=best_cw,
         cellwall_cpu=cpu_cw,
-        other={k: v for k, v in best.items() if k != "disp"},
-        max_rel_diff=diff,
+        others=others,
     )
 
 
@@ -289,6 +308,43 @@ def stability_rows(args) -> None:
     print()
 
 
+def opensees_rows(args, sizes: list[int], rep: int) -> None:
+    """cellwall's default backend against every OpenSeesPy system, one table."""
+    print(
+        "OpenSeesPy (RCM, Linear; every system) vs cellwall (default backend), same model, "
+        f"same process, best of {rep}; ratio = cellwall / fastest OpenSees system"
+    )
+    print(
+        f"  {'nodes':>7s} {'DOF':>8s} {'program':>22s} {'wall s':>7s} {'cpu s':>7s} "
+        f"{'analyse s':>9s} {'max rel. diff':>13s}"
+    )
+    for n in sizes:
+        r = run_child("opensees", args, nodes=n, repeat=rep)
+        if "error" in r:
+            print(f"  {n}: {r['error']}")
+            continue
+        pre = f"  {r['nodes']:7d} {r['dof']:8d}"
+        cw = "cellwall " + r["backend"]
+        print(f"{pre} {cw:>22s} {r['cellwall']:7.2f} {r['cellwall_cpu']:7.2f}")
+        ok = {k: v for k, v in r["others"].items() if "error" not in v}
+        for system, o in r["others"].items():
+            if "error" in o:
+                print(f"{pre} {'OpenSees ' + system:>22s}  unavailable: {o['error']}")
+                continue
+            print(
+                f"{pre} {'OpenSees ' + system:>22s} {o['total']:7.2f} {o['cpu']:7.2f} "
+                f"{o['analyze']:9.2f} {o['max_rel_diff']:13.1e}"
+            )
+        if ok:
+            fw = min(ok, key=lambda k: ok[k]["total"])
+            fc = min(ok, key=lambda k: ok[k]["cpu"])
+            print(
+                f"{pre} ratio wall {r['cellwall'] / ok[fw]['total']:.2f} (fastest {fw}), "
+                f"cpu {r['cellwall_cpu'] / ok[fc]['cpu']:.2f} (fastest {fc})"
+            )
+    print()
+
+
 def run_child(kind: str, args, **extra) -> dict | None:
     cmd = [
         sys.executable,
@@ -367,6 +423,9 @@ def main() -> None:
     ap.add_argument("--scale-nodes", type=int, default=170_000)
     ap.add_argument("--stability-only", action="store_true", help="only the stability rows")
     ap.add_argument(
+        "--opensees-only", action="store_true", help="only the OpenSeesPy comparison table"
+    )
+    ap.add_argument(
         "--stability-nodes", type=int, default=20_000, help="lattice size (~6 DOF per node)"
     )
     ap.add_argument(
@@ -417,6 +476,11 @@ def main() -> None:
     if args.stability_only:
         stability_rows(args)
         return
+    if args.opensees_only:
+        opensees_rows(
+            args, [800] if args.quick else [5000, 20000], 1 if args.quick else args.repeat
+        )
+        return
 
     sizes = [800] if args.quick else [5000, 20000]
     rep = 1 if args.quick else args.repeat
@@ -446,7 +510,8 @@ def main() -> None:
     results = {}
     for n in sizes:
         for b in backends:
-            for order in ("nd", "backend"):
+            # the multifrontal Cholesky orders by nested dissection either way
+            for order in ("nd",) if b == "multifrontal" else ("nd", "backend"):
                 default = "backend" if b == "cholmod" else "nd"  # ordering="auto"
                 buck = 6 if (n == sizes[-1] and order == default) else 0
                 r = run_child(
@@ -478,38 +543,21 @@ def main() -> None:
     stability_rows(args)
 
     if not args.no_opensees:
-        print(
-            "OpenSeesPy (SparseSYM, RCM, Linear) vs cellwall (default backend), "
-            "same model, same process"
-        )
-        for n in sizes:
-            r = run_child("opensees", args, nodes=n, backend="superlu", repeat=rep)
-            if "error" in r:
-                print(f"  {n}: {r['error']}")
-                continue
-            o = r["other"]
-            print(
-                f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
-                f"(cpu {r['cellwall_cpu']:.2f}) | OpenSees {o['total']:.2f} s (cpu "
-                f"{o['cpu']:.2f}; build {o['build']:.2f}, analyse {o['analyze']:.2f}, "
-                f"results {o['extract']:.2f}) | speed-up {o['total'] / r['cellwall']:.1f}x | "
-                f"max rel. diff {r['max_rel_diff']:.1e}"
-            )
-        print()
+        opensees_rows(args, sizes, rep)
     if not args.no_pynite:
         n = sizes[0]
-        print("PyNite (analyze_linear, sparse) vs cellwall, same model")
-        r = run_child("pynite", args, nodes=n, backend="superlu", repeat=1)
+        print("PyNite (analyze_linear, sparse) vs cellwall (default backend), same model")
+        r = run_child("pynite", args, nodes=n, repeat=1)
         if "error" in r:
             print(f"  {n}: {r['error']}")
         else:
-            o = r["other"]
+            o = r["others"]["PyNite"]
             print(
-                f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall {r['cellwall']:.2f} s "
-                f"(cpu {r['cellwall_cpu']:.2f}) | PyNite {o['total']:.1f} s (cpu "
-                f"{o['cpu']:.1f}; build {o['build']:.1f}, analyse {o['analyze']:.1f}) | "
+                f"  {r['nodes']:7d} nodes {r['dof']:7d} DOF: cellwall ({r['backend']}) "
+                f"{r['cellwall']:.2f} s (cpu {r['cellwall_cpu']:.2f}) | PyNite {o['total']:.1f} s "
+                f"(cpu {o['cpu']:.1f}; build {o['build']:.1f}, analyse {o['analyze']:.1f}) | "
                 f"speed-up {o['total'] / r['cellwall']:.0f}x | "
-                f"max rel. diff {r['max_rel_diff']:.1e}"
+                f"max rel. diff {o['max_rel_diff']:.1e}"
             )
         print()
     if not args.no_scale and not args.quick:
@@ -518,7 +566,10 @@ def main() -> None:
             f"{args.mem_limit_gib:g} GiB)"
         )
         runs = [("superlu", "nd")] + [
-            (b, o) for b in backends if b != "superlu" for o in ("backend", "nd")
+            (b, o)
+            for b in backends
+            if b != "superlu"
+            for o in (("nd",) if b == "multifrontal" else ("backend", "nd"))
         ]
         for b, order in runs:
             t0 = time.perf_counter()

@@ -24,8 +24,15 @@ def _local_member_loads(fr: Frame, R: np.ndarray, name: str) -> np.ndarray:
     return w
 
 
-def run_opensees(fr: Frame) -> dict:
-    """Linear static analysis in OpenSeesPy (SparseSYM), all cases + combinations.
+#: OpenSees linear-equation systems tried by the benchmark (Mumps exists only in
+#: builds with it; a system the build lacks is reported as unavailable; SuperLU
+#: is left out: in openseespy 3.7.1.2 it ends the process with "free(): invalid size")
+OPENSEES_SYSTEMS = ("SparseSYM", "UmfPack", "Mumps", "ProfileSPD")
+
+
+def run_opensees(fr: Frame, system: str = "SparseSYM") -> dict:
+    """Linear static analysis in OpenSeesPy with the linear-equation ``system``,
+    all cases + combinations.
 
     Returns timings [s] and the displacements (n, 6) of every case/combination.
     """
@@ -57,7 +64,7 @@ def run_opensees(fr: Frame) -> dict:
             e + 1,
         )
     ops.timeSeries("Constant", 1)
-    ops.system("SparseSYM")
+    ops.system(system)
     ops.numberer("RCM")
     ops.constraints("Plain")
     ops.integrator("LoadControl", 1.0)
