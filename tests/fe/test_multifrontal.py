@@ -19,6 +19,8 @@ from cellwall.fe.multifrontal import (
 )
 from cellwall.fe.solvers import available_backends, factorize
 
+from .test_second_order import SEC, L, column
+
 
 def grid_laplacian(nx: int, ny: int, shift: float = 0.1) -> sp.csc_matrix:
     """5-point Laplacian of an nx x ny grid plus shift * I (positive definite)."""
@@ -98,24 +100,9 @@ def test_multifrontal_is_the_default_and_listed():
         factorize(grid_laplacian(3, 3), backend="multifrontal")
 
 
-SEC = rhs(0.3, 0.008, 0.2)
-L = 5.0
-
-
 def cantilever(n: int, P: float) -> Frame:
-    z = np.linspace(0, L, n + 1)
-    fixed = np.zeros((n + 1, 6), bool)
-    fixed[0] = True
-    F = np.zeros((n + 1, 6))
-    F[-1, 2] = -P
-    F[-1, 1] = 1.0
-    return Frame(
-        np.c_[0 * z, 0 * z, z],
-        np.c_[np.arange(n), np.arange(1, n + 1)],
-        SEC,
-        fixed=fixed,
-        load_cases={"P": LoadCase(nodal=F)},
-    )
+    """Fixed-base column of length L under axial P and a 1 kN tip load."""
+    return column(n, P, H=1.0)
 
 
 def test_buckling_runs_on_the_multifrontal_factor():
