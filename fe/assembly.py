@@ -70,6 +70,15 @@ def element_set(frame: Frame) -> ElementSet:
     d = frame.nodes[frame.elements[:, 1]] - frame.nodes[frame.elements[:, 0]]
     L = np.sqrt(np.einsum("ij,ij->i", d, d))
     p = frame.section_properties()
+    k, C, rel_idx = _condensed_stiffness(frame, L, p)
+    e = frame.elements
+    edof = np.concatenate([6 * e[:, :1] + np.arange(6), 6 * e[:, 1:] + np.arange(6)], axis=1)
+    return ElementSet(L=L, R=R, props=p, k=k, C=C, released_idx=rel_idx, edof=edof)
+
+
+def _condensed_stiffness(frame: Frame, L: np.ndarray, p: dict):
+    """Local stiffness (m,12,12) after end-release condensation, the condensation maps
+    and the released element indices."""
     k = local_stiffness(
         L,
         p["E"],
@@ -88,9 +97,12 @@ def element_set(frame: Frame) -> ElementSet:
         rel_idx = np.flatnonzero(frame.releases.any(axis=1))
         C = condensation_matrices(k[rel_idx], frame.releases[rel_idx])
         k[rel_idx] = apply_condensation(C, k[rel_idx])
-    e = frame.elements
-    edof = np.concatenate([6 * e[:, :1] + np.arange(6), 6 * e[:, 1:] + np.arange(6)], axis=1)
-    return ElementSet(L=L, R=R, props=p, k=k, C=C, released_idx=rel_idx, edof=edof)
+    return k, C, rel_idx
+
+
+def rebuild_stiffness(frame: Frame, es: ElementSet) -> None:
+    """Recompute ``es.k`` (dropped to save its memory while K is factorised)."""
+    es.k = _condensed_stiffness(frame, es.L, es.props)[0]
 
 
 def to_global(R: np.ndarray, a: np.ndarray) -> np.ndarray:

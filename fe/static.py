@@ -30,6 +30,7 @@ from .assembly import (
     assemble,
     dof_map,
     element_set,
+    rebuild_stiffness,
     release_freed_memory,
     to_global,
     to_local,
@@ -52,6 +53,10 @@ __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "inter
 #: leaf size (nodes) of the nested dissection for the multifrontal Cholesky; measured
 #: fastest of 4, 8, 12, 16, 24 on the 117k-DOF lattice, and a smaller factor (docs/solvers.md)
 MULTIFRONTAL_LEAF = 8
+
+#: element stiffness arrays above this size [bytes] are dropped during the factorisation
+#: and rebuilt after it (about 230,000 elements)
+ELEMENT_STIFFNESS_KEEP = 256 * 2**20
 
 
 @dataclass
@@ -233,6 +238,11 @@ class LinearStatic:
             raise SolverMemoryError(
                 f"out of memory assembling {frame.n_elements} elements"
             ) from exc
+        # large models: the element stiffness (1152 bytes an element) is rebuilt after
+        # the factorisation instead of being kept beside the factor (-559 MiB at 1M DOF)
+        dropped = self.es.k.nbytes > ELEMENT_STIFFNESS_KEEP
+        if dropped:
+            self.es.k = None
         release_freed_memory()  # before the factor, the largest allocation
         t1 = time.perf_counter()
         check_before_factorization(frame, self.dm, self.K)
@@ -254,6 +264,8 @@ class LinearStatic:
                 strict=strict,
                 preordered=(ordering == "nd"),
             )
+        if dropped:
+            rebuild_stiffness(frame, self.es)
         t2 = time.perf_counter()
         self.timings = {"assemble": t1 - t0, "factorize": t2 - t1}
 

@@ -145,3 +145,16 @@ def test_reanalysis_with_new_sections_reuses_the_numbering_and_structure():
         assert abs(w - ref) < 2e-3 * abs(ref)
     shorter = Frame(nodes[:-1], els[:-1], thick, fixed=fixed[:-1], load_cases={})
     assert LinearStatic(shorter, reuse=first).fac.symbolic is not first.fac.symbolic
+
+
+def test_element_stiffness_dropped_during_the_factorisation_is_rebuilt(monkeypatch):
+    """Large models drop ElementSet.k while K is factorised: the end forces stay right
+    (cantilever under a 1 kN tip load: root moment 1 kN x L, shear 1 kN)."""
+    import cellwall.fe.static as static
+
+    monkeypatch.setattr(static, "ELEMENT_STIFFNESS_KEEP", 0)
+    st = static.LinearStatic(cantilever(8, 0.0))
+    assert st.es.k is not None
+    f = st.run()["P"].end_forces[0]
+    assert abs(abs(f[1]) - 1.0) < 1e-9
+    assert abs(abs(f[3:6]).max() - L) < 1e-9 * L
