@@ -24,7 +24,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assembly import DofMap, ElementSet, assemble, dof_map, element_set, to_global, to_local
+from .assembly import (
+    DofMap,
+    ElementSet,
+    assemble,
+    dof_map,
+    element_set,
+    rebuild_stiffness,
+    release_freed_memory,
+    to_global,
+    to_local,
+)
 from .elements import apply_condensation, uniform_load_vector
 from .errors import UnstableModelError
 from .model import Frame, LoadCase
@@ -39,6 +49,14 @@ from .stability import (
 from .warping import warping_matrix
 
 __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "internal_forces"]
+
+#: leaf size (nodes) of the nested dissection for the multifrontal Cholesky; measured
+#: fastest of 4, 8, 12, 16, 24 on the 117k-DOF lattice, and a smaller factor (docs/solvers.md)
+MULTIFRONTAL_LEAF = 8
+
+#: element stiffness arrays above this size [bytes] are dropped during the factorisation
+#: and rebuilt after it (about 230,000 elements)
+ELEMENT_STIFFNESS_KEEP = 256 * 2**20
 
 
 @dataclass
@@ -118,6 +136,19 @@ class StaticResults:
         return list(self.cases) + list(self.combinations)
 
 
+def _same_graph(prev: LinearStatic, frame: Frame, ordering: str) -> bool:
+    """Whether ``prev`` has the numbering ``frame`` would get: same ordering, node count,
+    members and supports (sections, loads and springs may differ)."""
+    f = prev.frame
+    return (
+        prev.ordering == ordering
+        and f.n_nodes == frame.n_nodes
+        and np.array_equal(f.elements, frame.elements)
+        and np.array_equal(f.fixed, frame.fixed)
+        and np.array_equal(f.nodes, frame.nodes)
+    )
+
+
 def _moment_about_origin(x: np.ndarray, f6: np.ndarray) -> np.ndarray:
     return np.concatenate([f6[:, :3].sum(0), np.cross(x, f6[:, :3]).sum(0) + f6[:, 3:].sum(0)])
 
@@ -134,11 +165,16 @@ class LinearStatic:
     the nodes (:mod:`cellwall.fe.ordering`) and the backend keeps that order;
     ``ordering="backend"`` leaves ordering to the backend (SuperLU: MMD on
     A^T + A; CHOLMOD: its default, AMD/METIS); ``"auto"`` (default) takes
-    "nd" for SuperLU and PARDISO and "backend" for CHOLMOD, the faster
-    choices measured on the lattice benchmark; ``solve_case(case)``
+    "nd" for the multifrontal Cholesky, SuperLU and PARDISO and "backend"
+    for CHOLMOD, the faster choices measured on the lattice benchmark (the
+    multifrontal Cholesky orders by "nd" in either case: its blocks are the
+    leaves and separators, ``blocks``); ``solve_case(case)``
     returns a CaseResult; ``run()`` solves every case and combination.
     Sections with a warping constant add the warping stiffness of
     :mod:`cellwall.fe.warping` (``Kw``, over all 6n DOFs, else None).
+    ``reuse``: an earlier LinearStatic of the same geometry, members and
+    supports (a re-analysis with other sections): its DOF numbering and, when
+    K's pattern is the same, its symbolic factorisation are reused.
     """
 
     def __init__(
@@ -150,6 +186,7 @@ class LinearStatic:
         check: bool = True,
         ordering: str = "auto",
         strict: bool = False,
+        reuse: LinearStatic | None = None,
     ):
         from .solvers import available_backends
 
@@ -157,14 +194,25 @@ class LinearStatic:
         self.frame = frame
         if backend == "auto":
             backend = available_backends()[0]
-        if ordering == "auto":
+        if ordering == "auto" or (backend == "multifrontal" and ordering == "backend"):
+            # the multifrontal Cholesky's own ordering is the nested dissection
             ordering = "backend" if backend == "cholmod" else "nd"
         self.ordering = ordering
         self.es: ElementSet = element_set(frame)
-        if ordering == "nd":
-            from .ordering import nested_dissection
+        self.blocks: np.ndarray | None = None  # DOF blocks of the nested dissection
+        symbolic = None
+        if reuse is not None and _same_graph(reuse, frame, ordering):
+            # same nodes, members and supports (e.g. new member sizes): keep the
+            # numbering and the symbolic factorisation (checked against K's pattern)
+            self.dm, self.blocks = reuse.dm, reuse.blocks
+            symbolic = reuse.fac.symbolic
+        elif ordering == "nd":
+            from .ordering import dissection_blocks, dof_blocks
 
-            self.dm: DofMap = dof_map(frame, nested_dissection(frame.nodes, frame.elements))
+            leaf = MULTIFRONTAL_LEAF if backend == "multifrontal" else 48
+            order, starts = dissection_blocks(frame.nodes, frame.elements, leaf)
+            self.dm: DofMap = dof_map(frame, order)
+            self.blocks = dof_blocks(self.dm.free, order, starts)
         elif ordering == "backend":
             self.dm = dof_map(frame)
         else:
@@ -190,10 +238,21 @@ class LinearStatic:
             raise SolverMemoryError(
                 f"out of memory assembling {frame.n_elements} elements"
             ) from exc
+        # large models: the element stiffness (1152 bytes an element) is rebuilt after
+        # the factorisation instead of being kept beside the factor (-559 MiB at 1M DOF)
+        dropped = self.es.k.nbytes > ELEMENT_STIFFNESS_KEEP
+        if dropped:
+            self.es.k = None
+        release_freed_memory()  # before the factor, the largest allocation
         t1 = time.perf_counter()
         check_before_factorization(frame, self.dm, self.K)
         self.fac: Factorization = factorize(
-            self.K, backend=backend, pivots=pivots, preordered=(ordering == "nd")
+            self.K,
+            backend=backend,
+            pivots=pivots,
+            preordered=(ordering == "nd"),
+            blocks=self.blocks,
+            symbolic=symbolic,
         )
         self.strict = strict
         if check or self.fac.singular:
@@ -205,6 +264,8 @@ class LinearStatic:
                 strict=strict,
                 preordered=(ordering == "nd"),
             )
+        if dropped:
+            rebuild_stiffness(frame, self.es)
         t2 = time.perf_counter()
         self.timings = {"assemble": t1 - t0, "factorize": t2 - t1}
 
@@ -357,7 +418,7 @@ def solve_static(
 ) -> StaticResults:
     """Assemble, factorise once, solve every load case and combination of ``frame``.
 
-    backend: "auto" | "superlu" | "cholmod" | "pardiso"; pivots: add the
+    backend: "auto" | "multifrontal" | "superlu" | "cholmod" | "pardiso"; pivots: add the
     pivot-ratio mechanism test (slower); ordering: "auto" | "nd" | "backend"
     (see LinearStatic). Raises UnstableModelError,
     GeometryError, SolverMemoryError.

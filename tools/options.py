@@ -289,10 +289,10 @@ Stress = option(  # the command receives the library's name: thin_walled or gsa
 )
 Backend = option(
     "--backend",
-    "auto|superlu|cholmod|pardiso",
-    "Sparse factorisation.",
+    "auto|multifrontal|superlu|cholmod|pardiso",
+    "Sparse factorisation (auto: CHOLMOD if installed, else multifrontal; docs/solvers.md).",
     str,
-    choice("auto", "superlu", "cholmod", "pardiso"),
+    choice("auto", "multifrontal", "superlu", "cholmod", "pardiso"),
 )
 
 # -- planar glass (cw-mesh planarize) --------------------------------------------------------

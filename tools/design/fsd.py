@@ -144,7 +144,7 @@ def fully_stressed(
     prev, trend, gamma = np.inf, 0.0, 1.0
     for number in range(max_iter + 1):
         specs, index = M.specs_for(an, t)
-        an = M.analyse(model, specs, index, s)
+        an = M.analyse(model, specs, index, s, previous=an)
         mass = A.steel_weight(an)
         u = _line_utilisation(an, crit)
         t_new = t * np.power(np.maximum(u, 1e-12), 1.0 / exponent)
