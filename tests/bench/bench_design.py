@@ -63,7 +63,7 @@ def reanalysis(path: Path, repeat: int) -> list[tuple[str, float, float]]:
     start = A.build_frame(model, rhs(0.6, 0.02, 0.6))  # cw-members' default section
     an0 = M.analyse(model, start.specs, start.section_index, s)
     t = np.array([an0.specs[k].t for k in an0.section_index]) * 1.25
-    specs, index = M._specs_for(an0, t)
+    specs, index = M.specs_for(an0, t)
     rows = []
     for label, prev in (("fresh", None), ("reusing the previous", an0)):
         best = (float("inf"), 0.0)

@@ -22,7 +22,7 @@ def test_reanalysis_reuses_the_factorisation_structure():
     s = M.SizingSettings(n_modes=1)
     an0 = M.analyse(m, [START], np.zeros(len(m.lines), np.int64), s)
     t = np.array([an0.specs[k].t for k in an0.section_index]) * 1.5
-    specs, index = M._specs_for(an0, t)
+    specs, index = M.specs_for(an0, t)
     again = M.analyse(m, specs, index, s, previous=an0)
     fresh = M.analyse(m, specs, index, s)
     assert again.static.dm is an0.static.dm
