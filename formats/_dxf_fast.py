@@ -274,21 +274,9 @@ def _parse(text: str):
             "CELLWALL"
         ):
             return None
-    nodes = (
-        [values[s + 1] for s in pts],
-        [values[s + 11] for s in pts],
-        [values[s + 6] for s in pts],
-        [values[s + 7] for s in pts],
-        [values[s + 8] for s in pts],
-        [values[s + 12] for s in pts],
-    )
-    lines = (
-        [values[s + 1] for s in lns],
-        [values[s + 14] for s in lns],
-        [values[s + 15] for s in lns],
-        [values[s + 16] for s in lns],
-        [values[s + 17] for s in lns],
-    )
+    # the group values after each entity's start: id, x, y, z, tags / id, i, j, section
+    nodes = tuple([values[s + o] for s in pts] for o in (1, 11, 6, 7, 8, 12))
+    lines = tuple([values[s + o] for s in lns] for o in (1, 14, 15, 16, 17))
     cells = (
         [values[s + 1] for s, _, _ in cls],
         [values[e - c - 2] for s, e, c in cls],

@@ -27,7 +27,8 @@ def percent(ch: str) -> str:
     return "".join(f"%{b:02X}" for b in ch.encode("utf-8", "surrogatepass"))
 
 
-def _is_number(s: str) -> bool:
+def is_number(s: str) -> bool:
+    """Whether ``float`` reads ``s``."""
     try:
         float(s)
     except ValueError:
@@ -48,7 +49,7 @@ def escape_token(s: str, number_like: bool = False) -> str:
         return "%2D"
     if TOKEN_ESC.search(s) or not s.isprintable():
         s = "".join(percent(c) if _needs(c) else c for c in s)
-    if s[0] == "[" or (number_like and _is_number(s)):
+    if s[0] == "[" or (number_like and is_number(s)):
         s = percent(s[0]) + s[1:]
     return s
 

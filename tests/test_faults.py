@@ -35,6 +35,7 @@ from cellwall.tools import (
 )
 
 from .tools.cli_runner import executable as _exe
+from .tools.cli_runner import run_installed
 
 APPS = {
     "cw-convert": convert.app,
@@ -418,22 +419,12 @@ def test_closed_stdin(ws, tmp_path):
     """stdin closed (``<&-``): reading '-' is one error; cw-grid without input takes the
     built-in domain and says so."""
     close = lambda: os.close(0)  # noqa: E731
-    r = subprocess.run(
-        [_exe("cw-convert"), "-", "-o", str(tmp_path / "x.txt")],
-        capture_output=True,
-        text=True,
-        preexec_fn=close,
-        timeout=120,
-    )
+    r = run_installed("cw-convert", "-", "-o", str(tmp_path / "x.txt"), preexec_fn=close)
     assert r.returncode == 2 and r.stderr.strip() == (
         "cw-convert: error: <stdin>: cannot read: standard input is closed"
     ), r.stderr
-    r = subprocess.run(
-        [_exe("cw-grid"), "rect", "-L", "30", "-o", str(tmp_path / "g.txt")],
-        capture_output=True,
-        text=True,
-        preexec_fn=close,
-        timeout=120,
+    r = run_installed(
+        "cw-grid", "rect", "-L", "30", "-o", str(tmp_path / "g.txt"), preexec_fn=close
     )
     assert r.returncode == 0, r.stderr
     assert "(no input: the built-in SNHM domain)" in r.stderr

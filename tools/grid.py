@@ -204,14 +204,14 @@ def _rectangular(pattern: str, input, io, size_u: float, size_v: float, **kw) ->
     )
 
 
-def _sized_domain(input, io: dict, field: dict, results: dict):
+def _sized_domain(input, io: dict, field: dict):
     """The input (model or None), its domain, the size field the options give and the
     input used (None: the built-in domain)."""
     from cellwall.tools.patterns.model_io import size_field
 
     src, dom, input = _domain(input, io["from_"])
     _fits(dom, **{"--size": field["size"]})
-    return src, dom, size_field(dom, **field, **results, read_model=cli.read_input), input
+    return src, dom, size_field(dom, **field, read_model=cli.read_input), input
 
 
 def _points_model(dom, xy, src, sizes, pattern: str):
@@ -240,8 +240,7 @@ Pressure = opt.option(
 @cli.command(app, "Attract-and-repel points (6.4.1) following a size field; count estimated.")
 def springs(
     input: DomainArg = None,
-    field: dict = opt.SIZE_FIELD,
-    results: dict = opt.RESULTS_FIELD,
+    field: dict = opt.SIZE_OR_RESULTS_FIELD,
     iterations: Iterations = 20,
     count: Count = None,
     pressure: Pressure = 0.0,
@@ -250,7 +249,7 @@ def springs(
 ) -> None:
     from cellwall.tools.patterns.unstructured import springs as run
 
-    src, dom, sizes, input = _sized_domain(input, io, field, results)
+    src, dom, sizes, input = _sized_domain(input, io, field)
     bar = cli.progress("springs", iterations)
     xy, fixed, info = run(
         dom, sizes, seed=seed, iterations=iterations, count=count, pressure=pressure, progress=bar
@@ -275,8 +274,7 @@ Ratio = opt.option("--ratio", "R", "Circle diameter / local distance.", float, o
 @cli.command(app, "Circle packing 2 (Appendix A): selection and removal from a dense grid.")
 def packing(
     input: DomainArg = None,
-    field: dict = opt.SIZE_FIELD,
-    results: dict = opt.RESULTS_FIELD,
+    field: dict = opt.SIZE_OR_RESULTS_FIELD,
     ratio: Ratio = 0.69,
     seed: opt.Seed = 0,
     io: dict = opt.IO,
@@ -286,7 +284,7 @@ def packing(
     from cellwall.tools.patterns.unstructured import boundary_points
     from cellwall.tools.patterns.unstructured import packing as run
 
-    src, dom, sizes, input = _sized_domain(input, io, field, results)
+    src, dom, sizes, input = _sized_domain(input, io, field)
     b = boundary_points(dom, sizes)
     inner = run(dom, sizes, seed=seed, ratio=ratio, fixed=b)
     m = _points_model(dom, np.vstack([b, inner]), src, sizes, "packing")

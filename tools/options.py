@@ -146,6 +146,12 @@ Seed = option(
     non_negative_count,
 )
 
+# -- pictures -------------------------------------------------------------------------------
+StressScaleTop = option(
+    "--allowable", "MPA", "Top of the stress colour scale (MPa).", float, positive
+)
+Title = option("--name", "NAME", "Model name for the title.", Str)
+
 # -- grid and size fields --------------------------------------------------------------------
 Size = option("--size -L", "M", "Grid size L (m).", float, positive)
 LocalSize = option("--size -L", "M", "Constant local point distance (m).", Num, positive)
@@ -191,6 +197,8 @@ RESULTS_FIELD = Group(
         None,
     ),
 )
+# a size field given by the options above or drawn from a results model (cw-grid)
+SIZE_OR_RESULTS_FIELD = Group(*SIZE_FIELD.params, *RESULTS_FIELD.params)
 
 # -- selections (cw-mesh modifications) ------------------------------------------------------
 SELECTION = Group(

@@ -29,10 +29,6 @@ Kind = opt.option("--kind", "KIND", "pattern, stress, deformed, buckling, groups
 Case = opt.option("--case", "CASE", "Load case or combination.", str)
 Scale = opt.option("--scale", "F", "Displacement magnification (deformed).", float, opt.finite)
 Mode = opt.count("--mode", "Buckling mode number.")
-Allowable = opt.option(
-    "--allowable", "MPA", "Top of the stress colour scale (MPa).", float, opt.positive
-)
-Name = opt.option("--name", "NAME", "Model name for the title.", str | None)
 
 
 @cli.command(app, HELP)
@@ -43,8 +39,8 @@ def plot(
     case: Case = "ULS",
     scale: Scale = 100.0,
     mode: Mode = 1,
-    allowable: Allowable = 400.0,
-    name: Name = None,
+    allowable: opt.StressScaleTop = 400.0,
+    name: opt.Title = None,
     from_: opt.From = None,
     batch: opt.option(
         "--batch", "FILE", "Pictures to draw, one argument line each (- : stdin).", str | None

@@ -22,10 +22,6 @@ the wheel; click a legend entry to show or hide it."""
 
 Output = opt.path("-o --output", "The page to write (.html).")
 Case = opt.option("--case", "CASE", "Case the members are coloured by (default ULS).", str | None)
-Allowable = opt.option(
-    "--allowable", "MPA", "Top of the stress colour scale (MPa).", float, opt.positive
-)
-Name = opt.option("--name", "NAME", "Model name for the title.", str | None)
 
 
 @cli.command(app, HELP)
@@ -33,8 +29,8 @@ def view(
     input: opt.Input = "-",
     output: Output = None,
     case: Case = None,
-    allowable: Allowable = 400.0,
-    name: Name = None,
+    allowable: opt.StressScaleTop = 400.0,
+    name: opt.Title = None,
     from_: opt.From = None,
 ) -> None:
     from pathlib import Path

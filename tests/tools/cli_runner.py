@@ -37,3 +37,12 @@ def executable(name: str) -> str:
     from pathlib import Path
 
     return str(Path(sys.executable).with_name(name))
+
+
+def run_installed(name: str, *args, **kw):
+    """The installed script ``name`` run with ``args`` in its own process (text output
+    captured, two minutes at most); ``kw`` as for :func:`subprocess.run`."""
+    import subprocess
+
+    kw = {"capture_output": True, "text": True, "timeout": 120, **kw}
+    return subprocess.run([executable(name), *map(str, args)], **kw)

@@ -13,7 +13,7 @@ from cellwall.formats.io import read_model
 from cellwall.tools import grid, loft, uvmap
 
 from .cli_runner import executable as _exe
-from .cli_runner import invoke
+from .cli_runner import invoke, run_installed
 
 BUILTIN = "(no input: the built-in SNHM domain)"
 
@@ -51,25 +51,15 @@ def test_an_empty_stdin_takes_the_built_in_domain_and_says_so(tmp_path):
 
 
 def test_dev_null_is_no_input(tmp_path):
-    r = subprocess.run(
-        [_exe("cw-grid"), "rect", "-L", "30", "-o", str(tmp_path / "g.txt")],
-        stdin=subprocess.DEVNULL,
-        capture_output=True,
-        text=True,
-        timeout=120,
+    r = run_installed(
+        "cw-grid", "rect", "-L", "30", "-o", str(tmp_path / "g.txt"), stdin=subprocess.DEVNULL
     )
     assert r.returncode == 0 and BUILTIN in r.stderr, r.stderr
 
 
 def test_a_regular_file_on_stdin_is_read(surface, tmp_path):
     with open(surface, "rb") as f:
-        r = subprocess.run(
-            [_exe("cw-grid"), "rect", "-L", "30", "-o", str(tmp_path / "g.txt")],
-            stdin=f,
-            capture_output=True,
-            text=True,
-            timeout=120,
-        )
+        r = run_installed("cw-grid", "rect", "-L", "30", "-o", str(tmp_path / "g.txt"), stdin=f)
     assert r.returncode == 0 and BUILTIN not in r.stderr, r.stderr
     assert "roof_span" in read_model(str(tmp_path / "g.txt")).tables
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from cellwall.formats.errors import InputError
+from cellwall.formats.strings import is_number
 from cellwall.formats.textlines import data_lines, numbers
 
 from .bspline import curve_by_poles, fit_poles, plan_length
@@ -20,7 +21,7 @@ def read_law(path: str, columns: tuple[str, str] = ("length", "height")) -> np.n
         fields = line.replace(",", " ").split()
         if len(fields) != 2:
             raise InputError(f"expected two numbers: {' '.join(columns)}", path, no)
-        if not rows and not all(_isnum(x) for x in fields):
+        if not rows and not all(is_number(x) for x in fields):
             continue  # a header row
         rows.append((*numbers(fields, path, no, raw), no))
     if len(rows) < 2:
@@ -30,14 +31,6 @@ def read_law(path: str, columns: tuple[str, str] = ("length", "height")) -> np.n
     if len(bad):
         raise InputError(f"{columns[0]} must increase down the file", path, rows[bad[0] + 1][2])
     return law
-
-
-def _isnum(s: str) -> bool:
-    try:
-        float(s)
-    except ValueError:
-        return False
-    return True
 
 
 def impose_top_law(
