@@ -55,7 +55,7 @@ def uvmap(
 
     surf = load_surface(surface)
     if inverse:
-        out, report = unmap_model(model, surf, method, source)
+        out, report = unmap_model(model, surf, method, source=source)
     else:
         out, report = map_model(model, surf, method, source)
     if surface is None:

@@ -33,6 +33,11 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 
+def size_row(fr, res, st) -> dict:
+    """The size columns of a result row: nodes, elements, free DOFs, the backend."""
+    return dict(nodes=fr.n_nodes, elements=fr.n_elements, dof=res.n_free, backend=st.backend)
+
+
 def peak_rss_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
@@ -72,15 +77,7 @@ def child_cellwall(args) -> dict:
         if r == 0:
             rss_static = peak_rss_mib()  # one model in memory
     total, timings = min(times, key=lambda x: x[0])
-    out = dict(
-        nodes=fr.n_nodes,
-        elements=fr.n_elements,
-        dof=res.n_free,
-        backend=st.backend,
-        total=total,
-        timings=timings,
-        rss_static=rss_static,
-    )
+    out = dict(size_row(fr, res, st), total=total, timings=timings, rss_static=rss_static)
     out["equilibrium"] = max(res[n].equilibrium()["relative_error"] for n in res.names())
     out["max_disp"] = float(np.abs(res["ULS"].displacements[:, :3]).max())
     if args.buckling:
@@ -144,15 +141,7 @@ def child_compare(args) -> dict:
         o["cpu"] = time.process_time() - c0
         others["PyNite"] = {k: v for k, v in o.items() if k != "disp"}
         others["PyNite"]["max_rel_diff"] = diff(o)
-    return dict(
-        nodes=fr.n_nodes,
-        elements=fr.n_elements,
-        dof=res.n_free,
-        backend=st.backend,
-        cellwall=best_cw,
-        cellwall_cpu=cpu_cw,
-        others=others,
-    )
+    return dict(size_row(fr, res, st), cellwall=best_cw, cellwall_cpu=cpu_cw, others=others)
 
 
 def child_euler(args) -> dict:

@@ -41,7 +41,7 @@ Units: m, t (tonnes), MPa.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -67,13 +67,8 @@ class FsdIteration:
 
 
 @dataclass
-class FsdResult:
-    analysis: A.Analysis
-    thickness: np.ndarray  # (m,) m
-    iterations: list[FsdIteration] = field(default_factory=list)
-    converged: bool = False
-    passes: bool = False
-    note: str = ""
+class FsdResult(M.DesignResult):
+    passes: bool = False  # every criterion met at the end
 
     @property
     def weight(self) -> float:

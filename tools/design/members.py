@@ -76,13 +76,20 @@ class Iteration:
 
 
 @dataclass
-class SizingResult:
+class DesignResult:
+    """A sizing's outcome: the last analysis, each line's wall thickness (m), the
+    iterations, whether it converged, and a note on what governed."""
+
     analysis: A.Analysis
     thickness: np.ndarray  # (m,) m
-    iterations: list[Iteration] = field(default_factory=list)
+    iterations: list = field(default_factory=list)
     converged: bool = False
-    oscillation: bool = False
     note: str = ""
+
+
+@dataclass
+class SizingResult(DesignResult):
+    oscillation: bool = False
     start_weight: float = float("nan")
     start_passes: bool = False
 

@@ -80,6 +80,7 @@ def report(
     offsets: np.ndarray,
     cells: np.ndarray,
     boundary: np.ndarray,
+    *,
     node_size: np.ndarray | None = None,
     cell_size: np.ndarray | None = None,
 ) -> dict[str, float]:
@@ -221,7 +222,7 @@ def model_report(model, size: float | None = None) -> tuple[dict[str, float], di
         cell_size = np.asarray(model.cells["h"], float)
     elif "h" in model.nodes:
         node_size = np.asarray(model.nodes["h"], float)
-    r = report(xy, lines, off, cells, boundary, node_size, cell_size)
+    r = report(xy, lines, off, cells, boundary, node_size=node_size, cell_size=cell_size)
     if "kind" in model.cells and "planarity_max" in r:
         pl = planarity(model.xyz, off, cells)
         on_tri = np.asarray(model.cells["kind"]) == "tri"

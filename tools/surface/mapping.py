@@ -99,7 +99,7 @@ def map_model(
 
 
 def unmap_model(
-    model: Model, surface: Surface, method: str = "thesis", source: str = "<model>"
+    model: Model, surface: Surface, method: str = "thesis", *, source: str = "<model>"
 ) -> tuple[Model, list[str]]:
     """The model unfolded back to the domain (x = u, y = v, z = 0)."""
     if model.meta.get("space") == "domain":
