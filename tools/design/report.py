@@ -107,27 +107,18 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
 
 def groups_text(t: Table) -> str:
     """The member groups table as text (t [mm], lines, length [m], steel [t])."""
-    rows = [f"  {'t [mm]':>7} {'lines':>6} {'length [m]':>11} {'steel [t]':>10}"]
-    for k in range(len(t)):
-        rows.append(
-            f"  {t['t_mm'][k]:7.1f} {t['lines'][k]:6d} {t['length_m'][k]:11.1f} "
-            f"{t['steel_t'][k]:10.2f}"
-        )
-    rows.append(
-        f"  {'total':>7} {int(t['lines'].sum()):6d} {t['length_m'].sum():11.1f} "
-        f"{t['steel_t'].sum():10.2f}"
-    )
-    return "\n".join(rows)
+    head = f"  {'t [mm]':>7} {'lines':>6} {'length [m]':>11} {'steel [t]':>10}"
+    cols = zip(t["t_mm"], t["lines"], t["length_m"], t["steel_t"], strict=True)
+    rows = [f"  {a:7.1f} {n:6d} {m:11.1f} {w:10.2f}" for a, n, m, w in cols]
+    n, m, w = int(t["lines"].sum()), t["length_m"].sum(), t["steel_t"].sum()
+    return "\n".join([head, *rows, f"  {'total':>7} {n:6d} {m:11.1f} {w:10.2f}"])
 
 
 def lower_bound_text(t: Table) -> str:
     """The lower-bound table as text: design, steel [t], % above the lower bound."""
-    rows = [f"  {'design':<44} {'steel [t]':>10} {'above':>8}"]
-    for k in range(len(t)):
-        rows.append(
-            f"  {t['design'][k]:<44} {t['steel_t'][k]:10.2f} {t['above_lower_bound_pct'][k]:+7.1f}%"
-        )
-    return "\n".join(rows)
+    head = f"  {'design':<44} {'steel [t]':>10} {'above':>8}"
+    cols = zip(t["design"], t["steel_t"], t["above_lower_bound_pct"], strict=True)
+    return "\n".join([head, *(f"  {d:<44} {w:10.2f} {p:+7.1f}%" for d, w, p in cols)])
 
 
 def members_tables(
