@@ -252,10 +252,16 @@ def rhs_description(s: SectionSpec) -> str:
     """GSA's catalogue text of an RHS, ``STD RHS D B tw tf`` in mm, as GSA writes it:
     ``%`` between the fields and the unit named, ``STD%RHS(mm)%600%600%20%20``."""
 
-    def mm(v: float) -> str:
-        return _num(round(v * 1000, 9))
+    def mm(v: float) -> str | None:  # the shortest mm text read back (x 1e-3) as v exactly
+        for text in (_num(round(v * 1000, 9)), _num(v * 1000)):
+            if float(text) * 1e-3 == v:
+                return text
+        return None
 
-    return f"STD%RHS(mm)%{mm(s.D)}%{mm(s.B)}%{mm(s.t)}%{mm(s.t)}"
+    dims = [mm(s.D), mm(s.B), mm(s.t)]
+    if None in dims:  # no mm text reads back exactly: GSA's metre form does
+        return f"STD%RHS(m)%{_num(s.D)}%{_num(s.B)}%{_num(s.t)}%{_num(s.t)}"
+    return f"STD%RHS(mm)%{dims[0]}%{dims[1]}%{dims[2]}%{dims[2]}"
 
 
 def _section(num: int, s: SectionSpec, mat: int) -> str:

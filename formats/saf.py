@@ -200,9 +200,14 @@ def _uid(*parts) -> str:
 def box_parameters(s: SectionSpec) -> str:
     """SAF's parametric ``Box``: ``A; tha; B; thb1; thb2`` in mm (A along y, B along z)."""
 
-    def mm(v: float) -> str:
-        r = round(v * 1000, 9)
-        return str(int(r)) if float(r).is_integer() else repr(r)
+    def mm(v: float) -> str:  # the shortest mm text the reader (x / 1000) takes back as v
+        x = v * 1000
+        near = [round(x, 9), x, *(np.nextafter(x, d * np.inf) for d in (1, -1))]
+        for r in near:
+            text = str(int(r)) if float(r).is_integer() else repr(float(r))
+            if float(text) / 1000 == v:
+                return text
+        return repr(x)
 
     return "; ".join(mm(v) for v in (s.B, s.t, s.D, s.t, s.t))
 
