@@ -480,7 +480,15 @@ def read_input(path: str, fmt: str | None = None, **options):
 
     if path == "-" and sys.stdin is not None and sys.stdin.isatty():
         info("reading the model from the terminal (stdin); end with Ctrl-D")
+    notes: list[str] | None = None
+    if "notes" not in options and path != "-":
+        from cellwall.formats.registry import carrier_for
+
+        if "notes" in carrier_for(path, fmt, role="read").read_options:
+            notes = options["notes"] = []  # what a drawing reader read and ignored
     model = read_model(path, fmt, **options)
+    for note in notes or ():
+        info(note)
     detail(f"read {'<stdin>' if path == '-' else path}: {model.summary()}")
     return model
 

@@ -390,3 +390,30 @@ def test_roof_span_law_option_leaves_the_default_alone(tmp_path):
     span = read_model(str(out)).tables["roof_span"]
     np.testing.assert_array_equal(span["span"], [10.0, 10.0])
     np.testing.assert_array_equal(snhm_surface().span_law, before)
+
+
+def test_curves_inside_an_inserted_block_are_read(tmp_path):
+    """A drawing whose two curves sit in a block placed by an INSERT: the block is
+    exploded and the wall is as long as the block's curves (50 m)."""
+    import ezdxf
+
+    doc = ezdxf.new()
+    doc.header["$INSUNITS"] = 6
+    blk = doc.blocks.new("CURVES")
+    for z, layer in ((0, "BOTTOM"), (20, "TOP")):
+        pts = [(x, 0.02 * x * (50 - x), z) for x in range(0, 51, 10)]
+        blk.add_polyline3d(pts, dxfattribs={"layer": layer})
+    doc.modelspace().add_blockref("CURVES", (10, 0, 0))
+    p = tmp_path / "block.dxf"
+    doc.saveas(p)
+    r = subprocess.run(
+        ["cw-loft", str(p), "-o", str(tmp_path / "s.txt")], capture_output=True, text=True
+    )
+    assert r.returncode == 0, r.stderr
+    # the plan length of a polyline through these points, by hand: sum of its chords
+    x = np.arange(0, 51, 10.0)
+    y = 0.02 * x * (50 - x)
+    plan = float(np.hypot(np.diff(x), np.diff(y)).sum())
+    assert "wall length" in r.stderr
+    said = float(r.stderr.split("wall length ")[1].split(" m")[0])
+    assert abs(said - plan) < 0.05 * plan

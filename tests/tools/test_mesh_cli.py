@@ -280,3 +280,15 @@ def test_select_field(tmp_path, wall):
     x2 = m2.xyz[:, 0]
     assert (x2 > 130).sum() > 2 * (m.xyz[:, 0] > 130).sum()  # subdivided on the right
     assert np.allclose(np.sort(x2[x2 < 100]), np.sort(m.xyz[m.xyz[:, 0] < 100, 0]))  # not left
+
+
+def test_a_drawing_input_says_what_was_read(tmp_path):
+    """Every command reading a DXF model says what the drawing held, as cw-convert does."""
+    g, d = tmp_path / "g.txt", tmp_path / "g.dxf"
+    ok("tri", "--size", "11", "-q", "-o", g, prog="grid")
+    ok(g, "-q", "-o", d, prog="convert")
+    r = run("check", d)
+    assert r.returncode == 0, r.stderr
+    m = loads(g.read_text())
+    said = f"read {len(m.lines)} LINE, {len(m.cells)} 3DFACE/MESH, {len(m.nodes)} POINT"
+    assert said in r.stderr.splitlines()[0], r.stderr

@@ -68,7 +68,7 @@ def read_dxf_curves(
     doc = _open(path)
     scale, unit = drawing_scale(doc.header.get("$INSUNITS"), units, path)
     chord_units = (CHORD_M if chord is None else chord) / scale
-    msp = doc.modelspace()
+    msp = _exploded(doc.modelspace(), path)
     found = {}
     layers = sorted({e.dxf.layer for e in msp})
     for role, layer in (("bottom", bottom_layer), ("top", top_layer)):
@@ -87,6 +87,37 @@ def read_dxf_curves(
     return found["bottom"], found["top"]
 
 
+def _entity_name(e) -> str:
+    """'SPLINE entity #2A', or 'SPLINE in a block' for a block's (exploded) entity."""
+    h = e.dxf.get("handle")
+    return f"{e.dxftype()} entity #{h}" if h else f"{e.dxftype()} in a block"
+
+
+def _exploded(entities, path: str, depth: int = 0, insert=None) -> list:
+    """The entities with every INSERTed block exploded into its own (nested blocks too);
+    an entity on layer 0 inside a block takes the INSERT's layer."""
+    from cellwall.formats.dxf_drawing import MAX_NESTING
+
+    out = []
+    for e in entities:
+        if e.dxftype() != "INSERT":
+            out.append(e)
+            continue
+        root = insert or e
+        if depth >= MAX_NESTING:
+            raise InputError(
+                f"blocks nested deeper than {MAX_NESTING}",
+                path,
+                f"INSERT entity #{root.dxf.handle}",
+            )
+        parts = list(e.virtual_entities())
+        for v in parts:
+            if v.dxf.get("layer", "0") == "0":
+                v.dxf.layer = e.dxf.layer
+        out += _exploded(parts, path, depth + 1, root)
+    return out
+
+
 def _entities_to_points(
     ents, path: str, degree: int = 3, scale: float = 1.0, chord: float = 1e-3
 ) -> CurvePoints:
@@ -99,10 +130,10 @@ def _entities_to_points(
 def _unscaled_points(ents, path: str, degree: int, scale: float, chord: float) -> CurvePoints:
     kinds = {e.dxftype() for e in ents}
     if kinds != {"LINE"} and len(ents) > 1:
-        names = ", ".join(f"{e.dxftype()} #{e.dxf.handle}" for e in ents[:4])
+        names = ", ".join(_entity_name(e) for e in ents[:4])
         raise InputError(f"several curves on one layer ({names}); keep one per layer", path)
     e = ents[0]
-    where = f"{e.dxftype()} entity #{e.dxf.handle}"
+    where = _entity_name(e)
     if e.dxftype() == "SPLINE":
         return _spline_poles(e, path, where, degree, 1e-4 / scale)
     elif e.dxftype() in ("ARC", "ELLIPSE"):
@@ -120,7 +151,7 @@ def _unscaled_points(ents, path: str, degree: int, scale: float, chord: float) -
 def _line_chain(ents, path: str, tol: float = 1e-6) -> CurvePoints:
     """Order LINE entities into one open chain by matching end points."""
     seg = np.array([(tuple(e.dxf.start), tuple(e.dxf.end)) for e in ents], dtype=float)
-    names = [f"LINE entity #{e.dxf.handle}" for e in ents]
+    names = [_entity_name(e) for e in ents]
     ends = seg.reshape(-1, 3)
     from scipy.spatial import cKDTree
 
