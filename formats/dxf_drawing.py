@@ -48,6 +48,8 @@ class DrawingReport:
     tol: float = 0.0
     merged: int = 0
     split: int = 0
+    chord: float = CHORD_M  # chord tolerance (m) of the curves read as chords
+    curved: int = 0  # entities with curves (arcs, splines, bulges) read as chords
 
     def entity_line(self) -> str:
         def listing(c: Counter) -> str:
@@ -59,10 +61,11 @@ class DrawingReport:
         return text + (f"; ignored {listing(self.ignored)}" if self.ignored else "")
 
     def lines(self) -> list[str]:
+        chords = f"; {self.curved} curved entities as chords within {self.chord:.3g} m"
         return [
             self.entity_line(),
             f"unit {self.unit}; merged {self.merged} end points within {self.tol:.3g} m; "
-            f"split lines at {self.split} T-junctions",
+            f"split lines at {self.split} T-junctions" + (chords if self.curved else ""),
         ]
 
 
@@ -142,6 +145,7 @@ def _visit(e, c: _Collector, path: str, layer: str, depth: int = 0, root=None) -
             else:
                 c.chain(list(e.points_in_wcs()), layer, e.is_closed)
         elif t in CURVES:
+            c.report.curved += 1
             pts = list(e.flattening(c.chord))
             c.chain(pts, layer, closed=t == "CIRCLE")
         elif t == "3DFACE":
@@ -169,6 +173,7 @@ def _flatten_path(e, c: _Collector, layer: str) -> None:
     chords within the chord tolerance; coordinates from the entity's OCS to the WCS."""
     from ezdxf.math import ConstructionArc, Vec2, bulge_to_arc
 
+    c.report.curved += 1
     if e.dxftype() == "LWPOLYLINE":
         xyb = [(p[0], p[1], p[2]) for p in e.get_points("xyb")]
         z, closed = float(e.dxf.elevation), e.closed
@@ -225,7 +230,7 @@ def read_drawing(
     if not chord_m > 0:
         raise InputError(f"--chord must be a number > 0, got {chord!r}")
     c = _Collector(chord_m / scale)
-    c.report.unit = unit
+    c.report.unit, c.report.chord = unit, chord_m
     for e in entities:
         _visit(e, c, path, e.dxf.get("layer", "0"))
     if not c.pts:

@@ -189,6 +189,7 @@ def test_arc_and_circle_by_chords(tmp_path):
 
     m, notes, _ = read(save(tmp_path, build), chord=chord)
     assert notes[0] == "read 1 ARC, 1 CIRCLE"
+    assert notes[1].endswith("; 2 curved entities as chords within 0.001 m")  # said
     arc = m.lines["section"] == "ARCH"
     ends = m.line_nodes()[arc]
     p = m.xyz[ends]

@@ -137,7 +137,13 @@ def _unscaled_points(ents, path: str, degree: int, scale: float, chord: float) -
     if e.dxftype() == "SPLINE":
         return _spline_poles(e, path, where, degree, 1e-4 / scale)
     elif e.dxftype() in ("ARC", "ELLIPSE"):
+        import warnings
+
         pts = np.array([tuple(p) for p in e.flattening(chord)], dtype=float)
+        warnings.warn(
+            f"{where}: read as {len(pts) - 1} chords within {chord * scale:.3g} m (--chord)",
+            stacklevel=2,
+        )
     elif e.dxftype() == "LWPOLYLINE":
         z = float(e.dxf.elevation)
         pts = np.array([(p[0], p[1], z) for p in e.get_points("xy")], dtype=float)
