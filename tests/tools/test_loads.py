@@ -129,6 +129,49 @@ def test_wind_into_the_opening_of_a_c_shaped_plan():
     assert abs(rep.wind_share - 3 / 4) <= 2 * (240.0 / 96) / 240 + 1e-12
 
 
+def _shaded_by_brute_force(m, direction):
+    """Each node's ray against the wind tested against every cell's fan triangle (plain
+    loops; a cell holding the node does not count)."""
+    x = m.xyz
+    cells = m.cells["nodes"]
+    rows = m.node_index(cells.values)
+    w = -np.asarray(direction, float)
+    out = np.ones(len(x), bool)
+    for c in range(len(cells)):
+        vs = rows[cells.offsets[c] : cells.offsets[c + 1]]
+        for j in range(1, len(vs) - 1):
+            a, b, d = x[vs[0]], x[vs[j]], x[vs[j + 1]]
+            # the ray p + s w meets the triangle where p + s w = a + u (b - a) + v (d - a)
+            mat = np.column_stack([b - a, d - a, -w])
+            if abs(np.linalg.det(mat)) < 1e-12:
+                continue
+            for i in np.flatnonzero(out):
+                if i in vs:
+                    continue
+                u, v, s = np.linalg.solve(mat, x[i] - a)
+                if u >= 0 and v >= 0 and u + v <= 1 and s > 1e-9:
+                    out[i] = False
+    return out
+
+
+@pytest.mark.parametrize("angle", [180.0, 30.0, 250.0])
+@pytest.mark.parametrize("rise", [0.0, 0.4])
+def test_exposed_nodes_equal_every_ray_against_every_triangle(angle, rise):
+    # a C-shaped plan, leaning, its nodes moved off the rows (no ray along an edge) and
+    # a wind that rises: the binned search finds the same shaded nodes as the test of
+    # every ray against every triangle
+    m = c_wall(radius=20.0, opening=50.0, n=40)
+    rng = np.random.default_rng(3)
+    m.nodes["z"] = m.nodes["z"] + rng.uniform(-0.1, 0.1, len(m.nodes))
+    m.nodes["x"] = m.nodes["x"] + 0.3 * m.nodes["z"]
+    d = np.array([np.cos(np.radians(angle)), np.sin(np.radians(angle)), rise])
+    d /= np.linalg.norm(d)
+    got = L.exposed_nodes(m, d)
+    want = _shaded_by_brute_force(m, d)
+    assert 0 < want.sum() < len(want)
+    np.testing.assert_array_equal(got, want)
+
+
 def test_combinations_are_the_factored_sums():
     m = flat_wall()
     L.generate(m, LAW, L.LoadSettings(), "law")

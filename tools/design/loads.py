@@ -279,21 +279,24 @@ def _fan_triangles(model: Model) -> tuple[np.ndarray, np.ndarray]:
     return tri, cell
 
 
-def exposed_nodes(model: Model, direction: np.ndarray, chunk: int = 256) -> np.ndarray:
+def exposed_nodes(model: Model, direction: np.ndarray, chunk: int = 2_000_000) -> np.ndarray:
     """Mask of the nodes the wind meets: the ray from the node against the wind
     (``-direction``, a unit vector) leaves without crossing a cell of the wall other than
     the node's own cells (Moller-Trumbore on the cells' fan triangles). On a single flat
     or convex wall every node is met on one of its faces; on a C-shaped plan the parts
-    behind the arms (seen from the wind) are in their shade."""
-    from scipy.sparse import csr_matrix
+    behind the arms (seen from the wind) are in their shade.
 
+    Only the triangles whose outline, seen along the wind, holds a node can stop its ray:
+    nodes and triangles are projected onto the plane across the wind and binned in a grid
+    of about one triangle's size there, and the exact test runs on the (node, triangle)
+    pairs sharing a bin, ``chunk`` pairs at a time.
+    """
     tri, cell = _fan_triangles(model)
     n = len(model.nodes)
     if len(tri) == 0:
         return np.ones(n, bool)
     cells = model.cells["nodes"]
-    rows = model.node_index(cells.values)
-    inc = csr_matrix((np.ones(len(rows), bool), (rows, cells.row_ids())), shape=(n, len(cells)))
+    own = np.unique(model.node_index(cells.values) * np.int64(len(cells)) + cells.row_ids())
     x = model.xyz
     a = x[tri[:, 0]]
     e1 = x[tri[:, 1]] - a
@@ -302,19 +305,59 @@ def exposed_nodes(model: Model, direction: np.ndarray, chunk: int = 256) -> np.n
     h = np.cross(w, e2)
     det = (e1 * h).sum(axis=1)
     ok = np.abs(det) > 1e-12 * (np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1) + 1e-300)
-    a, e1, e2, h, det, tcell = a[ok], e1[ok], e2[ok], h[ok], det[ok], cell[ok]
-    scale = float(np.ptp(x, axis=0).max()) or 1.0
+    tri, a, e1, e2, h, det, tcell = tri[ok], a[ok], e1[ok], e2[ok], h[ok], det[ok], cell[ok]
     out = np.ones(n, bool)
-    for s0 in range(0, n, chunk):
-        p = x[s0 : s0 + chunk]
-        sv = p[:, None, :] - a[None]  # (c, t, 3)
-        u = (sv * h[None]).sum(-1) / det
-        q = np.cross(sv, e1[None])
-        v = (q @ w) / det
-        t = (q * e2[None]).sum(-1) / det
+    if len(tri) == 0:
+        return out
+    scale = float(np.ptp(x, axis=0).max()) or 1.0
+    # the plane across the wind, and the projected outlines' boxes (a margin for rounding)
+    u0 = np.cross(w, [1.0, 0.0, 0.0] if abs(w[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u0 /= np.linalg.norm(u0)
+    basis = np.column_stack([u0, np.cross(w, u0)])
+    p2 = x @ basis
+    t2 = p2[tri]  # (t, 3, 2)
+    pad = 1e-9 * scale
+    lo, hi = t2.min(axis=1) - pad, t2.max(axis=1) + pad
+    size = float(np.median((hi - lo).max(axis=1)))
+    origin = p2.min(axis=0) - 2 * pad
+    if not size > 0:
+        size = scale
+    nb = np.maximum(np.ceil((p2.max(axis=0) + 2 * pad - origin) / size).astype(np.int64), 1)
+    b0 = np.clip(((lo - origin) // size).astype(np.int64), 0, nb - 1)
+    b1 = np.clip(((hi - origin) // size).astype(np.int64), 0, nb - 1)
+    span = b1 - b0 + 1
+    per = span[:, 0] * span[:, 1]  # bins each triangle's box covers
+    tid = np.repeat(np.arange(len(tri)), per)
+    k = np.arange(len(tid)) - np.repeat(np.cumsum(per) - per, per)
+    bx = b0[tid, 0] + k % span[tid, 0]
+    by = b0[tid, 1] + k // span[tid, 0]
+    key = bx * nb[1] + by
+    order = np.argsort(key, kind="stable")
+    tid, key = tid[order], key[order]
+    start = np.searchsorted(key, np.arange(nb[0] * nb[1] + 1))
+    pb = np.clip(((p2 - origin) // size).astype(np.int64), 0, nb - 1)
+    pkey = pb[:, 0] * nb[1] + pb[:, 1]
+    counts = start[pkey + 1] - start[pkey]
+    ends = np.cumsum(counts)
+    node0 = 0
+    while node0 < n:  # nodes in groups of about ``chunk`` candidate pairs
+        node1 = int(np.searchsorted(ends, (ends[node0 - 1] if node0 else 0) + chunk, "right"))
+        node1 = min(max(node1, node0 + 1), n)
+        c = counts[node0:node1]
+        pi = np.repeat(np.arange(node0, node1), c)
+        first = start[pkey[node0:node1]]
+        ti = tid[np.repeat(first, c) + np.arange(len(pi)) - np.repeat(np.cumsum(c) - c, c)]
+        node0 = node1
+        sv = x[pi] - a[ti]
+        d = det[ti]
+        u = (sv * h[ti]).sum(-1) / d
+        q = np.cross(sv, e1[ti])
+        v = (q @ w) / d
+        t = (q * e2[ti]).sum(-1) / d
         hit = (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-9 * scale)
-        own = inc[s0 : s0 + chunk][:, tcell].toarray()
-        out[s0 : s0 + chunk] = ~(hit & ~own).any(axis=1)
+        pi, ti = pi[hit], ti[hit]
+        mine = np.isin(pi * np.int64(len(cells)) + tcell[ti], own)
+        out[pi[~mine]] = False
     return out
 
 
