@@ -100,9 +100,30 @@ def _condensed_stiffness(frame: Frame, L: np.ndarray, p: dict):
     return k, C, rel_idx
 
 
-def rebuild_stiffness(frame: Frame, es: ElementSet) -> None:
-    """Recompute ``es.k`` (dropped to save its memory while K is factorised)."""
-    es.k = _condensed_stiffness(frame, es.L, es.props)[0]
+def rebuild_stiffness(frame: Frame, es: ElementSet) -> np.ndarray:
+    """Recompute ``es.k`` if it was dropped (to save its memory); return it."""
+    if es.k is None:
+        es.k = _condensed_stiffness(frame, es.L, es.props)[0]
+    return es.k
+
+
+def element_stiffness(frame: Frame, es: ElementSet, a: int, b: int) -> np.ndarray:
+    """Condensed local stiffness (b-a, 12, 12) of elements a:b, from ``es.k`` if it is
+    kept, else computed afresh (the same arithmetic as the whole set's)."""
+    if es.k is not None:
+        return es.k[a:b]
+    p = es.props
+    k = local_stiffness(
+        es.L[a:b],
+        *(np.asarray(p[c])[a:b] for c in ("E", "G", "A", "Iy", "Iz", "J", "Asy", "Asz")),
+        timoshenko=frame.timoshenko,
+    )
+    if es.C is not None:
+        sel = (es.released_idx >= a) & (es.released_idx < b)
+        if sel.any():
+            r = es.released_idx[sel] - a
+            k[r] = apply_condensation(es.C[sel], k[r])
+    return k
 
 
 def to_global(R: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -162,7 +183,8 @@ def assemble(
 ):
     """Assemble sum_e T^T k T over the free DOFs as a canonical CSC matrix.
 
-    k_local (m,12,12) defaults to the elastic stiffness ``es.k``; springs
+    k_local (m,12,12) defaults to the elastic stiffness ``es.k`` (rebuilt if it
+    was dropped); springs
     (n,6) are added on the diagonal of free DOFs. Works on 6x6 node blocks
     in the numbering order of ``dm``: diagonal blocks are summed per node with
     one bincount, the two off-diagonal blocks of each element are grouped by
@@ -173,6 +195,8 @@ def assemble(
     import scipy.sparse as sp
 
     k = es.k if k_local is None else k_local
+    if k is None:
+        raise ValueError("the element stiffness was dropped: rebuild_stiffness() first")
     m = len(es.L)
     n = len(dm.node_rank)
     nf = dm.n_free

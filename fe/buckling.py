@@ -96,33 +96,46 @@ def _eigs(Kg, st, k: int, tol: float, blas_threads: int | None):
     """Largest k eigenvalues mu of -Kg phi = mu K phi, with retries.
 
     ARPACK can fail (no convergence, or error -9 for a start vector in the
-    null space of the operator); it is retried with two seeded random start
+    null space of the operator); it is retried with two other seeded random start
     vectors and more Lanczos vectors before BucklingError.
     """
     from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator, eigsh
 
     nf = Kg.shape[0]
-    Minv = LinearOperator(
-        (nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()), dtype=float
-    )
+    chol = getattr(st.fac, "cholesky", None)
+    if chol is not None:
+        # K = L L^T: the standard symmetric problem L^-1 (-Kg) L^-T psi = mu psi, phi =
+        # L^-T psi (one sweep each way and one Kg product a step; no K products)
+        negKg = -Kg
+
+        def op(v):
+            return chol.solve_lower(negKg @ chol.solve_upper(np.asarray(v).ravel()))
+
+        problem = dict(A=LinearOperator((nf, nf), matvec=op, dtype=float))
+    else:
+        Minv = LinearOperator(
+            (nf, nf), matvec=lambda v: st.fac.solve(np.asarray(v).ravel()), dtype=float
+        )
+        problem = dict(A=-Kg, M=st.K, Minv=Minv)
     ncv0 = min(nf, max(2 * k + 1, k + 14))
-    attempts = [(None, ncv0), (0, min(nf, 2 * ncv0)), (1, min(nf, max(4 * ncv0, 60)))]
+    # seeded start vectors: the same model gives the same modes and factors, to the
+    # last digit, run after run (ARPACK's own start vector is random)
+    attempts = [(2, ncv0), (0, min(nf, 2 * ncv0)), (1, min(nf, max(4 * ncv0, 60)))]
     last = None
     for seed, ncv in attempts:
-        v0 = None if seed is None else np.random.default_rng(seed).standard_normal(nf)
+        v0 = np.random.default_rng(seed).standard_normal(nf)
         try:
             with _blas_limit(blas_threads):
-                return eigsh(
-                    -Kg,
+                mu, vec = eigsh(
+                    **problem,
                     k=k,
-                    M=st.K,
-                    Minv=Minv,
                     which="LA",
                     tol=tol,
                     ncv=ncv,
                     v0=v0,
                     maxiter=max(1000, 10 * nf),
                 )
+            return mu, (chol.solve_upper(vec) if chol is not None else vec)
         except (ArpackError, ArpackNoConvergence) as exc:
             last = exc
     raise BucklingError(

@@ -27,6 +27,14 @@ import numpy as np
 __all__ = ["NotPositiveDefiniteError", "Symbolic", "Cholesky", "analyse", "block_starts"]
 
 
+#: factor entries up to which repeated solves also keep the factor as sparse level
+#: sweeps (about 1.5 times the factor's memory more: 12 bytes an entry), and the solves
+#: after which they are built (a static analysis makes 3: two for its stability check,
+#: one for its load cases; an eigensolver or an iteration tens)
+SWEEP_MAX_ENTRIES = 60_000_000
+SWEEP_AFTER = 3
+
+
 class NotPositiveDefiniteError(ArithmeticError):
     """A pivot was not positive: the matrix is not (numerically) positive definite.
 
@@ -147,12 +155,15 @@ class Cholesky:
         self.below: list[np.ndarray] = []  # L21 of each block (q, p)
         self.pivots = np.empty(symbolic.n)
         self._store: np.ndarray | None = None  # all panels, reused by refactor
+        self._levels: list | None = None  # the sparse sweep of repeated solves
+        self._solves = 0
         self._factor(K)
 
     def refactor(self, K) -> None:
         """New values, same pattern (checked: ValueError otherwise)."""
         if not self.symbolic.matches(K):
             raise ValueError("refactor: the matrix pattern differs from the analysed one")
+        self._levels, self._solves = None, 0
         self._factor(K)
 
     def _factor(self, K) -> None:
@@ -249,17 +260,47 @@ class Cholesky:
         self.diag, self.below = diag, below
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """Solve K x = b; b (n,) or (n, k)."""
-        from scipy.linalg.blas import dtrsm
+        """Solve K x = b; b (n,) or (n, k).
 
+        The first ``SWEEP_AFTER`` solves sweep the blocks one by one. After them (an
+        eigensolver or an iteration calls it tens of times) the factor is also held as
+        one sparse sweep per level of the block tree (:meth:`_level_sweeps`), when it
+        has at most ``SWEEP_MAX_ENTRIES`` entries: a few sparse products per level
+        instead of a few LAPACK calls per block.
+        """
+        return self._half(self._half(b, True), False)
+
+    def solve_lower(self, b: np.ndarray) -> np.ndarray:
+        """z = L^-1 b; b (n,) or (n, k)."""
+        return self._half(b, True)
+
+    def solve_upper(self, z: np.ndarray) -> np.ndarray:
+        """x = L^-T z; z (n,) or (n, k)."""
+        return self._half(z, False)
+
+    def _half(self, b: np.ndarray, forward: bool) -> np.ndarray:
+        """L^-1 b (forward) or L^-T b, in a new array of b's shape."""
         sy = self.symbolic
         b = np.asarray(b, dtype=float)
         y = np.array(b.reshape(sy.n, -1), order="C")
+        if forward:
+            self._solves += 1
+            if self._levels is None and self._solves > SWEEP_AFTER:
+                self._levels = self._level_sweeps() if sy.factor_size <= SWEEP_MAX_ENTRIES else []
+        if self._levels:
+            (self._forward_levels if forward else self._backward_levels)(y)
+        else:
+            (self._forward_blocks if forward else self._backward_blocks)(y)
+        return y.reshape(b.shape)
+
+    def _forward_blocks(self, y: np.ndarray) -> None:
+        from scipy.linalg.blas import dtrsm
+
+        sy = self.symbolic
         starts = sy.starts.tolist()
-        nb = len(starts) - 1
         # rows a:e of the C-ordered y, transposed, are a Fortran block that dtrsm
         # overwrites in place: L11 x = z is solved as x^T L11^T = z^T
-        for i in range(nb):
+        for i in range(len(starts) - 1):
             a, e = starts[i], starts[i + 1]
             if a == e:
                 continue
@@ -268,7 +309,13 @@ class Cholesky:
             s = sy.struct[i]
             if len(s):
                 y[s] -= self.below[i] @ yt
-        for i in range(nb - 1, -1, -1):
+
+    def _backward_blocks(self, y: np.ndarray) -> None:
+        from scipy.linalg.blas import dtrsm
+
+        sy = self.symbolic
+        starts = sy.starts.tolist()
+        for i in range(len(starts) - 2, -1, -1):
             a, e = starts[i], starts[i + 1]
             if a == e:
                 continue
@@ -277,4 +324,75 @@ class Cholesky:
             if len(s):
                 yt -= self.below[i].T @ y[s]
             dtrsm(1.0, self.diag[i], yt.T, side=1, lower=1, trans_a=0, overwrite_b=1)
-        return y.reshape(b.shape)
+
+    def _level_sweeps(self) -> list:
+        """Per level of the block tree (leaves 0, a parent one above its highest child):
+        the DOFs of its blocks, the block-diagonal inverse of their L11 (CSR) and their
+        L21 stacked on the rows they reach (CSC, a column per DOF). Blocks of one level
+        are independent (none is another's ancestor), so a level is solved at once. Both
+        matrices are laid out directly from the dense panels, in their storage order."""
+        from scipy.linalg.lapack import dtrtri
+        from scipy.sparse import csc_matrix, csr_matrix
+
+        sy = self.symbolic
+        nb = len(sy.starts) - 1
+        height = np.zeros(nb, dtype=np.int64)
+        for b in range(nb):  # postorder: children come before their parents
+            if sy.parent[b] >= 0:
+                height[sy.parent[b]] = max(height[sy.parent[b]], height[b] + 1)
+        tril: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        levels = []
+        for h in range(int(height.max()) + 1 if nb else 0):
+            blocks = [b for b in np.flatnonzero(height == h) if sy.starts[b + 1] > sy.starts[b]]
+            if not blocks:
+                continue
+            dofs = np.concatenate([np.arange(sy.starts[b], sy.starts[b + 1]) for b in blocks])
+            reach = np.unique(np.concatenate([sy.struct[b] for b in blocks]))
+            dv, dj, rowlen, bv, bi, collen = [], [], [], [], [], []
+            c0 = 0
+            for b in blocks:
+                p = int(sy.starts[b + 1] - sy.starts[b])
+                inv, info = dtrtri(self.diag[b], lower=1)
+                if info != 0:
+                    return []  # a singular block: keep the block-by-block sweep
+                if p not in tril:
+                    tril[p] = np.tril_indices(p)  # row by row: CSR order
+                r, c = tril[p]
+                dv.append(inv[r, c])
+                dj.append(c + c0)
+                rowlen.append(np.arange(1, p + 1))
+                q = len(sy.struct[b])
+                if q:  # L21 (q, p) in Fortran order is its columns one after another
+                    bv.append(self.below[b].ravel(order="F"))
+                    bi.append(np.tile(np.searchsorted(reach, sy.struct[b]), p))
+                collen.append(np.full(p, q))
+                c0 += p
+            m = len(dofs)
+            ip = np.zeros(m + 1, dtype=np.int64)
+            np.cumsum(np.concatenate(rowlen), out=ip[1:])
+            dinv = csr_matrix((np.concatenate(dv), np.concatenate(dj), ip), shape=(m, m))
+            below = None
+            if bv:
+                ip = np.zeros(m + 1, dtype=np.int64)
+                np.cumsum(np.concatenate(collen), out=ip[1:])
+                below = csc_matrix(
+                    (np.concatenate(bv), np.concatenate(bi), ip), shape=(len(reach), m)
+                )
+            levels.append((dofs, dinv, reach, below))
+        return levels
+
+    def _forward_levels(self, y: np.ndarray) -> None:
+        """L z = y in place, level by level upwards."""
+        for dofs, dinv, reach, below in self._levels:
+            x = dinv @ y[dofs]
+            y[dofs] = x
+            if below is not None:
+                y[reach] -= below @ x
+
+    def _backward_levels(self, y: np.ndarray) -> None:
+        """L^T x = y in place, level by level downwards."""
+        for dofs, dinv, reach, below in reversed(self._levels):
+            z = y[dofs]
+            if below is not None:
+                z -= below.T @ y[reach]
+            y[dofs] = dinv.T @ z

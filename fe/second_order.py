@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .assembly import assemble
+from .assembly import assemble, rebuild_stiffness
 from .axes import local_axes
 from .buckling import BucklingResult, element_geometric_stiffness, linear_buckling
 from .errors import BucklingError
@@ -162,7 +162,9 @@ def second_order(
         change = float(np.abs(un - u).max() / scale) if scale > 0 else 0.0
         changes.append(change)
         u = un
-        res = st.case_result(load, u.copy(), P, w, p, applied, k_local=es.k + kg)
+        res = st.case_result(
+            load, u.copy(), P, w, p, applied, k_local=rebuild_stiffness(st.frame, es) + kg
+        )
         if change < tol:
             break
         if it >= 3 and change > changes[-2] > changes[-3]:

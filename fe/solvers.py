@@ -52,7 +52,8 @@ class Factorization:
     ``singular`` is True when the factorisation itself reported singularity;
     ``fallback`` says why another backend than the one asked for ran (else "");
     ``symbolic``: the multifrontal block structure, reusable for a matrix of the
-    same pattern (``factorize(..., symbolic=fac.symbolic)``).
+    same pattern (``factorize(..., symbolic=fac.symbolic)``); ``cholesky``: the
+    multifrontal factor K = L L^T (``solve_lower``, ``solve_upper``), else None.
     """
 
     def __init__(self, K, backend: str):
@@ -62,6 +63,7 @@ class Factorization:
         self.singular = False
         self.fallback = ""
         self.symbolic = None
+        self.cholesky = None  # the multifrontal factor: L^-1 and L^-T apart
         self._solve = None
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -138,6 +140,7 @@ def _multifrontal(K, fac: Factorization, blocks, symbolic) -> bool:
         fac.fallback = f"not positive definite (pivot at DOF {exc.dof})"
         return False
     fac._solve = ch.solve
+    fac.cholesky = ch
     d = np.abs(K.diagonal())
     fac.pivot_ratio = d / np.maximum(ch.pivots, np.finfo(float).tiny)
     return True

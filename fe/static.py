@@ -30,7 +30,7 @@ from .assembly import (
     assemble,
     dof_map,
     element_set,
-    rebuild_stiffness,
+    element_stiffness,
     release_freed_memory,
     to_global,
     to_local,
@@ -54,9 +54,11 @@ __all__ = ["CaseResult", "StaticResults", "LinearStatic", "solve_static", "inter
 #: fastest of 4, 8, 12, 16, 24 on the 117k-DOF lattice, and a smaller factor (docs/solvers.md)
 MULTIFRONTAL_LEAF = 8
 
-#: element stiffness arrays above this size [bytes] are dropped during the factorisation
-#: and rebuilt after it (about 230,000 elements)
+#: element stiffness arrays above this size [bytes] are not kept beside the factor
+#: (about 230,000 elements); :func:`cellwall.fe.assembly.element_stiffness` gives them
+#: in chunks of FORCE_CHUNK elements where needed
 ELEMENT_STIFFNESS_KEEP = 256 * 2**20
+FORCE_CHUNK = 50_000
 
 
 @dataclass
@@ -238,10 +240,9 @@ class LinearStatic:
             raise SolverMemoryError(
                 f"out of memory assembling {frame.n_elements} elements"
             ) from exc
-        # large models: the element stiffness (1152 bytes an element) is rebuilt after
-        # the factorisation instead of being kept beside the factor (-559 MiB at 1M DOF)
-        dropped = self.es.k.nbytes > ELEMENT_STIFFNESS_KEEP
-        if dropped:
+        # large models: the element stiffness (1152 bytes an element) is not kept beside
+        # the factor; the end forces compute it again in chunks (-559 MiB at 1M DOF)
+        if self.es.k.nbytes > ELEMENT_STIFFNESS_KEEP:
             self.es.k = None
         release_freed_memory()  # before the factor, the largest allocation
         t1 = time.perf_counter()
@@ -264,8 +265,6 @@ class LinearStatic:
                 strict=strict,
                 preordered=(ordering == "nd"),
             )
-        if dropped:
-            rebuild_stiffness(frame, self.es)
         t2 = time.perf_counter()
         self.timings = {"assemble": t1 - t0, "factorize": t2 - t1}
 
@@ -338,12 +337,31 @@ class LinearStatic:
                 "unstable model: linear solve residual too large (near-mechanism); the "
                 "weakest DOFs are " + weakest_dofs(self.fac, dm, frame.ids)
             )
-        out = {}
-        for j, (name, (P, w, p, _F, applied)) in enumerate(loads.items()):
+        us = []
+        for j, name in enumerate(loads):
             u = np.zeros(6 * n)
             u[dm.dofs] = U[:, j]
             check_displacements(frame, name, u, strict=self.strict)
-            out[name] = self.case_result(name, u, P, w, p, applied)
+            us.append(u)
+        forces = self._end_forces(us, [ld[2] for ld in loads.values()])
+        return {
+            name: self.case_result(name, u, P, w, p, applied, end_forces=f)
+            for (name, (P, w, p, _F, applied)), u, f in zip(loads.items(), us, forces, strict=True)
+        }
+
+    def _end_forces(self, us: list[np.ndarray], ps: list[np.ndarray]) -> list[np.ndarray]:
+        """Element end forces k u - p (m, 12) of several displacement fields, the element
+        stiffness taken (or computed, when it is not kept) once per chunk of elements."""
+        es = self.es
+        uls = [to_local(es.R, u[es.edof]) for u in us]
+        out = [np.empty_like(ul) for ul in uls]
+        m = len(es.L)
+        step = FORCE_CHUNK if es.k is None else max(m, 1)  # kept: all at once
+        for a in range(0, m, step):
+            b = min(a + step, m)
+            k = element_stiffness(self.frame, es, a, b)
+            for f, ul, p in zip(out, uls, ps, strict=True):
+                f[a:b] = np.einsum("eij,ej->ei", k, ul[a:b]) - p[a:b]
         return out
 
     def case_result(
@@ -355,16 +373,20 @@ class LinearStatic:
         p: np.ndarray,
         applied: np.ndarray,
         k_local: np.ndarray | None = None,
+        end_forces: np.ndarray | None = None,
     ) -> CaseResult:
         """CaseResult from node displacements u (6n,) and the case loads
         (nodal P, member loads w, element load vectors p, resultant applied);
         k_local (m,12,12) replaces the element stiffness (e.g. k + kg in a
-        second-order analysis)."""
+        second-order analysis); end_forces (m,12): k u - p when already formed."""
         frame, es, dm = self.frame, self.es, self.dm
         n = frame.n_nodes
-        k = es.k if k_local is None else k_local
-        ul = to_local(es.R, u[es.edof])
-        f = np.einsum("eij,ej->ei", k, ul) - p
+        if end_forces is not None:
+            f = end_forces
+        elif k_local is not None:
+            f = np.einsum("eij,ej->ei", k_local, to_local(es.R, u[es.edof])) - p
+        else:
+            f = self._end_forces([u], [p])[0]
         fg = to_global(es.R, f)
         S = np.bincount(es.edof.ravel(), weights=fg.ravel(), minlength=6 * n)
         if self.Kw is not None:

@@ -47,7 +47,12 @@ def limit_threads(n: int) -> str:
         from threadpoolctl import threadpool_info, threadpool_limits
     except ImportError:
         return "threadpoolctl not installed"
-    try:  # load CHOLMOD's (system) BLAS first so that the limit reaches it too
+    # load scipy's own OpenBLAS (and CHOLMOD's system BLAS) first: threadpoolctl limits
+    # only the libraries already loaded, and the Cholesky's blocks run in scipy's
+    import scipy.linalg  # noqa: F401
+    import scipy.sparse.linalg  # noqa: F401
+
+    try:
         import sksparse.cholmod  # noqa: F401
     except ImportError:
         pass
@@ -347,7 +352,10 @@ def run_child(kind: str, args, **extra) -> dict | None:
     ]
     for k, v in extra.items():
         cmd += [f"--{k.replace('_', '-')}", str(v)]
-    env = dict(os.environ)
+    # every BLAS of the child (numpy's, scipy's, OpenSees's own) starts with the thread
+    # count asked for: threadpoolctl reaches only the libraries loaded when it is called
+    threads = str(args.threads)
+    env = dict(os.environ, OPENBLAS_NUM_THREADS=threads, OMP_NUM_THREADS=threads)
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout, env=env)
     except subprocess.TimeoutExpired:

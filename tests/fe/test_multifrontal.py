@@ -51,6 +51,39 @@ def test_solves_a_chosen_solution_for_any_partition(partition):
     assert ch.solve(K @ x[:, 0]).shape == (n,)
 
 
+@pytest.mark.parametrize("partition", list(PARTITIONS))
+def test_repeated_solves_by_level_sweeps_and_the_half_solves(partition, monkeypatch):
+    # the first solves run block by block, the later ones by the sparse level sweeps;
+    # L^-1 and L^-T against numpy's dense Cholesky factor of the same matrix
+    import cellwall.fe.multifrontal as mf
+
+    K = grid_laplacian(9, 7)
+    K = sp.csc_matrix(K + sp.diags(np.linspace(0.5, 3.0, K.shape[0])))
+    K.sort_indices()
+    n = K.shape[0]
+    rng = np.random.default_rng(2)
+    x = rng.standard_normal((n, 2))
+    ch = Cholesky(K, analyse(K, block_starts(n, PARTITIONS[partition](n))))
+    first = ch.solve(K @ x)
+    for _ in range(mf.SWEEP_AFTER - 1):
+        assert np.abs(ch.solve(K @ x) - x).max() < 1e-11 * np.abs(x).max()
+    assert not ch._levels
+    for _ in range(2):
+        assert np.abs(ch.solve(K @ x) - x).max() < 1e-11 * np.abs(x).max()
+    assert ch._levels
+    Ld = np.linalg.cholesky(K.toarray())
+    b = rng.standard_normal(n)
+    assert np.abs(ch.solve_lower(b) - np.linalg.solve(Ld, b)).max() < 1e-12 * n
+    assert np.abs(ch.solve_upper(b) - np.linalg.solve(Ld.T, b)).max() < 1e-12 * n
+    assert np.abs(first - x).max() < 1e-11 * np.abs(x).max()
+    # beyond the size limit the block sweeps stay
+    monkeypatch.setattr(mf, "SWEEP_MAX_ENTRIES", 0)
+    ch.refactor(K)
+    for _ in range(mf.SWEEP_AFTER + 2):
+        assert np.abs(ch.solve(K @ x) - x).max() < 1e-11 * np.abs(x).max()
+    assert ch._levels == []
+
+
 def test_pivots_are_the_dense_cholesky_diagonal_squared():
     K = grid_laplacian(6, 5, shift=0.3)
     K = K + sp.diags(np.linspace(1.0, 4.0, K.shape[0]))  # unequal diagonal
@@ -105,12 +138,34 @@ def cantilever(n: int, P: float) -> Frame:
     return column(n, P, H=1.0)
 
 
-def test_buckling_runs_on_the_multifrontal_factor():
-    """Cantilever: P_cr = pi^2 E I / (2 L)^2."""
-    res = linear_buckling(cantilever(16, 1.0), "P", n_modes=2)
-    assert res.backend == "multifrontal"
+@pytest.mark.parametrize("backend", ["multifrontal", "superlu"])
+def test_buckling_runs_on_the_multifrontal_factor(backend):
+    """Cantilever: P_cr = pi^2 E I / (2 L)^2; with the axial geometric stiffness only,
+    (2 k - 1)^2 pi^2 E I / (2 L)^2 about either axis, the lowest three. The Cholesky
+    turns the problem into a standard one (L^-1 Kg L^-T); SuperLU keeps the
+    generalised one."""
+    from cellwall.fe import LinearStatic
+
+    fr = cantilever(16, 1.0)
+    st = LinearStatic(fr, backend=backend)
+    res = linear_buckling(fr, "P", n_modes=3, static=st)
+    assert res.backend == backend
+    assert (st.fac.cholesky is not None) == (backend == "multifrontal")
     ref = np.pi**2 * 210e6 * SEC.Iz / (2 * L) ** 2
     assert abs(res.factors[0] - ref) / ref < 1e-4
+    euler = sorted(
+        (2 * k - 1) ** 2 * np.pi**2 * 210e6 * i / (2 * L) ** 2
+        for k in (1, 2)
+        for i in (SEC.Iy, SEC.Iz)
+    )[:3]
+    axial = linear_buckling(fr, "P", n_modes=3, static=st, geometric="axial")
+    np.testing.assert_allclose(axial.factors, euler, rtol=2e-3)
+    # the mode: the cantilever's 1 - cos(pi x / 2L) in its buckling plane
+    z = res.modes[0, :, :3]
+    k = np.argmax(np.abs(z).max(axis=0))
+    x = fr.nodes[:, 0] if np.ptp(fr.nodes[:, 0]) > 0 else fr.nodes[:, 2]
+    shape = 1 - np.cos(np.pi * (x - x.min()) / (2 * L))
+    assert np.abs(z[:, k] / z[np.argmax(np.abs(z[:, k])), k] - shape / shape.max()).max() < 1e-3
 
 
 def test_second_order_past_the_critical_load_is_refused_by_the_cholesky():
@@ -148,13 +203,16 @@ def test_reanalysis_with_new_sections_reuses_the_numbering_and_structure():
 
 
 def test_element_stiffness_dropped_during_the_factorisation_is_rebuilt(monkeypatch):
-    """Large models drop ElementSet.k while K is factorised: the end forces stay right
-    (cantilever under a 1 kN tip load: root moment 1 kN x L, shear 1 kN)."""
+    """Large models do not keep ElementSet.k beside the factor: the end forces compute it
+    in chunks and stay right (cantilever under a 1 kN tip load: root moment 1 kN x L,
+    shear 1 kN at every element)."""
     import cellwall.fe.static as static
 
     monkeypatch.setattr(static, "ELEMENT_STIFFNESS_KEEP", 0)
+    monkeypatch.setattr(static, "FORCE_CHUNK", 3)  # 8 elements: chunks of 3, 3 and 2
     st = static.LinearStatic(cantilever(8, 0.0))
-    assert st.es.k is not None
-    f = st.run()["P"].end_forces[0]
-    assert abs(abs(f[1]) - 1.0) < 1e-9
-    assert abs(abs(f[3:6]).max() - L) < 1e-9 * L
+    assert st.es.k is None
+    f = st.run()["P"].end_forces
+    assert np.abs(np.abs(f[:, 1]) - 1.0).max() < 1e-9
+    assert abs(abs(f[0, 3:6]).max() - L) < 1e-9 * L
+    assert st.es.k is None

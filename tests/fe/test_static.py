@@ -219,9 +219,16 @@ def test_tip_spring(h, section):
     assert r.equilibrium()["relative_error"] < 1e-10
 
 
-def test_releases_turn_fixed_span_into_simple(h, section):
+@pytest.mark.parametrize("chunked", [False, True])
+def test_releases_turn_fixed_span_into_simple(h, section, chunked, monkeypatch):
     """Fixed-fixed span with ry, rz released at both outer ends behaves as
-    simply supported (Roark T8.1 1e: P L^3 / (48 E I))."""
+    simply supported (Roark T8.1 1e: P L^3 / (48 E I)); also with the element
+    stiffness not kept and the end forces computed one element at a time."""
+    if chunked:
+        import cellwall.fe.static as static
+
+        monkeypatch.setattr(static, "ELEMENT_STIFFNESS_KEEP", 0)
+        monkeypatch.setattr(static, "FORCE_CHUNK", 1)
     fr = h.line_frame((0, 0, 0), (L, 0, 0), 2, section)
     fr.fixed[[0, 2]] = True
     rel = np.zeros((2, 12), bool)
@@ -243,6 +250,9 @@ def test_releases_turn_fixed_span_into_simple(h, section):
     assert h.rel(r["w"].displacements[1, 2], -5 * W * L**4 / (384 * h.E * section.Iy)) < TOL
     # released end forces are zero, including under member load
     assert np.abs(r["w"].end_forces[0, [4, 5]]).max() < 1e-9
+    assert np.abs(r["w"].end_forces[1, [10, 11]]).max() < 1e-9
+    # the midspan moment of the simple span, P L / 4 under the point load
+    assert h.rel(abs(r["p"].end_forces[0, 10]), P * L / 4) < TOL
 
 
 def test_self_weight_simply_supported(h, section):

@@ -15,12 +15,13 @@ import numpy as np
 def line_energies(an, displacements: np.ndarray) -> np.ndarray:
     """Strain energy (m,) of every line for nodal ``displacements`` (n, 6), global axes
     (m, rad) of the analysis ``an`` (a solved :class:`~.analysis.Analysis`)."""
-    from cellwall.fe.assembly import to_local
+    from cellwall.fe.assembly import rebuild_stiffness, to_local
 
     es = an.static.es
+    k = rebuild_stiffness(an.static.frame, es)
     u = np.asarray(displacements, float).reshape(-1)[es.edof]  # (m, 12), global
     loc = to_local(es.R, u)
-    return 0.5 * np.einsum("ei,eij,ej->e", loc, es.k, loc)
+    return 0.5 * np.einsum("ei,eij,ej->e", loc, k, loc)
 
 
 def case_energies(an, case: str) -> np.ndarray:
