@@ -117,6 +117,18 @@ def dxf_parts(model: Model):
             doc.layers.add(name)
     doc.layers.get(OUTLINE_LAYER).color = 8  # grey
     _dress(doc, model, uniq.tolist())
+    n_handles = len(model.nodes) + len(model.lines) + len(model.cells)
+    n_handles += int(np.sum(model.cells["nodes"].counts + 2))
+    text, at, owner, seed = _skeleton(doc, n_handles)
+    yield text[:at]
+    end = yield from _entities(model, owner, seed, np.asarray(layers)[sec_idx.ravel()])
+    assert end == seed + n_handles
+    yield text[at:]
+
+
+def _skeleton(doc, n_handles: int) -> tuple[str, int, str, int]:
+    """The text of ``doc`` with ``n_handles`` handles kept free for entities written as
+    text: (text, where the ENTITIES go, the model space's handle, the first free handle)."""
     owner = doc.modelspace().block_record.dxf.handle
     buf = io.StringIO()
     doc.write(buf)
@@ -124,14 +136,36 @@ def dxf_parts(model: Model):
     del buf
     m = re.search(r"\$HANDSEED\n  5\n([0-9A-Fa-f]+)\n", text)
     seed = int(m.group(1), 16)
-    n_handles = len(model.nodes) + len(model.lines) + len(model.cells)
-    n_handles += int(np.sum(model.cells["nodes"].counts + 2))
     text = text[: m.start(1)] + f"{seed + n_handles:X}" + text[m.end(1) :]
-    at = text.index("ENTITIES\n") + len("ENTITIES\n")
-    yield text[:at]
-    end = yield from _entities(model, owner, seed, np.asarray(layers)[sec_idx.ravel()])
-    assert end == seed + n_handles
-    yield text[at:]
+    return text, text.index("ENTITIES\n") + len("ENTITIES\n"), owner, seed
+
+
+def write_line_drawing(
+    doc, path: str, xyz: np.ndarray, ends: np.ndarray, layers: np.ndarray, rgb=None
+) -> None:
+    """Write ``doc`` (an ezdxf document with its layers, texts and sheet) with one 3D
+    LINE per row of ``ends`` (m, 2 node rows into ``xyz``) on ``layers`` (m,) and, if
+    given, the true colour ``rgb`` (m, 3) ints 0-255; the LINEs are formatted as text
+    (see the module docstring), the file replaced atomically."""
+    from .io import atomic_path
+
+    n = len(ends)
+    text, at, owner, seed = _skeleton(doc, n)
+    head = _HEAD.format(kind="LINE", owner=owner, sub="AcDbLine")
+    if rgb is not None:
+        head = head.replace("100\nAcDbLine\n", "420\n%d\n100\nAcDbLine\n")
+    tmpl = head + " 10\n%r\n 20\n%r\n 30\n%r\n 11\n%r\n 21\n%r\n 31\n%r\n"
+    with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="\n") as f:
+        f.write(text[:at])
+        for a in range(0, n, CHUNK_ROWS):
+            b = min(a + CHUNK_ROWS, n)
+            cols = [range(seed + a, seed + b), np.asarray(layers[a:b], dtype=str).tolist()]
+            if rgb is not None:
+                c = np.asarray(rgb[a:b], dtype=np.int64)
+                cols.append(((c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2]).tolist())
+            cols += [xyz[ends[a:b, e], q].tolist() for e in (0, 1) for q in range(3)]
+            f.write((tmpl * (b - a)) % _chain(*cols))
+        f.write(text[at:])
 
 
 def _dress(doc, model: Model, sections: list[str]) -> None:

@@ -463,6 +463,12 @@ def _cells(col: Column, letter: str, sheet: str, strings: _Strings, styles: _Sty
         u = uniq.tolist()
         check_text(u, sheet, col.name)
         ids = strings.ids(u)
+        if "" not in u:  # no empty cell: a template like the numbers'
+            return (
+                f'<c t="s" r="{letter}%d"><v>%d</v></c>',
+                np.asarray(ids)[inv.ravel()].tolist(),
+                width,
+            )
         cell = np.array(
             [None if s == "" else f'"><v>{k}</v></c>' for s, k in zip(u, ids, strict=True)],
             dtype=object,
@@ -506,10 +512,20 @@ def _write_sheet(zf: zipfile.ZipFile, k: int, s: Sheet, strings: _Strings, style
             raise ValueError(f"sheet {s.name}: column {col.name} has {len(col.values)} rows")
         piece, vals, width = _cells(col, letter, s.name, strings, styles)
         pieces.append(piece)
-        if piece != "%s":
-            values.append(range(2, n + 2))
         values.append(vals)
         widths.append(width)
+    # a sheet without empty cells leaves out the cells' references (r="B17", optional in
+    # SpreadsheetML: a cell without one is the next in its row): a third less to format
+    # and to compress
+    positional = all(p != "%s" for p in pieces)
+    if positional:
+        pieces = [p.replace(f' r="{L}%d"', "") for p, L in zip(pieces, letters, strict=True)]
+    else:
+        values = [
+            v
+            for p, vals in zip(pieces, values, strict=True)
+            for v in ((range(2, n + 2), vals) if p != "%s" else (vals,))
+        ]
     headers = [c.header for c in s.columns]
     check_text(headers, s.name, "header")
     hid = strings.ids(headers)
@@ -663,7 +679,8 @@ APPLICATION = "cellwall"
 _SHEET_ENTRY = re.compile(r'<sheet name="([^"]*)" sheetId="\d+" r:id="rId(\d+)"/>')
 _SI = re.compile(r'<si><t xml:space="preserve">([^<]*)</t></si>')
 _CELL = re.compile(
-    r'<c (?:t="(\w)" )?r="([A-Z]+)\d+"(?: s="\d+")?(?: t="(\w)")?><v>([^<]*)</v></c>|</row>'
+    r'<c(?: t="(\w)")?(?: r="([A-Z]+)\d+")?(?: s="\d+")?(?: t="(\w)")?><v>([^<]*)</v></c>'
+    r"|(</row>)"
 )
 _ENTITY = re.compile(r"&(amp|lt|gt|quot|#(\d+));")
 _ENTITIES = {"amp": "&", "lt": "<", "gt": ">", "quot": '"'}
@@ -715,16 +732,17 @@ class _OwnSheet:
                     rest = text
                     continue
                 body, rest = text[:cut], text[cut:]
-                for t1, letters, t2, v in _CELL.findall(body):
-                    if not letters:  # </row>
+                for t1, letters, t2, v, end in _CELL.findall(body):
+                    if end:
                         yield tuple(row)
                         row = []
                         continue
-                    k = index.get(letters)
-                    if k is None:
-                        k = index[letters] = _col_index(letters)
-                    if len(row) < k:
-                        row.extend([None] * (k - len(row)))
+                    if letters:  # else the next cell of the row
+                        k = index.get(letters)
+                        if k is None:
+                            k = index[letters] = _col_index(letters)
+                        if len(row) < k:
+                            row.extend([None] * (k - len(row)))
                     t = t1 or t2
                     if t == "s":
                         row.append(strings[int(v)])

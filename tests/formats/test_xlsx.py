@@ -183,3 +183,51 @@ def test_cli_round_trip(tmp_path):
     assert model_differences(m, back) == []
     assert back.provenance[: len(m.provenance)] == m.provenance
     assert back.provenance[-2].startswith("cw-convert m.txt -o m.xlsx")
+
+
+#: LibreOffice's csv filter: every sheet to its own file, UTF-8, comma separated
+CSV_ALL_SHEETS = "csv:Text - txt - csv (StarCalc):44,34,76,1,,0,false,true,false,false,false,-1"
+
+
+@pytest.mark.skipif(_soffice() is None, reason="LibreOffice is not installed")
+def test_sheets_without_empty_cells_leave_out_the_cell_references(tmp_path):
+    # a sheet with every cell filled writes its cells without r="B7" (optional in
+    # SpreadsheetML); one with an empty cell keeps them. openpyxl, LibreOffice and the
+    # own reader see the same values in both.
+    import zipfile
+
+    from cellwall.formats.workbook import Column, Workbook, open_own
+
+    ids = np.arange(1, 6)
+    x = np.array([0.1, -2.5, 1e-300, 3.0, 7.25])
+    name = np.array(["a", "b", "a", "c", "b"])
+    wb = Workbook()
+    wb.add("full", [Column("id", ids), Column("x", x, "m"), Column("name", name)])
+    gap = np.array(["a", "", "a", "c", ""])
+    wb.add("gaps", [Column("id", ids), Column("x", x, "m"), Column("name", gap)])
+    p = tmp_path / "w.xlsx"
+    wb.save(str(p))
+    with zipfile.ZipFile(p) as z:
+        full = z.read("xl/worksheets/sheet1.xml").decode()
+        gaps = z.read("xl/worksheets/sheet2.xml").decode()
+    body = full[full.index('<row r="2">') :]
+    assert ' r="A' not in body and ' r="B' not in body and "<c s=" in body
+    assert ' r="C3"' not in gaps and ' r="B3"' in gaps
+    want_full = [(int(i), float(v), s) for i, v, s in zip(ids, x, name, strict=True)]
+    want_gaps = [(int(i), float(v), s or None) for i, v, s in zip(ids, x, gap, strict=True)]
+    book = openpyxl.load_workbook(p, read_only=True)
+    for sheet, want in (("full", want_full), ("gaps", want_gaps)):
+        rows = list(book[sheet].iter_rows(min_row=2, values_only=True))
+        assert [tuple(r) for r in rows] == want, sheet
+        own = list(open_own(str(p))[sheet].iter_rows())[1:]
+        assert [tuple(r) + (None,) * (3 - len(r)) for r in own] == want, sheet
+    out = tmp_path / "csv"
+    r = subprocess.run(
+        [_soffice(), f"-env:UserInstallation=file://{tmp_path}/lo-profile", "--headless",
+         "--convert-to", CSV_ALL_SHEETS, "--outdir", str(out), str(p)],
+        capture_output=True, text=True, timeout=180,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    with open(out / "w-full.csv", encoding="utf-8") as f:
+        rows = list(csv.reader(f))[1:]
+    assert [(int(a), float(b), c) for a, b, c in rows] == want_full

@@ -131,3 +131,20 @@ def test_a_blank_page_fails_the_pixel_check(tmp_path):
     screenshot(page, png)
     ink, hues = plot_pixels(png)
     assert ink < 0.002 and hues == 0
+
+
+@pytest.mark.parametrize("n", [2, 11, 257, 1000])
+def test_stress_colours_are_matplotlibs_jet(n):
+    """The view's numpy jet gives matplotlib's colours at every stop, without matplotlib
+    being imported by the view."""
+    import matplotlib
+    from matplotlib.colors import to_hex
+
+    from cellwall.tools.design.colours import colour_scale
+
+    cmap = matplotlib.colormaps["jet"]
+    expected = [[k / (n - 1), to_hex(cmap(k / (n - 1)))] for k in range(n)]
+    assert colour_scale("jet", n) == expected
+    assert colour_scale("viridis", n)[n // 2][1] == to_hex(
+        matplotlib.colormaps["viridis"]((n // 2) / (n - 1))
+    )

@@ -72,10 +72,18 @@ def _axes3d(plt, xyz: np.ndarray, title: str):
     return fig, ax
 
 
+#: the margins tight_layout gives the 13 x 6.5 in 3-D pictures (title above, axis labels,
+#: a colour bar beside): set directly, since finding them draws the 3-D scene once more
+MARGINS_3D = dict(left=0.012, right=0.988, bottom=0.023, top=0.945)
+
+
 def _save(fig, path: str) -> None:
     from cellwall.formats.io import atomic_path
 
-    fig.tight_layout()
+    if any(ax.name == "3d" for ax in fig.axes) and tuple(fig.get_size_inches()) == (13, 6.5):
+        fig.subplots_adjust(**MARGINS_3D)
+    else:
+        fig.tight_layout()
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, format="png")
     import matplotlib.pyplot as plt

@@ -64,20 +64,24 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
     """
     import ezdxf
 
-    from cellwall.formats.io import atomic_path
+    from cellwall.formats import dxf_sheet
+    from cellwall.formats.dxf import write_line_drawing
 
     st = model.tables["stresses"]
     if case not in set(st["case"].tolist()):
         case = st["case"][0]
     sel = st["case"] == case
-    vm = dict(zip(st["line"][sel].tolist(), st["von_mises"][sel].tolist(), strict=True))
+    # each line's largest stress under the case (the table may hold several stations)
     lids = model.lines["id"]
-    v = np.array([vm.get(int(k), np.nan) for k in lids])
-    ends = model.line_nodes()
-    xyz = model.xyz
+    order = np.argsort(lids)
+    pos = np.searchsorted(lids[order], st["line"][sel])
+    pos = np.minimum(pos, len(lids) - 1)
+    hit = lids[order][pos] == st["line"][sel]
+    v = np.full(len(lids), -np.inf)
+    np.maximum.at(v, order[pos[hit]], st["von_mises"][sel][hit])
+    v[np.isneginf(v)] = np.nan
     doc = ezdxf.new("R2010")
     doc.header["$INSUNITS"] = 6  # metres
-    msp = doc.modelspace()
     width = allowable / STRESS_BANDS
     band = np.minimum((np.nan_to_num(v) // width).astype(int), STRESS_BANDS)
     names = []
@@ -87,22 +91,15 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
         names.append(name)
         layer = doc.layers.add(name)
         layer.rgb = tuple(int(c) for c in stress_colour(np.array([lo + width / 2]), allowable)[0])
-    rgb = stress_colour(v, allowable)
-    for k in range(len(lids)):
-        e = msp.add_line(
-            tuple(xyz[ends[k, 0]]), tuple(xyz[ends[k, 1]]), dxfattribs={"layer": names[band[k]]}
-        )
-        e.rgb = tuple(int(c) for c in rgb[k])
-    from cellwall.formats import dxf_sheet
-
     rows = [f"{model.meta.get('name') or 'wall'}: von Mises [MPa], {case}"]
     for b in range(STRESS_BANDS + 1):
         rgb = stress_colour(np.array([(b + 0.5) * width]), allowable)[0]
         rows.append((f"{names[b]}  {names[b][3:]} MPa", tuple(int(c) for c in rgb)))
+    xyz = model.xyz
     title = dxf_sheet.model_rows(model, model.meta.get("name") or None)
     dxf_sheet.finish(doc, xyz, rows, sheet_rows=[*title, f"lines coloured by von Mises, {case}"])
-    with atomic_path(path) as tmp:
-        doc.saveas(tmp)
+    layers = np.asarray(names)[band]
+    write_line_drawing(doc, path, xyz, model.line_nodes(), layers, stress_colour(v, allowable))
 
 
 def groups_text(t: Table) -> str:
@@ -184,28 +181,20 @@ def write_group_dxf(model: Model, thickness: np.ndarray, path: str) -> None:
     """A DXF of the lines with a layer (``T<t>MM``) and colour per wall thickness."""
     import ezdxf
 
-    from cellwall.formats.io import atomic_path
+    from cellwall.formats import dxf_sheet
+    from cellwall.formats.dxf import write_line_drawing
 
     doc = ezdxf.new("R2010")
     doc.header["$INSUNITS"] = 6
-    msp = doc.modelspace()
-    ends = model.line_nodes()
     xyz = model.xyz
     uniq = np.unique(thickness)[::-1]
     for k, t in enumerate(uniq):
         layer = doc.layers.add(f"T{t * 1000:g}MM")
         layer.color = [1, 2, 3, 4, 5, 6, 30, 140, 200][k % 9]
-    for k in range(len(ends)):
-        msp.add_line(
-            tuple(xyz[ends[k, 0]]),
-            tuple(xyz[ends[k, 1]]),
-            dxfattribs={"layer": f"T{thickness[k] * 1000:g}MM"},
-        )
-    from cellwall.formats import dxf_sheet
-
+    names = np.array([f"T{t * 1000:g}MM" for t in uniq.tolist()])
+    layers = names[np.searchsorted(-uniq, -np.asarray(thickness))]
     rows = [f"T{t * 1000:g}MM  RHS wall thickness {t * 1000:g} mm" for t in uniq]
     title = dxf_sheet.model_rows(model, model.meta.get("name") or None)
     rows = [f"{title[0]}: member groups", *rows]
     dxf_sheet.finish(doc, xyz, rows, sheet_rows=[*title, "lines on layers by wall thickness"])
-    with atomic_path(path) as tmp:
-        doc.saveas(tmp)
+    write_line_drawing(doc, path, xyz, model.line_nodes(), layers)

@@ -22,12 +22,10 @@ DEFAULT_SCALE = 100  # the thesis figures' magnification
 
 
 def _colourscale(name: str, n: int = 11) -> list[list]:
-    """A plotly colour scale sampled from matplotlib's ``name``."""
-    import matplotlib
-    from matplotlib.colors import to_hex
+    """A plotly colour scale sampled from the colour map ``name`` (matplotlib's maps)."""
+    from .colours import colour_scale
 
-    cmap = matplotlib.colormaps[name]
-    return [[k / (n - 1), to_hex(cmap(k / (n - 1)))] for k in range(n)]
+    return colour_scale(name, n)
 
 
 def _polyline(xyz: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, ...]:
