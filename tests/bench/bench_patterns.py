@@ -98,24 +98,36 @@ def quality_of(dom, x, fixed, field):
 
 
 def scaling(dom, sizes=(1_000, 3_000, 10_000, 30_000, 100_000)) -> None:
-    """CPU seconds of springs and of 30 CVT steps against the point count, the share of
-    Qhull (the Delaunay triangulation of every step) and the fitted exponent t ~ n^p."""
-    from scipy.spatial import Delaunay
+    """CPU seconds of springs and of 30 CVT steps against the point count, the Qhull
+    runs of the CVT (the other steps repair the triangulation by flips) and their CPU
+    share, and the fitted exponent t ~ n^p."""
+    from cellwall.tools.patterns import voronoi
 
+    qhull = voronoi.triangulate
+    runs: list[float] = []
+
+    def counted(p):
+        out, s = timed(qhull, p)
+        runs.append(s.cpu)
+        return out
+
+    voronoi.triangulate = counted
     rows = []
     for n in sizes:
         field = smooth_field(dom, hmin_for(dom, n))
         (x, fixed, _), s_sp = timed(springs, dom, field, 1)
+        runs.clear()
         (y, _, it), s_cvt = timed(cvt, x, fixed, dom, field, iterations=30)
-        _, s_q = timed(Delaunay, y)
-        rows.append((len(y), s_sp.cpu, s_cvt.cpu, it, s_q.cpu * it / max(s_cvt.cpu, 1e-9)))
+        q = sum(runs) / max(s_cvt.cpu, 1e-9)
+        rows.append((len(y), s_sp.cpu, s_cvt.cpu, s_sp.cpu + s_cvt.cpu, it, len(runs), q))
         print(f"  scaling: {len(y)} points done", file=sys.stderr, flush=True)
-    print("| points | springs CPU s | cvt CPU s | cvt steps | Qhull share of cvt |")
-    print("|---:|---:|---:|---:|---:|")
-    for n, a, b, it, q in rows:
-        print(f"| {n} | {a:.2f} | {b:.2f} | {it} | {q:.0%} |")
+    voronoi.triangulate = qhull
+    print("| points | springs CPU s | cvt CPU s | both | cvt steps | Qhull runs | their share |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    for n, a, b, ab, it, nq, q in rows:
+        print(f"| {n} | {a:.2f} | {b:.2f} | {ab:.2f} | {it} | {nq} | {q:.0%} |")
     n = np.log([r[0] for r in rows])
-    for k, what in ((1, "springs"), (2, "cvt")):
+    for k, what in ((1, "springs"), (2, "cvt"), (3, "springs + cvt")):
         t = np.log([r[k] for r in rows])
         p_all = np.polyfit(n, t, 1)[0]
         p_top = (t[-1] - t[-2]) / (n[-1] - n[-2])
@@ -125,12 +137,114 @@ def scaling(dom, sizes=(1_000, 3_000, 10_000, 30_000, 100_000)) -> None:
         )
 
 
+def size_u_option(dom, hmin, knots: int = 17) -> str:
+    """The smooth 3:1 field as a ``--size-u`` option (piecewise linear through knots)."""
+    u0, _, u1, _ = dom.bounds
+    u = np.linspace(u0, u1, knots)
+    h = hmin * (2 - np.cos(np.pi * (u - u0) / (u1 - u0)))
+    return ",".join(f"{a:.4f}:{b:.6f}" for a, b in zip(u, h, strict=True))
+
+
+def shell_route(dom, n: int, workdir: str, carrier: str = "txt", profile: bool = False):
+    """The 100k route as a user runs it: ``cw-grid springs ... | cw-mesh cvt -o OUT``, two
+    processes of a shell pipe. Returns (output path, wall s, CPU s of all processes)."""
+    import os
+    import shlex
+    import subprocess
+
+    hmin = hmin_for(dom, n)
+    out = os.path.join(workdir, f"cvt_{n}.txt")
+    grid = ["cw-grid", "springs", "--size-u", size_u_option(dom, hmin), "--iterations", "10"]
+    grid += ["--seed", "1"]
+    mesh = ["cw-mesh", "cvt", "-o", out]
+    if carrier != "txt":  # the intermediate model as a file of that carrier
+        mid = os.path.join(workdir, f"grid_{n}.{carrier}")
+        grid += ["-o", mid]
+        mesh[2:2] = [mid]
+        cmd = f"{shlex.join(grid)} && {shlex.join(mesh)}"
+    else:
+        cmd = f"{shlex.join(grid)} | {shlex.join(mesh)}"
+    if profile:  # one cProfile file per command
+        for name in ("grid", "mesh"):
+            prof = f"python -m cProfile -o {workdir}/{name}.prof $(which cw-{name}) "
+            cmd = cmd.replace(f"cw-{name} ", prof)
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    subprocess.run(["bash", "-o", "pipefail", "-c", cmd], check=True, stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return out, wall, cpu
+
+
+def shell_quality(dom, path: str, hmin: float) -> str:
+    """The quality measures of the route's output (its cells' sites)."""
+    from cellwall.formats.io import read_model
+
+    m = read_model(path)
+    x = np.column_stack([m.cells["site_x"], m.cells["site_y"]]).astype(float)
+    fixed = dom.boundary_distance(x) <= 1e-7 * dom.scale
+    return quality_of(dom, x, fixed, smooth_field(dom, hmin))
+
+
+def shell(dom, sizes, carrier: str = "txt", profile: bool = False, as_json: bool = False) -> None:
+    """Wall and CPU seconds (all processes) of the shell route at each point count."""
+    import os
+    import tempfile
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in sizes:
+            out, wall, cpu = shell_route(dom, n, tmp, carrier, profile)
+            q = shell_quality(dom, out, hmin_for(dom, n))
+            load = os.getloadavg()[0]
+            rows.append((n, wall, cpu, load, q))
+            print(f"  shell {n}: {wall:.1f} s wall, {cpu:.1f} s CPU; {q}", file=sys.stderr)
+            if profile:
+                import pstats
+
+                for name in ("grid", "mesh"):
+                    print(f"--- {name} ---")
+                    pstats.Stats(f"{tmp}/{name}.prof").sort_stats("cumulative").print_stats(25)
+    from machine import describe
+
+    print(describe())
+    print("| route | points (target) | wall s | CPU s (all processes) | load | quality |")
+    print("|---|---:|---:|---:|---:|---|")
+    joint = "\\|" if carrier == "txt" else f"-> .{carrier} ->"
+    for n, wall, cpu, load, q in rows:
+        print(
+            f"| cw-grid springs --iterations 10 {joint} cw-mesh cvt | {n} | {wall:.1f} | "
+            f"{cpu:.1f} | {load:.1f} | {q} |"
+        )
+    p = float("nan")
+    if len(rows) > 1:
+        p = np.polyfit(np.log([r[0] for r in rows]), np.log([r[2] for r in rows]), 1)[0]
+        print(f"CPU exponent {p:.2f} over {rows[0][0]}-{rows[-1][0]} points")
+    if as_json:  # the largest run and the exponent, for bench_goals.py
+        import json
+
+        n, wall, cpu = rows[-1][:3]
+        print(json.dumps(dict(points=n, wall=wall, cpu=cpu, exponent=float(p), first=rows[0][0])))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="skip the 100k unstructured runs")
     ap.add_argument("--scaling", action="store_true", help="only the 1k-100k scaling table")
+    ap.add_argument(
+        "--shell",
+        metavar="N,N",
+        help="only the shell route (cw-grid springs | cw-mesh cvt) at these point counts",
+    )
+    ap.add_argument("--carrier", default="txt", help="with --shell: txt (a pipe) or cwz (a file)")
+    ap.add_argument("--profile", action="store_true", help="with --shell: cProfile each command")
+    ap.add_argument("--json", action="store_true", help="with --shell: a last JSON line too")
     args = ap.parse_args()
     dom = default_domain()
+    if args.shell:
+        shell(dom, [int(v) for v in args.shell.split(",")], args.carrier, args.profile, args.json)
+        return
     if args.scaling:
         scaling(dom)
         return

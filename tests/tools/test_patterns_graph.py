@@ -83,3 +83,27 @@ def test_non_convex_domain_is_covered_exactly():
     t = delaunay(x, dom)
     area = sum(shapely.Polygon(x[r]).area for r in t)
     assert area == pytest.approx(1440.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("h", [0, 1, 2, 7, 1000])
+def test_cycles_of_random_permutations_match_connected_components(h):
+    """Members of each cycle as scipy's connected components find them, cycles numbered
+    by their smallest member, each walked from it along the permutation."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from cellwall.tools.patterns.graph import cycles
+
+    nxt = np.random.default_rng(h).permutation(h)
+    offsets, seq = cycles(nxt)
+    g = coo_matrix((np.ones(h), (np.arange(h), nxt)), shape=(h, h))
+    ncyc, lab = connected_components(g, directed=True, connection="weak") if h else (0, [])
+    assert len(offsets) - 1 == ncyc
+    for k in range(ncyc):
+        members = seq[offsets[k] : offsets[k + 1]]
+        assert sorted(members.tolist()) == np.flatnonzero(lab == lab[members[0]]).tolist()
+        assert members[0] == members.min()
+        np.testing.assert_array_equal(nxt[members[:-1]], members[1:])
+        assert nxt[members[-1]] == members[0]
+    heads = seq[offsets[:-1]]
+    assert (np.diff(heads) > 0).all()

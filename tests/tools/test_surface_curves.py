@@ -42,6 +42,36 @@ def test_poles_reproduce_scipy_evaluation(degree):
     np.testing.assert_array_equal(clamped_knots(len(poles), degree), knots)
 
 
+@pytest.mark.parametrize("degree", [1, 2, 3, 5])
+def test_numpy_evaluation_is_scipys_to_the_last_bit(degree):
+    """Points, derivatives (also of order > degree) and derivative curves are exactly
+    scipy's, inside the knot range, on the knots and beyond them (extrapolated)."""
+    rng = np.random.default_rng(degree)
+    poles = rng.normal(size=(13, 3)) * 50
+    knots = knots_by_hand(len(poles), degree)
+    ours, ref = curve_by_poles(poles, degree), BSpline(knots, poles, degree, extrapolate=True)
+    x = np.r_[np.linspace(-0.2, 1.2, 2001), knots, rng.random(500), np.nan]
+    for nu in range(degree + 2):
+        np.testing.assert_array_equal(ours(x, nu), ref(x, nu))
+    d_ours, d_ref = ours.derivative(), ref.derivative()
+    np.testing.assert_array_equal(d_ours.t, d_ref.t)
+    np.testing.assert_array_equal(d_ours.c, d_ref.c)
+    assert d_ours.k == d_ref.k == degree - 1
+    np.testing.assert_array_equal(d_ours(x), d_ref(x))
+    np.testing.assert_array_equal(ours(x.reshape(-1, 1)), ref(x.reshape(-1, 1)))
+
+
+def test_surface_mapping_needs_no_scipy_interpolate():
+    """Reading the built-in surface and mapping onto it starts no scipy.interpolate."""
+    from .cli_runner import modules_loaded
+
+    code = (
+        "import numpy as np; from cellwall.tools.surface import snhm_surface; "
+        "s = snhm_surface(); s.to_3d(np.array([[10.0, 5.0]]))"
+    )
+    assert modules_loaded(code, ["scipy.interpolate"]) == []
+
+
 def test_degree_plus_one_poles_is_the_bezier_curve():
     poles = np.array([[0.0, 0, 0], [1, 3, 0], [4, 3, 1], [5, 0, 2]])
     t = np.linspace(0, 1, 101)[:, None]

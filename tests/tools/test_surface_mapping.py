@@ -265,3 +265,18 @@ def test_snhm_cut_lengths_against_richardson_polylines():
         ref = (4 * polyline(t_end, z, 2 * n) - polyline(t_end, z, n)) / 3
         got = s.ruled.length(np.array([t_end]), np.array([z]))[0]
         assert abs(got - ref) < 1e-11
+
+
+def test_few_points_find_the_same_nearest_samples_without_a_tree(monkeypatch):
+    """Up to NEAREST_BY_SCAN points are located by a scan; the k-d tree finds the same
+    samples, so the projection starts (and ends) at the same parameters."""
+    from cellwall.tools.surface import ruled
+
+    r = snhm_surface().ruled
+    rng = np.random.default_rng(5)
+    t = rng.random(ruled.NEAREST_BY_SCAN)
+    xyz = r.point(t, rng.uniform(r.z_bottom, r.z_top, len(t))) + rng.normal(0, 0.5, (len(t), 3))
+    scanned = r._nearest_sample(xyz)
+    monkeypatch.setattr(ruled, "NEAREST_BY_SCAN", 0)
+    np.testing.assert_array_equal(r._nearest_sample(xyz), scanned)
+    np.testing.assert_array_equal(r.project_t(xyz), r.project_t(xyz, t0=scanned))

@@ -105,14 +105,16 @@ def cycles(nxt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The cycles of the permutation ``nxt`` as ragged (offsets, members in order), each
     starting at its smallest member (list ranking by pointer doubling, no Python loop per
     element)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     h = len(nxt)
-    g = coo_matrix((np.ones(h), (np.arange(h), nxt)), shape=(h, h))
-    ncyc, lab = connected_components(g, directed=True, connection="weak")
-    head = np.full(ncyc, h, np.int64)
-    np.minimum.at(head, lab, np.arange(h))
+    # smallest member of each element's cycle by pointer doubling: after k rounds the
+    # minimum over the next 2^k members, so the whole cycle once 2^k >= h
+    low, jump = np.arange(h), np.asarray(nxt)
+    for _ in range(max(int(h - 1).bit_length(), 0)):
+        low = np.minimum(low, low[jump])
+        jump = jump[jump]
+    head, lab = np.unique(low, return_inverse=True)  # cycles numbered by smallest member
+    lab = lab.ravel()
+    ncyc = len(head)
     last = nxt == head[lab]
     succ = np.where(last, np.arange(h), nxt)
     dist = (~last).astype(np.int64)
@@ -179,7 +181,13 @@ def delaunay(xy: np.ndarray, domain=None) -> np.ndarray:
 
     if len(xy) < 3:
         return np.zeros((0, 3), np.int64)
-    t = Delaunay(xy).simplices.astype(np.int64)
+    return kept_triangles(xy, Delaunay(xy).simplices.astype(np.int64), domain)
+
+
+def kept_triangles(xy: np.ndarray, t: np.ndarray, domain=None) -> np.ndarray:
+    """Triangles ``t`` turned counter-clockwise, without the flat ones and those whose
+    centroid is outside ``domain``."""
+    t = t.copy()
     p0, p1, p2 = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
     cr = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (
         p2[:, 0] - p0[:, 0]

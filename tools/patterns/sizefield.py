@@ -72,20 +72,25 @@ def build(domain: Domain, raw: RAW, grade: float = GRADE, cells: int = 400_000) 
     """Sample ``raw`` on a background grid (about ``cells`` nodes, finer than h/2) and
     limit its gradient."""
     u0, v0, u1, v1 = domain.bounds
-    probe_u = np.linspace(u0, u1, 200)
-    probe_v = np.linspace(v0, v1, 60)
-    pu, pv = np.meshgrid(probe_u, probe_v)
-    hp = checked(raw(np.column_stack([pu.ravel(), pv.ravel()])))
+    hp = checked(_on_grid(raw, np.linspace(u0, u1, 200), np.linspace(v0, v1, 60)))
     step = max(hp.min() / 2.0, np.sqrt((u1 - u0) * (v1 - v0) / cells))
     nu = int(np.ceil((u1 - u0) / step)) + 1
     nv = int(np.ceil((v1 - v0) / step)) + 1
     u = np.linspace(u0, u1, max(nu, 2))
     v = np.linspace(v0, v1, max(nv, 2))
-    uu, vv = np.meshgrid(u, v)
-    h = checked(raw(np.column_stack([uu.ravel(), vv.ravel()]))).reshape(uu.shape)
+    h = checked(_on_grid(raw, u, v))
     if grade > 0:
         h = limit_gradient(h, u[1] - u[0], v[1] - v[0], grade)
     return SizeField(u, v, h, grade)
+
+
+def _on_grid(raw: RAW, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``raw`` at the nodes of the grid u x v, (len(v), len(u)); through the field's own
+    ``on_grid`` when it has one (a node field: much faster than point by point)."""
+    if hasattr(raw, "on_grid"):
+        return raw.on_grid(u, v)
+    uu, vv = np.meshgrid(u, v)
+    return raw(np.column_stack([uu.ravel(), vv.ravel()])).reshape(uu.shape)
 
 
 def checked(h: np.ndarray) -> np.ndarray:
@@ -204,6 +209,17 @@ def nodal(xy: np.ndarray, values: np.ndarray, rule: tuple[np.ndarray, np.ndarray
     piecewise linear, clamped."""
     from .interp import NodeField
 
-    field = NodeField(xy, values)
-    x, d = rule
-    return lambda q: np.interp(field(q), x, d)
+    return _Mapped(NodeField(xy, values), *rule)
+
+
+class _Mapped:
+    """A node field mapped to distances by a piecewise-linear rule (x, d), clamped."""
+
+    def __init__(self, field, x: np.ndarray, d: np.ndarray):
+        self.field, self.x, self.d = field, x, d
+
+    def __call__(self, q: np.ndarray) -> np.ndarray:
+        return np.interp(self.field(q), self.x, self.d)
+
+    def on_grid(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return np.interp(self.field.on_grid(u, v), self.x, self.d)

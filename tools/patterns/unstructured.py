@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from .domain import Domain
-from .graph import delaunay, merge_points, triangle_edges
+from .graph import delaunay, kept_triangles, merge_points, triangle_edges
 
 PACK_RATIO = 0.69  # circle diameter / h: a random packing at this ratio has about h spacing
 
@@ -103,25 +103,38 @@ def packing(
     conflict = (
         valid & (dist < ratio * 0.5 * (h[:, None] + h[nbs])) & (nbs != np.arange(len(pts))[:, None])
     )
+    # the conflicting pairs (i, j), grouped by i; each round keeps those of two alive points
+    ii = np.repeat(np.arange(len(pts)), conflict.sum(axis=1))
+    jj = nbs[conflict]
     alive = np.ones(len(pts), bool)
     chosen = np.zeros(len(pts), bool)
     while alive.any():
-        c_alive = conflict & alive[nbs]
-        pmax = np.where(c_alive, prio[nbs], -1.0).max(axis=1)
+        keep = alive[ii] & alive[jj]
+        ii, jj = ii[keep], jj[keep]
+        pmax = np.full(len(pts), -1.0)  # the highest priority among i's alive rivals
+        if len(ii):
+            first = np.flatnonzero(np.r_[True, ii[1:] != ii[:-1]])
+            pmax[ii[first]] = np.maximum.reduceat(prio[jj], first)
         sel = alive & (prio > pmax)
         chosen |= sel
         alive &= ~sel
-        hit = (conflict & sel[nbs]).any(axis=1)
-        alive &= ~hit
+        alive[ii[sel[jj]]] = False  # a rival was selected
     inner = chosen.copy()
     inner[:nfix] = False
     return pts[inner]
 
 
-def _neighbours(x, domain, k: int) -> np.ndarray:
-    """Spring pairs: the Delaunay neighbours (k = 0) or the k nearest points."""
+def _neighbours(x, domain, k: int, last: list | None = None) -> np.ndarray:
+    """Spring pairs: the Delaunay neighbours (k = 0) or the k nearest points. ``last``
+    holds the previous triangulation (repaired by edge flips when the points moved)."""
     if k <= 0:
-        return triangle_edges(delaunay(x, domain))
+        if last is None or len(x) < 3:
+            return triangle_edges(delaunay(x, domain))
+        from .flips import moved, triangulate
+
+        tri = moved(last[0], x) if last else None
+        last[:] = [tri if tri is not None else triangulate(x)]
+        return triangle_edges(kept_triangles(x, last[0].simplices, domain))
     from scipy.spatial import cKDTree
 
     _, nb = cKDTree(x).query(x, k=k + 1)
@@ -169,13 +182,14 @@ def springs(
     fixed[: len(bpts)] = True
     free = ~fixed
     edges = None
+    last: list = []  # the last Delaunay triangulation
     ref = x.copy()
     it = 0
     reinserted = 0
     hmin = size.hmin
     for it in range(1, iterations + 1):
         if edges is None or np.hypot(*(x - ref).T).max() > 0.1 * hmin:
-            edges = _neighbours(x, domain, neighbours)
+            edges = _neighbours(x, domain, neighbours, last)
             ref = x.copy()
         a, b = edges[:, 0], edges[:, 1]
         d = x[b] - x[a]

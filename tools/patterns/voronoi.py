@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .domain import Domain
+from .flips import Triangulation, moved, triangulate
 from .graph import cell_edges, merge_rounded, select_rows, unique_edges
 
 
@@ -22,37 +23,56 @@ class Cells:
     clipped: np.ndarray | None = None  # the cells cut by the domain boundary
 
 
-def voronoi_cells(sites: np.ndarray, domain: Domain) -> Cells:
-    """The Voronoi cell of every site, clipped to the domain."""
-    import shapely
-    from scipy.spatial import Delaunay, cKDTree
-
-    n = len(sites)
+def far_points(sites: np.ndarray, domain: Domain) -> np.ndarray:
+    """Four points far around the sites: with them every site's cell is closed."""
     c = sites.mean(axis=0)
     r = 10.0 * max(domain.scale, float(np.ptp(sites, axis=0).max()))
-    far = c + r * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], float)
+    return c + r * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], float)
+
+
+def voronoi_cells(
+    sites: np.ndarray,
+    domain: Domain,
+    tri: Triangulation | None = None,
+    only: np.ndarray | None = None,
+) -> Cells:
+    """The Voronoi cell of every site, clipped to the domain. ``tri``: the Delaunay
+    triangulation of the sites followed by four ``far_points`` (default: Qhull's);
+    ``only``: a mask of the sites whose cells are wanted (the others come out empty)."""
+    import shapely
+    from scipy.spatial import cKDTree
+
+    n = len(sites)
     # the Voronoi vertices are the circumcentres of the Delaunay triangles; with the far
     # points around, every real site is interior and its cell a closed polygon
-    allp = np.vstack([sites, far])
-    tri = Delaunay(allp).simplices.astype(np.int64)
+    if tri is None:
+        tri = triangulate(np.vstack([sites, far_points(sites, domain)]))
+    allp, tri = tri.points, tri.simplices
     cc = circumcentres(allp[tri[:, 0]], allp[tri[:, 1]], allp[tri[:, 2]])
     s = tri.ravel()
     v = np.repeat(np.arange(len(tri)), 3)
     ok = s < n
+    if only is not None:
+        ok[ok] = only[s[ok]]
     s, v = s[ok], v[ok]
     d = cc[v] - sites[s]
-    ang = np.arctan2(d[:, 1], d[:, 0])
-    o = np.lexsort((ang, s))
+    # counter-clockwise around each site: one sort by site + angle / (2 pi) in [0, 1)
+    turn = (np.arctan2(d[:, 1], d[:, 0]) + np.pi) * (0.5 / np.pi * (1 - 1e-9))
+    o = np.argsort(s + turn)
     s, v = s[o], v[o]
     counts = np.bincount(s, minlength=n)
     offsets = np.zeros(n + 1, np.int64)
     np.cumsum(counts, out=offsets[1:])
     coords = cc[v]
     # cells to clip: a vertex outside the domain, or a domain corner inside the cell
-    outside = ~domain.contains(coords)
-    bad = np.bincount(s, weights=outside, minlength=n) > 0
+    real = np.zeros(len(tri), bool)
+    real[v] = True
+    real = np.flatnonzero(real)
+    outside = np.zeros(len(tri), bool)
+    outside[real] = ~domain.contains(cc[real])
+    bad = np.bincount(s, weights=outside[v], minlength=n) > 0
     _, owner = cKDTree(sites).query(domain.uv)
-    bad[owner] = True
+    bad[owner if only is None else owner[only[owner]]] = True
     idx = np.flatnonzero(bad)
     if len(idx) == 0:
         return Cells(coords, offsets, bad)
@@ -76,23 +96,14 @@ def voronoi_cells(sites: np.ndarray, domain: Domain) -> Cells:
     # drop the closing point of each ring
     last = np.r_[ci[1:] != ci[:-1], True]
     cc, ci = cc[~last], ci[~last]
-    newcount = np.bincount(ci, minlength=len(idx))
-    counts2 = counts.copy()
-    counts2[idx] = newcount
+    counts[idx] = np.bincount(ci, minlength=len(idx))
     off2 = np.zeros(n + 1, np.int64)
-    np.cumsum(counts2, out=off2[1:])
-    out = np.empty((off2[-1], 2))
-    keep_rows = ~bad[np.repeat(np.arange(n), counts)]
-    good_row = np.repeat(np.arange(n), counts)[keep_rows]
-    # place the unclipped cells
-    rank_in = np.arange(len(coords)) - offsets[np.repeat(np.arange(n), counts)]
-    out[off2[good_row] + rank_in[keep_rows]] = coords[keep_rows]
-    site_of_new = idx[ci]
-    cstart = np.zeros(len(idx) + 1, np.int64)
-    np.cumsum(newcount, out=cstart[1:])
-    rank_new = np.arange(len(cc)) - cstart[ci]
-    out[off2[site_of_new] + rank_new] = cc
-    return Cells(out, off2, bad)
+    np.cumsum(counts, out=off2[1:])
+    # the unclipped cells and the clipped ones, each in order, merged by site
+    keep = ~bad[s]
+    site = np.concatenate([s[keep], idx[ci]])
+    order = np.argsort(site, kind="stable")
+    return Cells(np.concatenate([coords[keep], cc])[order], off2, bad)
 
 
 def circumcentres(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -171,6 +182,36 @@ def density_centroids(cells: Cells, sites: np.ndarray, size) -> np.ndarray:
     return out
 
 
+class Diagram:
+    """The clipped Voronoi cells of sites that move a little at a time: the Delaunay
+    triangulation of the last call is repaired by edge flips (``flips.moved``) instead
+    of a new Qhull run; a new one is made when the sites change in number or a triangle
+    turned over. The cells of the same sites are returned again without work."""
+
+    def __init__(self, domain: Domain, sites: np.ndarray):
+        self.domain = domain
+        self.far = far_points(np.asarray(sites, float), domain)
+        self.tri: Triangulation | None = None
+        self.last: tuple[np.ndarray, Cells] | None = None
+        self.qhull = 0  # Qhull runs (the rest were repaired by flips)
+
+    def __call__(self, sites: np.ndarray, only: np.ndarray | None = None) -> Cells:
+        """The cells of ``sites`` (of the ``only`` ones, see ``voronoi_cells``)."""
+        last = self.last
+        if only is None and last is not None and last[0].shape == sites.shape:
+            if np.array_equal(last[0], sites):
+                return last[1]
+        allp = np.vstack([sites, self.far])
+        tri = None if self.tri is None else moved(self.tri, allp)
+        if tri is None:
+            tri = triangulate(allp)
+            self.qhull += 1
+        self.tri = tri
+        cells = voronoi_cells(sites, self.domain, tri, only)
+        self.last = None if only is not None else (sites.copy(), cells)
+        return cells
+
+
 def cvt(
     sites: np.ndarray,
     fixed: np.ndarray,
@@ -188,28 +229,30 @@ def cvt(
     centroid itself where that would leave the domain. Every 10 steps, and in up to 5
     rounds of 5 more steps at the end, an interior cell with 4 or fewer sides loses its
     site and one with 8 or more is split in two, so the interior ends with 5-7 sided
-    cells only. Stops when the largest move is below ``tol``
+    cells only; in the end rounds only the sites within ``LOCAL`` local sizes of such a
+    change move (the rest has converged). Stops when the largest move is below ``tol``
     times the local size and no such cell is left. Returns (sites, fixed mask, steps).
     """
     x = np.asarray(sites, float).copy()
     fixed = np.asarray(fixed, bool).copy()
     steps = 0
+    diagram = Diagram(domain, x)
 
-    def lloyd(x, fixed, n, fix_every):
+    def lloyd(x, fixed, n, fix_every, active=None):
         nonlocal steps
         hloc = size(x)
         for k in range(1, n + 1):
-            cells = voronoi_cells(x, domain)
-            if fix_every and k % fix_every == 0:
-                x, fixed, changed = _fix_defects(x, fixed, cells, size)
-                if changed:
+            cells = diagram(x, active)
+            if fix_every and k % fix_every == 0 and k < n:  # the end rounds do the last
+                x, fixed, where = _fix_defects(x, fixed, cells, size)
+                if len(where):
                     hloc = size(x)
-                    cells = voronoi_cells(x, domain)
+                    cells = diagram(x)
             c = density_centroids(cells, x, size)
             new = x + relax * (c - x)
             out = ~domain.contains(new)
             new[out] = c[out]
-            free = ~fixed
+            free = ~fixed if active is None else ~fixed & active
             move = np.hypot(*(new - x).T) / hloc
             x = np.where(free[:, None], new, x)
             steps += 1
@@ -223,21 +266,34 @@ def cvt(
 
     x, fixed = lloyd(x, fixed, iterations, 10)
     for _ in range(5):  # clear the last 4- and 8-sided interior cells
-        x, fixed, changed = _fix_defects(x, fixed, voronoi_cells(x, domain), size)
-        if not changed:
+        x, fixed, where = _fix_defects(x, fixed, diagram(x), size)
+        if not len(where):
             break
-        x, fixed = lloyd(x, fixed, 5, 0)
+        # the rest is converged: only the sites near the changed ones move
+        x, fixed = lloyd(x, fixed, 5, 0, _near(x, where, size, LOCAL))
     return x, fixed, steps
 
 
+LOCAL = 5.0  # the end rounds move the sites within this many local sizes of a change
+
+
+def _near(x: np.ndarray, where: np.ndarray, size, radius: float) -> np.ndarray:
+    """Mask of the sites within ``radius`` local sizes of one of the points ``where``."""
+    from scipy.spatial import cKDTree
+
+    d, _ = cKDTree(where).query(x)
+    return d <= radius * size(x)
+
+
 def _fix_defects(x, fixed, cells: Cells, size):
-    """Remove the sites of interior cells with <= 4 sides, split those with >= 8."""
+    """Remove the sites of interior cells with <= 4 sides, split those with >= 8.
+    Returns (sites, fixed mask, the places of the removed and split sites)."""
     counts = np.diff(cells.offsets)
     inner = ~fixed & ~cells.clipped
     few = inner & (counts <= 4)
     many = inner & (counts >= 8)
     if not (few.any() or many.any()):
-        return x, fixed, False
+        return x, fixed, np.zeros((0, 2))
     rows = np.flatnonzero(many)
     far = np.zeros((len(rows), 2))
     for k, r in enumerate(rows.tolist()):  # a handful of cells
@@ -248,4 +304,4 @@ def _fix_defects(x, fixed, cells: Cells, size):
     keep = ~(few | many)
     new = np.vstack([x[keep], x[rows] + 0.3 * h * e, x[rows] - 0.3 * h * e])
     fx = np.concatenate([fixed[keep], np.zeros(2 * len(rows), bool)])
-    return new, fx, True
+    return new, fx, x[few | many]

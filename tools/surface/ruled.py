@@ -17,9 +17,11 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.polynomial import chebyshev as cheb
-from scipy.interpolate import BSpline
+
+from .bspline import Curve
 
 _DEG = 7  # degree of the local polynomials of P and Q
+NEAREST_BY_SCAN = 32  # up to this many points, the nearest samples by a scan, not a tree
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
 
 
@@ -31,7 +33,7 @@ class OutsideSurface(ValueError):
         self.index = index
 
 
-def _break_points(bottom: BSpline, top: BSpline, min_pieces: int = 2048) -> np.ndarray:
+def _break_points(bottom: Curve, top: Curve, min_pieces: int = 2048) -> np.ndarray:
     knots = np.unique(np.concatenate([bottom.t, top.t]))
     knots = knots[(knots >= 0.0) & (knots <= 1.0)]
     r = max(1, int(np.ceil(min_pieces / (len(knots) - 1))))
@@ -48,7 +50,7 @@ def _columns(coef: np.ndarray) -> list[list[np.ndarray]]:
 class RuledSurface:
     """Numerics of the ruled surface ``B(t) + s (C(t) - B(t))``, t, s in [0, 1]; metres."""
 
-    def __init__(self, bottom: BSpline, top: BSpline):
+    def __init__(self, bottom: Curve, top: Curve):
         self.bottom, self.top = bottom, top
         self.tk = _break_points(bottom, top)
         self.h = np.diff(self.tk)
@@ -360,15 +362,20 @@ class RuledSurface:
         return t
 
     def _nearest_sample(self, xyz: np.ndarray) -> np.ndarray:
-        from scipy.spatial import cKDTree
-
-        if not hasattr(self, "_tree"):
+        if not hasattr(self, "_samples"):
             ts = self.tk
             zs = np.linspace(self.z_lo, self.z_hi, 9)
             tt, zz = np.meshgrid(ts, zs, indexing="ij")
-            pts = self.point(tt.ravel(), zz.ravel())
-            self._tree = cKDTree(pts)
+            self._samples = self.point(tt.ravel(), zz.ravel())
             self._tree_t = tt.ravel()
+        if len(xyz) <= NEAREST_BY_SCAN:  # a few points: no tree (nor scipy.spatial) needed
+            d = xyz[:, None, :] - self._samples[None, :, :]
+            idx = np.argmin((d * d).sum(axis=2), axis=1)
+            return self._tree_t[idx]
+        if not hasattr(self, "_tree"):
+            from scipy.spatial import cKDTree
+
+            self._tree = cKDTree(self._samples)
         _, idx = self._tree.query(xyz)
         return self._tree_t[idx]
 
