@@ -7,10 +7,8 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-COMMANDS = {
-    p.stem for p in (ROOT / "tools").glob("*.py") if p.stem not in ("__init__", "cli", "options")
-}
-PLUMBING = {"cli", "options"}
+PLUMBING = {"cli", "options", "coercion", "threads"}
+COMMANDS = {p.stem for p in (ROOT / "tools").glob("*.py") if p.stem not in {"__init__", *PLUMBING}}
 LIBRARIES = ["formats", "fe", "tools/surface", "tools/patterns", "tools/design"]
 
 

@@ -42,6 +42,10 @@ if hasattr(typer.core, "TyperArgument"):  # an argument's METAVAR says what it i
 
     typer.core.TyperArgument.display_type_rich = _argument_type
 
+from .coercion import install as _plain_values  # noqa: E402  (typer's start-up cost)
+
+_plain_values()
+
 
 class _State:
     level = 1  # 0 quiet, 1 normal, 2 verbose
@@ -364,7 +368,11 @@ def _terminate(signum, frame) -> None:
 
 
 def run(app: typer.Typer) -> None:
-    """Entry point: run ``app``; SIGTERM cleans up like Ctrl-C; broken pipes exit quietly."""
+    """Entry point: run ``app``; SIGTERM cleans up like Ctrl-C; broken pipes exit quietly;
+    OpenBLAS on one thread unless the environment sets a count (:mod:`.threads`)."""
+    from .threads import one_blas_thread
+
+    one_blas_thread()
     try:
         signal.signal(signal.SIGTERM, _terminate)
     except ValueError:  # not the main thread

@@ -7,6 +7,21 @@ import numpy as np
 from cellwall.formats.errors import InputError
 from cellwall.formats.model import Model
 
+# up to this many nodes, a projection screen spares the k-d tree (beyond, chance gaps
+# below the tolerance become likely: some (n^2 tol / size) of them)
+SCREEN_NODES = 20_000
+# a direction of irrational slopes: no two points of a regular lattice share a projection
+_DIRECTION = np.array([1.0, 2.0**0.5, 3.0**0.5]) / 6.0**0.5
+
+
+def may_coincide(xyz: np.ndarray, tol: float) -> bool:
+    """False when no two points (n, 3) can be within ``tol``: their projections on one
+    generic direction, sorted, are all more than ``tol`` apart (two points within ``tol``
+    project within ``tol``). True when some might be; a k-d tree then finds the pairs."""
+    s = np.sort(xyz @ _DIRECTION)
+    margin = tol + 1e-9 * max(1.0, float(np.abs(s).max(initial=0.0)))  # round-off
+    return not bool((np.diff(s) > margin).all())
+
 
 def check_model(
     model: Model,
@@ -24,7 +39,6 @@ def check_model(
     """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
 
     from cellwall.formats.validate import require_analysable
 
@@ -32,7 +46,11 @@ def check_model(
     ids = model.nodes["id"]
     xyz = model.xyz
     warnings: list[str] = []
-    pairs = cKDTree(xyz).query_pairs(tol, output_type="ndarray") if len(xyz) > 1 else []
+    pairs = []
+    if len(xyz) > 1 and (len(xyz) > SCREEN_NODES or may_coincide(xyz, tol)):
+        from scipy.spatial import cKDTree
+
+        pairs = cKDTree(xyz).query_pairs(tol, output_type="ndarray")
     if len(pairs):
         a, b = ids[pairs[0]]
         raise InputError(
