@@ -7,7 +7,9 @@
 #   pipelines/snhm.sh OUTDIR
 #
 # Settings by environment: L (grid size, m, default 11), RSC (randomness, default 0.2),
-# SEED (default 1). Writes into OUTDIR: the model after every step (native text),
+# SEED (default 1), MODEL_EXT (txt, the default: native text; cwz: the binary carrier,
+# some 30 times faster to write and read for walls of 10k nodes and more; cw-convert
+# -o turns one into the other). Writes into OUTDIR: the model after every step (.$MODEL_EXT),
 # results.xlsx, wall.dxf, wall.vtu, members.xlsx, quality.xlsx, the pictures (*.png), the 3-D
 # page wall.html and summary.csv/.md. The folder is built beside OUTDIR and renamed into place only when every
 # step succeeded, so a failed run never leaves a results folder that looks complete.
@@ -15,28 +17,30 @@
 L=${L:-11}
 RSC=${RSC:-0.2}
 SEED=${SEED:-1}
+X=${MODEL_EXT:-txt}
+case $X in txt | cwz) ;; *) echo "snhm.sh: MODEL_EXT must be txt or cwz, not '$X'" >&2; exit 2 ;; esac
 begin "${1:?usage: pipelines/snhm.sh OUTDIR}"
 step loft     cw-loft -o 0_surface.txt --dxf surface.dxf --segments 8 2 \
               --report segments.xlsx --segments-dxf segments.dxf
-step grid     cw-grid tri 0_surface.txt -L "$L" --rsc "$RSC" --seed "$SEED" -o 1_grid.txt
-step uvmap    cw-uvmap 1_grid.txt --surface 0_surface.txt -o 2_triangles.txt
-step mesh     cw-mesh hex 2_triangles.txt -o 3_wall.txt
-step loads    cw-loads 3_wall.txt -o 4_loaded.txt --report loads.xlsx
-step solve    cw-solve 4_loaded.txt -o 5_solved.txt --report results.xlsx --vtu wall.vtu \
+step grid     cw-grid tri 0_surface.txt -L "$L" --rsc "$RSC" --seed "$SEED" -o 1_grid.$X
+step uvmap    cw-uvmap 1_grid.$X --surface 0_surface.txt -o 2_triangles.$X
+step mesh     cw-mesh hex 2_triangles.$X -o 3_wall.$X
+step loads    cw-loads 3_wall.$X -o 4_loaded.$X --report loads.xlsx
+step solve    cw-solve 4_loaded.$X -o 5_solved.$X --report results.xlsx --vtu wall.vtu \
               --dxf wall.dxf
-step members  cw-members 5_solved.txt -o 6_designed.txt --report members.xlsx --dxf members.dxf
-step check    cw-mesh check 3_wall.txt -o quality.xlsx
+step members  cw-members 5_solved.$X -o 6_designed.$X --report members.xlsx --dxf members.dxf
+step check    cw-mesh check 3_wall.$X -o quality.xlsx
 name="SNHM hex L=$L m RSc=$RSC"
 # the six pictures in one cw-plot run (one start of matplotlib, each model read once)
 step plots cw-plot --batch - <<EOF
-3_wall.txt --kind pattern --name "$name" -o pattern.png
-5_solved.txt --kind stress --case ULS --name "$name" -o stress.png
-5_solved.txt --kind deformed --case SLS --scale 100 --name "$name" -o deformed.png
-5_solved.txt --kind buckling --case ULS --mode 1 --name "$name" -o buckling.png
-6_designed.txt --kind groups --name "$name, member design" -o groups.png
+3_wall.$X --kind pattern --name "$name" -o pattern.png
+5_solved.$X --kind stress --case ULS --name "$name" -o stress.png
+5_solved.$X --kind deformed --case SLS --scale 100 --name "$name" -o deformed.png
+5_solved.$X --kind buckling --case ULS --mode 1 --name "$name" -o buckling.png
+6_designed.$X --kind groups --name "$name, member design" -o groups.png
 0_surface.txt --kind segments --name "SNHM surface" -o segments.png
 EOF
-step view     cw-view 5_solved.txt --name "$name" -o wall.html
-step compare  cw-compare 5_solved.txt 6_designed.txt --name uniform --name designed \
+step view     cw-view 5_solved.$X --name "$name" -o wall.html
+step compare  cw-compare 5_solved.$X 6_designed.$X --name uniform --name designed \
               -o summary.csv --md summary.md
 finish

@@ -64,6 +64,42 @@ def test_main_job_outputs_open(snhm_out):
     assert not list(out.parent.glob(".out.partial*"))
 
 
+def test_models_between_the_steps_as_cwz(snhm_out, tmp_path):
+    # MODEL_EXT=cwz: the binary carrier between the steps, the same results (its summary
+    # equal to the text run's) and models that cw-convert turns into the same text
+    from cellwall.formats.io import read_model
+
+    out = tmp_path / "out"
+    env = dict(os.environ, MODEL_EXT="cwz")
+    r = subprocess.run(
+        ["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env, timeout=900
+    )
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in out.glob("*_*.cwz")) == [
+        "1_grid.cwz", "2_triangles.cwz", "3_wall.cwz", "4_loaded.cwz", "5_solved.cwz",
+        "6_designed.cwz",
+    ]  # fmt: skip
+    assert not list(out.glob("[1-6]_*.txt"))
+    assert (out / "summary.csv").read_text() == (snhm_out[0] / "summary.csv").read_text()
+    a = read_model(str(out / "6_designed.cwz"))
+    b = read_model(str(snhm_out[0] / "6_designed.txt"))
+    assert a.tables.keys() == b.tables.keys()
+    for name in a.tables:
+        for c in a.tables[name].names:
+            x, y = a.tables[name][c], b.tables[name][c]
+            if isinstance(x, np.ndarray) and x.dtype.kind == "f":
+                np.testing.assert_array_equal(x, y, err_msg=f"{name}.{c}")
+
+
+def test_an_unknown_model_extension_is_refused(tmp_path):
+    env = dict(os.environ, MODEL_EXT="vtu")
+    r = subprocess.run(
+        ["bash", str(SNHM), str(tmp_path / "o")], capture_output=True, text=True, env=env
+    )
+    assert r.returncode == 2 and "MODEL_EXT must be txt or cwz" in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_failing_step_is_named_and_leaves_no_results(tmp_path):
     out = tmp_path / "bad"
     env = dict(os.environ, L="-5")

@@ -46,3 +46,15 @@ def run_installed(name: str, *args, **kw):
 
     kw = {"capture_output": True, "text": True, "timeout": 120, **kw}
     return subprocess.run([executable(name), *map(str, args)], **kw)
+
+
+def modules_loaded(code: str, names) -> list[str]:
+    """Which of the modules ``names`` a fresh interpreter has loaded after running ``code``
+    (what a command's start pays for)."""
+    import subprocess
+    import sys
+
+    probe = f"{code}\nimport sys\nprint(sorted(m for m in {tuple(names)!r} if m in sys.modules))"
+    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return eval(r.stdout.strip())  # a printed list of str

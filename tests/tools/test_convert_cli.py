@@ -10,6 +10,8 @@ import pytest
 
 from cellwall.formats.native import dumps, loads
 
+from .cli_runner import modules_loaded
+
 
 def run(*args, stdin: str | None = None):
     return subprocess.run(
@@ -80,13 +82,8 @@ def test_merge_option(tmp_path):
 
 @pytest.mark.skipif(sys.platform == "win32", reason="posix start-up timing")
 def test_help_starts_without_heavy_imports():
-    code = (
-        "import sys; from cellwall.tools import convert; "
-        "heavy = ('numpy', 'scipy', 'ezdxf', 'openpyxl', 'meshio'); "
-        "print(sorted(m for m in heavy if m in sys.modules))"
-    )
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.stdout.strip() == "[]"
+    heavy = ("numpy", "scipy", "ezdxf", "openpyxl", "meshio")
+    assert modules_loaded("from cellwall.tools import convert", heavy) == []
     t = time.perf_counter()
     run("--help")
     assert time.perf_counter() - t < 5  # sanity only; the benchmark measures start-up
