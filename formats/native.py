@@ -26,6 +26,12 @@ from .strings import (
 )
 from .validate import require_valid
 
+try:  # shortest round-trip float texts from arrays at once (a wheel on every platform)
+    import orjson as _orjson
+except ImportError:  # pragma: no cover - a dependency; repr is the same text, slower
+    _orjson = None
+_JSON_TO_ROWS = bytes.maketrans(b",]", b" \n")
+
 MAGIC = "cellwall-model"
 VERSION = 1
 HEADER_RE = re.compile(r"^\[([A-Za-z_][A-Za-z0-9_]*)\](?:[ \t]+(\S+))?[ \t]*\r?$", re.M)
@@ -73,23 +79,32 @@ def _dump_table(name: str, table: Table) -> str:
     out.append(" ".join(names) + "\n")
     if n == 0:
         return "".join(out)
-    cols = []
+    cols: list[list] = []  # one list of values, or of row texts of a numeric block, a column
     ragged = None
+    block: list[np.ndarray] = []  # consecutive float columns, written together
+
+    def close_block() -> None:
+        if block:
+            cols.extend(_float_texts(np.column_stack(block)))
+            block.clear()
+
     for c in names:
         v = table[c]
         kind = kind_of(name, c, v)
+        if kind == "float":
+            block.append(np.asarray(v, dtype=float))
+            continue
+        close_block()
         if kind == "ragged":
             ragged = v
-            continue
-        if kind in ("str", "tags"):
+        elif kind in ("str", "tags"):
             uniq, inv = np.unique(np.asarray(v, dtype=str), return_inverse=True)
             # a column the schema does not know is read back by its values' kind
             esc = escape(uniq.tolist(), number_like=_unknown(name, c))
             cols.append([esc[k] for k in inv.ravel().tolist()])
-        elif kind == "int":
-            cols.append(np.asarray(v, dtype=np.int64).tolist())
         else:
-            cols.append(np.asarray(v, dtype=float).tolist())
+            cols.append(np.asarray(v, dtype=np.int64).tolist())
+    close_block()
     if ragged is None:
         fmt = " ".join(["%s"] * len(cols)) + "\n"
         out.append((fmt * n) % tuple(itertools.chain.from_iterable(zip(*cols, strict=True))))
@@ -102,6 +117,19 @@ def _dump_table(name: str, table: Table) -> str:
             rows.append(" ".join(map(str, (*h, c, *v))))
         out.append("\n".join(rows) + "\n")
     return "".join(out)
+
+
+def _float_texts(block: np.ndarray) -> list[list]:
+    """Columns of ``block`` (n, k) to write: one column of row texts, ``'a b c'``, each
+    number in its shortest text that reads back exactly (orjson's Ryu formatting, some 5
+    times faster than ``repr``), or, without orjson or for a block holding nan or inf,
+    the ``repr`` of each value column by column."""
+    if _orjson is not None and block.size and np.isfinite(block).all():
+        raw = _orjson.dumps(np.ascontiguousarray(block), option=_orjson.OPT_SERIALIZE_NUMPY)
+        # [[a,b],[c,d]] -> "a b\n c d\n\n" in one pass, then the rows
+        text = raw.translate(_JSON_TO_ROWS, b"[").decode("ascii")
+        return [text[:-2].split("\n ")]
+    return [col.tolist() for col in block.T]
 
 
 # -- reading -------------------------------------------------------------------------------

@@ -64,22 +64,33 @@ def test_main_job_outputs_open(snhm_out):
     assert not list(out.parent.glob(".out.partial*"))
 
 
-def test_models_between_the_steps_as_cwz(snhm_out, tmp_path):
-    # MODEL_EXT=cwz: the binary carrier between the steps, the same results (its summary
-    # equal to the text run's) and models that cw-convert turns into the same text
+@pytest.mark.parametrize(
+    "env, grid",
+    [
+        ({"MODEL_EXT": "cwz"}, "1_grid.cwz"),
+        # auto: a grid of more nodes than CWZ_NODES (here 59 > 50) is followed by .cwz
+        ({"MODEL_EXT": "auto", "CWZ_NODES": "50"}, "1_grid.txt"),
+    ],
+)
+def test_models_between_the_steps_as_cwz(snhm_out, tmp_path, env, grid):
+    # the binary carrier between the steps, the same results (its summary equal to the
+    # text run's) and models that cw-convert turns into the same text
     from cellwall.formats.io import read_model
 
     out = tmp_path / "out"
-    env = dict(os.environ, MODEL_EXT="cwz")
     r = subprocess.run(
-        ["bash", str(SNHM), str(out)], capture_output=True, text=True, env=env, timeout=900
+        ["bash", str(SNHM), str(out)],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, **env),
+        timeout=900,
     )
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in out.glob("*_*.cwz")) == [
-        "1_grid.cwz", "2_triangles.cwz", "3_wall.cwz", "4_loaded.cwz", "5_solved.cwz",
-        "6_designed.cwz",
-    ]  # fmt: skip
-    assert not list(out.glob("[1-6]_*.txt"))
+    assert sorted(p.name for p in out.glob("[1-6]_*")) == sorted([
+        grid, "2_triangles.cwz", "3_wall.cwz", "4_loaded.cwz", "5_solved.cwz", "6_designed.cwz",
+    ])  # fmt: skip
+    said = "more than CWZ_NODES=50): the models after it as .cwz" in r.stderr
+    assert said == ("CWZ_NODES" in env)
     assert (out / "summary.csv").read_text() == (snhm_out[0] / "summary.csv").read_text()
     a = read_model(str(out / "6_designed.cwz"))
     b = read_model(str(snhm_out[0] / "6_designed.txt"))
@@ -91,12 +102,21 @@ def test_models_between_the_steps_as_cwz(snhm_out, tmp_path):
                 np.testing.assert_array_equal(x, y, err_msg=f"{name}.{c}")
 
 
-def test_an_unknown_model_extension_is_refused(tmp_path):
-    env = dict(os.environ, MODEL_EXT="vtu")
+@pytest.mark.parametrize(
+    "env, said",
+    [
+        ({"MODEL_EXT": "vtu"}, "MODEL_EXT must be txt, cwz or auto, not 'vtu'"),
+        ({"CWZ_NODES": "5k"}, "CWZ_NODES must be a whole number of nodes, not '5k'"),
+    ],
+)
+def test_an_unknown_model_extension_is_refused(tmp_path, env, said):
     r = subprocess.run(
-        ["bash", str(SNHM), str(tmp_path / "o")], capture_output=True, text=True, env=env
+        ["bash", str(SNHM), str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, **env),
     )
-    assert r.returncode == 2 and "MODEL_EXT must be txt or cwz" in r.stderr
+    assert r.returncode == 2 and said in r.stderr
     assert not (tmp_path / "o").exists()
 
 

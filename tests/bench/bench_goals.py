@@ -13,8 +13,9 @@ Rows:
   --dxf``) against the same command with text in and out only: the extras' share;
 * reading and writing that solved model: native text and ``.cwz`` against a bare
   numpy ``.npz`` of its numbers;
-* the main job on that wall (``L=1.25 pipelines/snhm.sh``), native text between the
-  steps and ``.cwz`` (``MODEL_EXT=cwz``);
+* the main job on that wall (``L=1.25 pipelines/snhm.sh``) as it runs by default (its
+  models as ``.cwz`` after a grid of that size), and with native text forced
+  (``MODEL_EXT=txt``) for comparison;
 * the 100k-point pattern route from the shell (``bench_patterns.py --shell``);
 * ``pipelines/snhm.sh`` on the built-in 359-node wall.
 
@@ -190,17 +191,18 @@ def solve_rows(cache: Path, tmp: Path) -> None:
 
 
 def main_job_rows(tmp: Path) -> None:
-    for ext in ("txt", "cwz"):
+    # the default (MODEL_EXT=auto: .cwz after a grid of this size), then text forced
+    for ext, what in (("auto", "as it runs by default (.cwz)"), ("txt", "models as .txt")):
         env = dict(os.environ, L="1.25", MODEL_EXT=ext)
         out = tmp / f"main_{ext}"
         wall, cpu, _ = run(["bash", str(ROOT / "pipelines" / "snhm.sh"), str(out)], env=env)
         ROWS.append(
             (
-                f"main job, L = 1.25 m wall, models as .{ext}",
+                f"main job, L = 1.25 m wall, {what}",
                 "-",
                 f"{cpu:.1f} s ({wall:.0f} s wall)",
-                "< 45 s",
-                mark(cpu < 45),
+                "< 45 s" if ext == "auto" else "-",
+                mark(cpu < 45) if ext == "auto" else "-",
             )
         )
         shutil.rmtree(out, ignore_errors=True)

@@ -49,6 +49,45 @@ def test_floats_survive_exactly():
     np.testing.assert_array_equal(loads(dumps(m)).xyz, xyz)
 
 
+HARD_FLOATS = [
+    0.1, 1 / 3, -0.0, 1e-5, 2.2722079920319393e-05, 5e-324, 2.2250738585072014e-308,
+    1.7976931348623157e308, 1e16, 1e22, 123456789.123456789, 1.0, -7.0,
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("fast", [True, False], ids=["orjson", "repr"])
+def test_float_texts_read_back_exactly_and_as_floats(fast, monkeypatch):
+    # the block writer (orjson's shortest texts) and the repr fallback: every value reads
+    # back to the same bits, and whole numbers keep a point, so an unknown column stays float
+    import cellwall.formats.native as native
+
+    assert native._orjson is not None  # a dependency
+    if not fast:
+        monkeypatch.setattr(native, "_orjson", None)
+    v = np.array(HARD_FLOATS)
+    m = Model.from_arrays(np.arange(1, len(v) + 1), np.column_stack([v, -v, v[::-1]]))
+    m.tables["extra"] = Table({"w": v, "k": np.arange(len(v)), "u": v / 3})
+    text = dumps(m)
+    back = loads(text, validate=False)  # (coordinates beyond plausible on purpose)
+    np.testing.assert_array_equal(back.xyz, m.xyz)
+    assert np.signbit(back.xyz[2, 0]) and not np.signbit(back.xyz[2, 1])  # -0.0 kept
+    for c in ("w", "u"):
+        assert back.tables["extra"][c].dtype == np.float64
+        np.testing.assert_array_equal(back.tables["extra"][c], m.tables["extra"][c])
+    assert back.tables["extra"]["k"].dtype == np.int64
+    rows = text.split("[extra]")[1].splitlines()[2:]  # after the count and the header
+    assert rows[11] == "1.0 11 0.3333333333333333" and rows[2] == "-0.0 2 -0.0"
+
+
+def test_float_blocks_with_nan_or_inf_are_written_value_by_value():
+    # a block holding nan/inf is not JSON: those columns go by repr, the others by blocks
+    m = Model.from_arrays([1, 2], np.array([[0.0, 1.5, 2.0], [3.0, 4.0, 5.25]]))
+    m.tables["extra"] = Table({"w": np.array([np.nan, np.inf]), "k": np.array([1, 2])})
+    back = loads(dumps(m), validate=False)
+    np.testing.assert_array_equal(back.tables["extra"]["w"], [np.nan, np.inf])
+    np.testing.assert_array_equal(back.xyz, m.xyz)
+
+
 def test_strings_with_spaces_and_markers_round_trip():
     m = Model.from_arrays([1, 2], np.zeros((2, 3)) + [[0, 0, 0], [1, 0, 0]], [[1, 2]])
     m.lines["section"] = np.array(["RHS 600 x 20 # 100%"])
