@@ -195,7 +195,9 @@ def write_extras(model, report: str | None, vtu: str | None, dxf: str | None, al
             write_model(model, path, fmt)
             cli.info(f"wrote {path}")
     if dxf:
-        write_stress_dxf(model, dxf, allowable=allowable)
+        drawn = write_stress_dxf(model, dxf, allowable=allowable)
+        if drawn != "ULS":
+            cli.warn(f"{dxf}: the model has no ULS stresses; drawn for {drawn}, its first case")
         cli.info(f"wrote {dxf}")
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import subprocess
 
 import ezdxf
+import numpy as np
 import pytest
 
 from cellwall.formats.native import loads
@@ -77,3 +78,27 @@ def test_group_drawing_layers(solved, tmp_path):
         assert tuple(e.dxf.start) == tuple(a[k]) and tuple(e.dxf.end) == tuple(b[k])
         assert e.dxf.layer == f"T{thick[m.lines['section'][k]] * 1000:g}MM"
     assert {ly.dxf.name for ly in doc.layers} >= {e.dxf.layer for e in lines}
+
+
+def test_stress_drawing_of_a_model_without_ULS_names_the_case_it_drew(solved, tmp_path):
+    # combinations named otherwise (ULS1, SLS1): the drawing is of the first case of the
+    # stresses table, which cw-solve says on stderr and the sheet's title names
+    from cellwall.formats.native import dumps
+
+    m = loads(solved.read_text())
+    comb = m.tables["combinations"]
+    comb["name"] = np.char.add(np.asarray(comb["name"], dtype=str), "1")
+    src, out = tmp_path / "renamed.txt", tmp_path / "s.dxf"
+    src.write_text(dumps(m))
+    r = subprocess.run(
+        ["cw-solve", str(src), "-o", str(tmp_path / "x.txt"), "--dxf", str(out)],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    first = loads((tmp_path / "x.txt").read_text()).tables["stresses"]["case"][0]
+    assert first != "ULS"
+    said = f"{out}: the model has no ULS stresses; drawn for {first}, its first case"
+    assert said in r.stderr
+    texts = [e.dxf.text for e in ezdxf.readfile(out).query("TEXT")]
+    texts += [e.text for e in ezdxf.readfile(out).query("MTEXT")]
+    assert any(f"lines coloured by von Mises, {first}" in t for t in texts), texts

@@ -54,8 +54,9 @@ def stress_colour(v: np.ndarray, vmax: float) -> np.ndarray:
     return np.column_stack([r, g, b]).astype(int)
 
 
-def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: float = 400.0):
-    """A DXF of the lines coloured by their maximum von Mises stress under ``case``.
+def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: float = 400.0) -> str:
+    """A DXF of the lines coloured by their maximum von Mises stress under ``case`` (the
+    first case of the stresses table when it has none of ``case``); returns the case drawn.
 
     Lines go on layers by stress band (``VM_000-050`` ... in MPa, band width
     ``allowable / 8``, the last band everything above the allowable) with a true colour
@@ -69,7 +70,7 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
 
     st = model.tables["stresses"]
     if case not in set(st["case"].tolist()):
-        case = st["case"][0]
+        case = str(st["case"][0])
     sel = st["case"] == case
     # each line's largest stress under the case (the table may hold several stations)
     lids = model.lines["id"]
@@ -100,6 +101,7 @@ def write_stress_dxf(model: Model, path: str, case: str = "ULS", allowable: floa
     dxf_sheet.finish(doc, xyz, rows, sheet_rows=[*title, f"lines coloured by von Mises, {case}"])
     layers = np.asarray(names)[band]
     write_line_drawing(doc, path, xyz, model.line_nodes(), layers, stress_colour(v, allowable))
+    return str(case)
 
 
 def groups_text(t: Table) -> str:
