@@ -13,6 +13,7 @@ import re
 import numpy as np
 
 from .errors import InputError
+from .floats import float_rows
 from .model import Model, Ragged, Table
 from .schema import kind_of, missing_columns, unit_of
 from .strings import (
@@ -25,12 +26,6 @@ from .strings import (
     unescape_token,
 )
 from .validate import require_valid
-
-try:  # shortest round-trip float texts from arrays at once (a wheel on every platform)
-    import orjson as _orjson
-except ImportError:  # pragma: no cover - a dependency; repr is the same text, slower
-    _orjson = None
-_JSON_TO_ROWS = bytes.maketrans(b",]", b" \n")
 
 MAGIC = "cellwall-model"
 VERSION = 1
@@ -120,16 +115,10 @@ def _dump_table(name: str, table: Table) -> str:
 
 
 def _float_texts(block: np.ndarray) -> list[list]:
-    """Columns of ``block`` (n, k) to write: one column of row texts, ``'a b c'``, each
-    number in its shortest text that reads back exactly (orjson's Ryu formatting, some 5
-    times faster than ``repr``), or, without orjson or for a block holding nan or inf,
-    the ``repr`` of each value column by column."""
-    if _orjson is not None and block.size and np.isfinite(block).all():
-        raw = _orjson.dumps(np.ascontiguousarray(block), option=_orjson.OPT_SERIALIZE_NUMPY)
-        # [[a,b],[c,d]] -> "a b\n c d\n\n" in one pass, then the rows
-        text = raw.translate(_JSON_TO_ROWS, b"[").decode("ascii")
-        return [text[:-2].split("\n ")]
-    return [col.tolist() for col in block.T]
+    """Columns of ``block`` (n, k) to write: one column of row texts ``'a b c'`` at once
+    (:func:`.floats.float_rows`), or the values column by column for ``repr``."""
+    rows = float_rows(block)
+    return [rows] if rows is not None else [col.tolist() for col in block.T]
 
 
 # -- reading -------------------------------------------------------------------------------

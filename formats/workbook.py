@@ -44,6 +44,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from .errors import InputError
+from .floats import float_texts
 from .schema import array_kind
 
 MAX_ROWS = 1_048_576  # rows of a sheet, the header included
@@ -454,6 +455,9 @@ def _cells(col: Column, letter: str, sheet: str, strings: _Strings, styles: _Sty
         return "%s", _mixed(a.tolist(), letter, st, sheet, col.name, strings), width
     if kind == "float":
         a = np.asarray(vals, dtype=float)
+        texts = float_texts(a)  # the shortest round-trip texts at once
+        if texts is not None:
+            return f'<c r="{letter}%d" s="{st}"><v>%s</v></c>', texts, width
         if np.isfinite(a).all():
             return f'<c r="{letter}%d" s="{st}"><v>%r</v></c>', a.tolist(), width
         return "%s", _mixed(a.tolist(), letter, st, sheet, col.name, strings), width

@@ -9,8 +9,9 @@ Targets (issue: cw-loads, cw-solve, cw-members):
 Times are wall-clock seconds of the commands as a user runs them (process start-up and
 file I/O included), the best of REPEAT runs; the pattern is built once beforehand.
 The last rows time one cw-members re-analysis (statics, stresses, 2 buckling modes with
-thicker walls) in this process: fresh, and reusing the previous analysis's DOF numbering
-and symbolic factorisation as the sizing loop does (wall and CPU seconds, best of REPEAT).
+thicker walls) in this process, on the default wall (best of REPEAT) and on the large one
+(one run): fresh, and reusing the previous analysis's DOF numbering and symbolic
+factorisation as the sizing loop does (wall and CPU seconds).
 """
 
 from __future__ import annotations
@@ -106,7 +107,9 @@ def main() -> None:
             sys.exit(r.stderr)
         line = next(x for x in r.stderr.splitlines() if "member design" in x)
         rows.append(("cw-members (stress groups), SNHM L=11", n_default, t, 30.0))
-        re_rows = reanalysis(cwd / "snhm_loaded.txt", a.repeat)
+        re_rows = {"SNHM L=11": reanalysis(cwd / "snhm_loaded.txt", a.repeat)}
+        sh("cw-loads big_wall.txt -o big_loaded.txt", cwd)
+        re_rows[f"L={big_L}, {n_big:,} nodes"] = reanalysis(cwd / "big_loaded.txt", 1)
     print(describe())
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     print()
@@ -116,10 +119,13 @@ def main() -> None:
     print()
     print("cw-members:", line.split("cw-members: ", 1)[-1])
     print()
-    print(f"{'one re-analysis per sizing iteration, SNHM L=11':<44} {'wall s':>7} {'cpu s':>7}")
-    for name, w, c in re_rows:
-        print(f"{name:<44} {w:7.3f} {c:7.3f}")
-    print(f"speed-up (cpu): {re_rows[0][2] / re_rows[1][2]:.2f}x")
+    for wall_name, rr in re_rows.items():
+        head = f"one re-analysis per sizing iteration, {wall_name}"
+        print(f"{head:<60} {'wall s':>7} {'cpu s':>7}")
+        for name, w, c in rr:
+            print(f"{name:<60} {w:7.3f} {c:7.3f}")
+        print(f"speed-up (cpu): {rr[0][2] / rr[1][2]:.2f}x")
+        print()
 
 
 if __name__ == "__main__":

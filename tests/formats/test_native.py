@@ -59,11 +59,11 @@ HARD_FLOATS = [
 def test_float_texts_read_back_exactly_and_as_floats(fast, monkeypatch):
     # the block writer (orjson's shortest texts) and the repr fallback: every value reads
     # back to the same bits, and whole numbers keep a point, so an unknown column stays float
-    import cellwall.formats.native as native
+    import cellwall.formats.floats as floats
 
-    assert native._orjson is not None  # a dependency
+    assert floats._orjson is not None  # a dependency
     if not fast:
-        monkeypatch.setattr(native, "_orjson", None)
+        monkeypatch.setattr(floats, "_orjson", None)
     v = np.array(HARD_FLOATS)
     m = Model.from_arrays(np.arange(1, len(v) + 1), np.column_stack([v, -v, v[::-1]]))
     m.tables["extra"] = Table({"w": v, "k": np.arange(len(v)), "u": v / 3})
