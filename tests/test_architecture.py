@@ -7,7 +7,7 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PLUMBING = {"cli", "options", "coercion", "threads"}
+PLUMBING = {"cli", "options", "coercion", "runtime"}
 COMMANDS = {p.stem for p in (ROOT / "tools").glob("*.py") if p.stem not in {"__init__", *PLUMBING}}
 LIBRARIES = ["formats", "fe", "tools/surface", "tools/patterns", "tools/design"]
 

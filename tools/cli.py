@@ -369,10 +369,11 @@ def _terminate(signum, frame) -> None:
 
 def run(app: typer.Typer) -> None:
     """Entry point: run ``app``; SIGTERM cleans up like Ctrl-C; broken pipes exit quietly;
-    OpenBLAS on one thread unless the environment sets a count (:mod:`.threads`)."""
-    from .threads import one_blas_thread
+    OpenBLAS on one thread and no huge-page advice unless the environment says otherwise
+    (:mod:`.runtime`)."""
+    from .runtime import command_defaults
 
-    one_blas_thread()
+    command_defaults()
     try:
         signal.signal(signal.SIGTERM, _terminate)
     except ValueError:  # not the main thread
