@@ -44,11 +44,13 @@ def _lines(xyz: np.ndarray, ends: np.ndarray, name: str, line: dict, **kw):
     return go.Scatter3d(x=x, y=y, z=z, mode="lines", name=name, line=line, **kw)
 
 
-def _per_vertex(values, fill=None) -> list:
-    """One value per segment end (and ``fill`` at the gaps) for :func:`_polyline`."""
-    out = []
-    for v in values:
-        out += [v, v, fill]
+def _per_vertex(values, fill) -> np.ndarray:
+    """One value per segment end (and ``fill`` at the gaps) for :func:`_polyline`: an
+    array, which plotly takes whole (a list it checks and copies item by item)."""
+    a = np.asarray(values, dtype=object if isinstance(fill, str) else float)
+    out = np.empty(3 * len(a), dtype=a.dtype)
+    out[0::3] = out[1::3] = a
+    out[2::3] = fill
     return out
 
 
@@ -103,7 +105,7 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
                 ends,
                 f"members: von Mises {vcase}",
                 {
-                    "color": _per_vertex(np.nan_to_num(vm).tolist(), 0.0),
+                    "color": _per_vertex(np.nan_to_num(vm), 0.0),
                     "colorscale": _colourscale(P.STRESS_CMAP),
                     "cmin": 0.0,
                     "cmax": float(max(allowable, np.nanmax(vm) if len(vm) else 0.0)),
