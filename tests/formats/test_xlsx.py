@@ -45,6 +45,28 @@ def test_round_trip_100k_nodes(tmp_path):
     assert model_differences(m, back) == []
 
 
+def test_sheets_deflated_by_isal_unzip_as_zlib_ones(tmp_path, monkeypatch):
+    # ISA-L writes the same raw deflate format: every member of the workbook inflates
+    # (zipfile, so zlib, checking each CRC) to the bytes of a workbook written with zlib
+    import zipfile
+
+    from cellwall.formats import workbook
+
+    assert workbook._isal is not None  # a dependency
+    m = results_model()
+    write_model(m, str(tmp_path / "isal.xlsx"))
+    monkeypatch.setattr(workbook, "_isal", None)
+    write_model(m, str(tmp_path / "zlib.xlsx"))
+    with zipfile.ZipFile(tmp_path / "isal.xlsx") as a, zipfile.ZipFile(tmp_path / "zlib.xlsx") as b:
+        assert a.testzip() is None and a.namelist() == b.namelist()
+        sheets = [n for n in a.namelist() if n.startswith("xl/worksheets/")]
+        assert sheets and all(a.getinfo(n).compress_type == zipfile.ZIP_DEFLATED for n in sheets)
+        for name in a.namelist():
+            assert a.read(name) == b.read(name), name
+        # and another compressor made them: the deflate streams differ
+        assert any(a.getinfo(n).compress_size != b.getinfo(n).compress_size for n in sheets)
+
+
 def test_workbook_layout(tmp_path):
     m = results_model()
     p = tmp_path / "m.xlsx"
