@@ -356,6 +356,8 @@ def run_child(kind: str, args, **extra) -> dict | None:
     # count asked for: threadpoolctl reaches only the libraries loaded when it is called
     threads = str(args.threads)
     env = dict(os.environ, OPENBLAS_NUM_THREADS=threads, OMP_NUM_THREADS=threads)
+    # and, as the cw-* commands run (tools/runtime.py), numpy without huge-page advice
+    env.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout, env=env)
     except subprocess.TimeoutExpired:

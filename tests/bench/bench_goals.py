@@ -62,8 +62,35 @@ def run(cmd, cwd=None, env=None, shell=False) -> tuple[float, float, str]:
 
 
 def child_json(args: list[str]) -> dict:
-    out = run([sys.executable, str(HERE / "bench_fe.py"), *args])[2]
+    # the analysis children run as the cw-* commands do (tools/runtime.py): numpy without
+    # huge-page advice unless the environment sets NUMPY_MADVISE_HUGEPAGE
+    env = dict(os.environ)
+    env.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
+    out = run([sys.executable, str(HERE / "bench_fe.py"), *args], env=env)[2]
     return json.loads([ln for ln in out.splitlines() if ln.startswith("{")][-1])
+
+
+TOUCH = (
+    "import numpy as np, resource\n"
+    "r = resource.getrusage(resource.RUSAGE_SELF).ru_stime\n"
+    "for _ in range(2):\n"
+    "    a = np.ones(1 << 27); del a\n"  # 1 GiB of fresh pages, twice
+    "print((resource.getrusage(resource.RUSAGE_SELF).ru_stime - r) / 2)\n"
+)
+
+
+def fresh_memory() -> str:
+    """The kernel's CPU time for a GiB of fresh pages, with and without numpy's
+    huge-page advice: how dear new memory is on this machine at the moment."""
+    out = []
+    for value in ("1", "0"):
+        env = dict(os.environ, NUMPY_MADVISE_HUGEPAGE=value)
+        p = subprocess.run([sys.executable, "-c", TOUCH], env=env, capture_output=True, text=True)
+        out.append(float(p.stdout.strip()))
+    return (
+        f"fresh memory: {out[0]:.2f} s/GiB of system time with huge-page advice, "
+        f"{out[1]:.2f} without"
+    )
 
 
 def mark(ok: bool) -> str:
@@ -248,6 +275,7 @@ def main() -> None:
     ap.add_argument("--skip-main", action="store_true", help="leave out the L = 1.25 main job")
     args = ap.parse_args()
     head = describe()
+    memory = fresh_memory()
     cache = Path(os.environ.get("CELLWALL_BENCH_CACHE", Path(tempfile.gettempdir()) / "cw-bench"))
     with tempfile.TemporaryDirectory() as t:
         tmp = Path(t)
@@ -261,7 +289,8 @@ def main() -> None:
             pattern_row()
         startup_row(tmp)
     print(head)
-    print(f"load average at the end {os.getloadavg()[0]:.2f}\n")
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
+    print(f"{memory} (start); {fresh_memory()} (end)\n")
     print("| measure | peer / floor | cellwall | goal | met |")
     print("|---|---|---|---|---|")
     for row in ROWS:
