@@ -23,9 +23,10 @@ from ._convert import no_gc
 from .errors import InputError
 from .model import Model, Ragged, Table
 from .schema import TABLES, kind_of, missing_columns, unit_of
-from .workbook import Column, Workbook, check_rows, col_letter
+from .workbook import Column, Workbook, col_letter
 
 TEXT_SHEETS = {"meta": ("key", "value"), "provenance": ("command",)}
+MAX_SHEET_NAME = 31  # characters of a sheet's name (Excel)
 _BIG_INT = re.compile(r"-?[1-9][0-9]{15,}")  # integers written as text (beyond 2**53)
 _HEAD = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[[^\]]*\])?\s*$")
 
@@ -40,9 +41,25 @@ SMALL_LENGTHS = {"displacements", "modes"}
 
 # -- writing -------------------------------------------------------------------------------
 def write_xlsx(model: Model, path: str) -> None:
-    """Write ``model`` as a workbook at ``path`` (streamed from the column arrays)."""
+    """Write ``model`` as a workbook at ``path`` (streamed from the column arrays). A
+    table longer than a sheet goes on to sheets ``name (2)``, ``name (3)``, ... (said
+    in a warning), which :func:`read_xlsx` joins again."""
+    from . import workbook
+
+    per_sheet = workbook.MAX_ROWS - 1  # below the header
+    parts: dict[str, int] = {}
     for name, table in model.tables.items():  # at once, before any work
-        check_rows(name, len(table))
+        k = -(-len(table) // per_sheet) if len(table) else 1
+        if k > 1 and len(_part_name(name, k)) > MAX_SHEET_NAME:
+            raise InputError(
+                f"{len(table):,} rows: an xlsx sheet holds at most {per_sheet:,} rows below "
+                f"its header, and the sheets of the rest would be named beyond Excel's "
+                f"{MAX_SHEET_NAME} characters ('{_part_name(name, k)}'); write this model as "
+                "native text (.txt) or .cwz instead",
+                None,
+                f"table [{name}]",
+            )
+        parts[name] = k
     wb = Workbook()
     names = [*model.tables]
     for special in TEXT_SHEETS:
@@ -57,7 +74,20 @@ def write_xlsx(model: Model, path: str) -> None:
                 f"table [{special}]",
             )
     for name, table in model.tables.items():
-        wb.add(name, _sheet_columns(name, table))
+        k = parts[name]
+        if k == 1:
+            wb.add(name, _sheet_columns(name, table))
+            continue
+        sheets = [_part_name(name, j) for j in range(1, k + 1)]
+        warnings.warn(
+            f"table [{name}] has {len(table):,} rows, more than an xlsx sheet holds "
+            f"({per_sheet:,} below the header): written over {k} sheets "
+            f"({', '.join(sheets)}), which cellwall reads back as one table",
+            stacklevel=2,
+        )
+        for j, sheet in enumerate(sheets):
+            rows = _row_range(table, j * per_sheet, min(len(table), (j + 1) * per_sheet))
+            wb.add(sheet, _sheet_columns(name, rows))
     lost = [k for k, v in model.meta.items() if k == "" and str(v) == ""]
     lost += [p for p in model.provenance if p == ""]
     if lost:
@@ -78,6 +108,41 @@ def write_xlsx(model: Model, path: str) -> None:
     if model.provenance:
         wb.add("provenance", [Column("command", np.array(list(model.provenance), dtype=str))])
     wb.save(path)
+
+
+_PART = re.compile(r"(.+) \((\d+)\)\Z")
+
+
+def _part_name(table: str, k: int) -> str:
+    """The sheet of part ``k`` (1, 2, ...) of a table longer than a sheet."""
+    return table if k == 1 else f"{table} ({k})"
+
+
+def _row_range(table: Table, a: int, b: int) -> Table:
+    """Rows ``a:b`` of ``table`` (views; a ragged column re-based)."""
+    out = {}
+    for c, v in table.columns.items():
+        if isinstance(v, Ragged):
+            o = v.offsets
+            out[c] = Ragged(o[a : b + 1] - o[a], v.values[o[a] : o[b]])
+        else:
+            out[c] = v[a:b]
+    return Table(out)
+
+
+def _join(parts: list[Table]) -> Table:
+    """The rows of ``parts`` (tables of the same columns) one after another."""
+    out = {}
+    for c in parts[0].names:
+        cols = [t[c] for t in parts]
+        if isinstance(cols[0], Ragged):
+            shift = np.cumsum([len(r.values) for r in cols[:-1]])  # values before each part
+            later = [r.offsets[1:] + d for r, d in zip(cols[1:], shift, strict=True)]
+            offsets = [cols[0].offsets, *later]
+            out[c] = Ragged(np.concatenate(offsets), np.concatenate([r.values for r in cols]))
+        else:
+            out[c] = np.concatenate(cols)
+    return Table(out)
 
 
 def _sheet_columns(name: str, table: Table) -> list[Column]:
@@ -172,7 +237,9 @@ def _read_workbook(wb, path: str) -> Model:
         )
     model = Model(tables={})
     tables: dict[str, Table] = {}
-    row_numbers: dict[str, list[int]] = {}
+    pieces: dict[str, list[Table]] = {}  # a table's sheets, when it is longer than one
+    parts: dict[str, int] = {}
+    row_numbers: dict[str, list[tuple[str, int]]] = {}
     for sheet in names:
         rows = [r for r in wb[sheet].iter_rows(values_only=True)]
         if sheet in TEXT_SHEETS:
@@ -187,17 +254,38 @@ def _read_workbook(wb, path: str) -> Model:
             else:
                 model.provenance = [str(r[0]) for r in body if r and r[0] is not None]
             continue
+        part = _PART.match(sheet)
+        if part and part.group(1) in tables and int(part.group(2)) == parts[part.group(1)] + 1:
+            # the next part of a table longer than a sheet: read as that table's rows
+            base = part.group(1)
+            table, numbers = _read_sheet(base, rows, path, shown=sheet)
+            if table.names != tables[base].names:
+                raise InputError(
+                    f"the columns differ from sheet '{base}''s ({', '.join(table.names)})",
+                    path,
+                    f"sheet '{sheet}' row 1",
+                )
+            pieces[base].append(table)
+            row_numbers[base] += [(sheet, r) for r in numbers]
+            parts[base] += 1
+            continue
         table, numbers = _read_sheet(sheet, rows, path)
         if table.names or sheet in TABLES:  # an empty sheet of no known table is skipped
-            tables[sheet], row_numbers[sheet] = table, numbers
+            tables[sheet], pieces[sheet], parts[sheet] = table, [table], 1
+            row_numbers[sheet] = [(sheet, r) for r in numbers]
+    for name, p in pieces.items():
+        if len(p) > 1:
+            tables[name] = _join(p)
     model.tables = tables
     model.__post_init__()
     from ._convert import require_consistent
 
     def locate(table: str, row: int):
         rows = row_numbers.get(table, [])
-        cell = f" cell A{rows[row]}" if 0 <= row < len(rows) else ""
-        return path, f"sheet '{table}'{cell}"
+        if 0 <= row < len(rows):
+            sheet, number = rows[row]
+            return path, f"sheet '{sheet}' cell A{number}"
+        return path, f"sheet '{table}'"
 
     return require_consistent(model, locate)
 
@@ -206,10 +294,12 @@ def _place(sheet: str, col: int, row: int) -> str:
     return f"sheet '{sheet}' cell {_col_letter(col)}{row}"
 
 
-def _read_sheet(sheet: str, rows: list[tuple], path: str) -> Table:
+def _read_sheet(sheet: str, rows: list[tuple], path: str, shown: str | None = None) -> Table:
+    """The table of sheet ``shown`` (default ``sheet``) read as table ``sheet``."""
+    shown = shown or sheet
     if not rows or not any(v not in (None, "") for v in rows[0]):
         if sheet in TABLES:
-            raise InputError("no header row (row 1 is empty)", path, _place(sheet, 0, 1))
+            raise InputError("no header row (row 1 is empty)", path, _place(shown, 0, 1))
         return Table(), []
     head = list(rows[0])
     while head and head[-1] in (None, ""):
@@ -218,7 +308,7 @@ def _read_sheet(sheet: str, rows: list[tuple], path: str) -> Table:
     for k, h in enumerate(head):
         m = _HEAD.match(str(h)) if h is not None else None
         if m is None or not m.group(1):
-            raise InputError("empty or malformed column header", path, _place(sheet, k, 1))
+            raise InputError("empty or malformed column header", path, _place(shown, k, 1))
         names.append(m.group(1))
     ragged = any(c.kind == "ragged" for c in TABLES.get(sheet, []))
     fixed = names
@@ -234,11 +324,11 @@ def _read_sheet(sheet: str, rows: list[tuple], path: str) -> Table:
         raise InputError(
             f"missing column '{miss[0]}' (header: {', '.join(map(str, head)) or 'empty'})",
             path,
-            _place(sheet, min(col, len(head)), 1),
+            _place(shown, min(col, len(head)), 1),
         )
     if len(set(fixed)) != len(fixed):
         dup = next(c for c in fixed if fixed.count(c) > 1)
-        raise InputError(f"column '{dup}' appears twice", path, _place(sheet, fixed.index(dup), 1))
+        raise InputError(f"column '{dup}' appears twice", path, _place(shown, fixed.index(dup), 1))
     # data rows (row numbers are 1-based sheet rows); drop fully empty rows
     body = [(k + 2, r) for k, r in enumerate(rows[1:]) if any(v not in (None, "") for v in r)]
     numbers = [b[0] for b in body]
@@ -247,9 +337,9 @@ def _read_sheet(sheet: str, rows: list[tuple], path: str) -> Table:
     for c, name in enumerate(fixed):
         col = [r[c] if c < len(r) else None for r in data]
         kind = kind_of(sheet, name, None) if _known(sheet, name) else _infer(col)
-        table[name] = _convert(col, kind, sheet, c, numbers, path, name)
+        table[name] = _convert(col, kind, sheet, c, numbers, path, name, shown)
     if ragged:
-        table["nodes"] = _read_ragged(data, len(fixed), sheet, numbers, path)
+        table["nodes"] = _read_ragged(data, len(fixed), sheet, numbers, path, shown)
     return table, numbers
 
 
@@ -277,7 +367,14 @@ def _infer(col: list) -> str:
 
 
 def _convert(
-    col: list, kind: str, sheet: str, c: int, numbers: list[int], path: str, name: str = "n"
+    col: list,
+    kind: str,
+    sheet: str,
+    c: int,
+    numbers: list[int],
+    path: str,
+    name: str = "n",
+    shown: str | None = None,
 ):
     if kind in ("str", "tags"):
         out = []
@@ -304,7 +401,7 @@ def _convert(
         pass
     out = []
     for k, v in enumerate(col):
-        place = _place(sheet, c, numbers[k])
+        place = _place(shown or sheet, c, numbers[k])
         if v is None:
             if kind == "float" and sheet != "nodes":  # an empty cell is a missing value
                 out.append(np.nan)
@@ -371,9 +468,12 @@ def _integral(col: list) -> bool:
     return all(isinstance(v, int) or (isinstance(v, float) and v.is_integer()) for v in col)
 
 
-def _read_ragged(data: list[tuple], at: int, sheet: str, numbers: list[int], path: str) -> Ragged:
+def _read_ragged(
+    data: list[tuple], at: int, sheet: str, numbers: list[int], path: str, shown: str | None = None
+) -> Ragged:
+    shown = shown or sheet
     counts = _convert(
-        [r[at] if at < len(r) else None for r in data], "int", sheet, at, numbers, path
+        [r[at] if at < len(r) else None for r in data], "int", sheet, at, numbers, path, shown=shown
     )
     offsets = np.zeros(len(data) + 1, np.int64)
     np.cumsum(counts, out=offsets[1:])
@@ -381,7 +481,7 @@ def _read_ragged(data: list[tuple], at: int, sheet: str, numbers: list[int], pat
     for k, (r, n) in enumerate(zip(data, counts.tolist(), strict=True)):
         if n < 0:
             raise InputError(
-                "vertex count must not be negative", path, _place(sheet, at, numbers[k])
+                "vertex count must not be negative", path, _place(shown, at, numbers[k])
             )
         vs = list(r[at + 1 : at + 1 + n])
         if len(vs) < n or any(v is None for v in vs):
@@ -389,7 +489,7 @@ def _read_ragged(data: list[tuple], at: int, sheet: str, numbers: list[int], pat
             raise InputError(
                 f"row lists {n} vertices but cell {_col_letter(miss)}{numbers[k]} is empty",
                 path,
-                _place(sheet, miss, numbers[k]),
+                _place(shown, miss, numbers[k]),
             )
         for q, v in enumerate(vs):
             if isinstance(v, str) and _BIG_INT.fullmatch(v):
@@ -398,7 +498,7 @@ def _read_ragged(data: list[tuple], at: int, sheet: str, numbers: list[int], pat
                 raise InputError(
                     f"node id must be an integer, got {v!r}",
                     path,
-                    _place(sheet, at + 1 + q, numbers[k]),
+                    _place(shown, at + 1 + q, numbers[k]),
                 )
         values[offsets[k] : offsets[k + 1]] = vs
     return Ragged(offsets, values)

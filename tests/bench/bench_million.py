@@ -4,8 +4,9 @@
 (default 1,000,000: about 3M lines and 2M triangular cells, formats/_samples.grid_model)
 is written by one process and read back by another, so each peak resident memory is that
 of one step alone (the written model's own arrays included). Target: every carrier within
-4 GiB; xlsx refuses a model beyond Excel's 1,048,576 rows a sheet (its lines here) in one
-line, before writing anything. The DXF rows are in bench_dxf.py.
+4 GiB; xlsx writes a table longer than Excel's 1,048,576 rows a sheet (its lines and cells
+here) over several sheets and reads them back as one. The DXF rows are in bench_dxf.py;
+``--only xlsx`` (or native, cwz, vtu) runs one carrier.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ def step(kind: str, path: str, n: int) -> dict | str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nodes", type=int, default=1_000_000)
+    ap.add_argument("--only", choices=["native", "cwz", "vtu", "xlsx"], help="one carrier")
     args = ap.parse_args()
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"machine: {cpu_name()}, {os.cpu_count()} cores; load {load}")
@@ -59,7 +61,10 @@ def main() -> None:
         f" {'peak GiB':>9} {'file MiB':>9}"
     )
     with tempfile.TemporaryDirectory() as d:
-        for name, ext in (("native", "txt"), ("cwz", "cwz"), ("vtu", "vtu"), ("xlsx", "xlsx")):
+        carriers = (("native", "txt"), ("cwz", "cwz"), ("vtu", "vtu"), ("xlsx", "xlsx"))
+        for name, ext in carriers:
+            if args.only and name != args.only:
+                continue
             path = os.path.join(d, f"m.{ext}")
             for kind in ("write", "read"):
                 if kind == "read" and not os.path.exists(path):

@@ -142,19 +142,55 @@ def test_what_xlsx_cannot_hold_is_refused(tmp_path, change, words):
     assert not p.exists() and list(tmp_path.iterdir()) == []  # nothing left behind
 
 
-def test_more_rows_than_a_sheet_holds_are_refused_before_writing(tmp_path):
-    n = 2_000_000
-    m = triangle()
-    ids = np.arange(n, dtype=np.int64)
-    m.tables["lines"] = Table(
-        {"id": ids, "i": np.ones(n, np.int64), "j": np.full(n, 2), "section": np.full(n, "S")}
-    )
-    p = tmp_path / "big.xlsx"
-    with pytest.raises(InputError) as e:
+def test_a_table_longer_than_a_sheet_goes_on_to_further_sheets(tmp_path, monkeypatch):
+    # sheets of 10 rows below the header: the nodes, lines and (ragged) cells of a 6 x 5
+    # grid go over several sheets each, said in a warning, and read back as one table
+    from cellwall.formats import workbook
+    from cellwall.formats._samples import grid_model
+
+    monkeypatch.setattr(workbook, "MAX_ROWS", 11)
+    m = grid_model(6, 5)
+    p = tmp_path / "g.xlsx"
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
         write_model(m, str(p))
-    assert "table [lines]" in str(e.value) and "1,048,575" in str(e.value)
-    assert "2,000,000 rows" in str(e.value)
-    assert list(tmp_path.iterdir()) == []
+    said = [str(x.message) for x in w]
+    assert any(
+        "table [nodes] has 30 rows, more than an xlsx sheet holds (10 below the header): "
+        "written over 3 sheets (nodes, nodes (2), nodes (3))" in x
+        for x in said
+    ), said
+    names = openpyxl.load_workbook(p, read_only=True).sheetnames
+    assert names[:3] == ["nodes", "nodes (2)", "nodes (3)"]
+    k = -(-len(m.lines) // 10)
+    assert f"lines ({k})" in names and f"lines ({k + 1})" not in names
+    back = read_model(str(p))
+    assert model_differences(m, back) == []
+    assert list(back.tables) == list(m.tables)
+
+
+def test_a_bad_cell_in_a_further_sheet_is_named_by_that_sheet(tmp_path, monkeypatch):
+    from cellwall.formats import workbook
+    from cellwall.formats._samples import grid_model
+
+    monkeypatch.setattr(workbook, "MAX_ROWS", 11)
+    p = tmp_path / "g.xlsx"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        write_model(grid_model(6, 5), str(p))
+    wb = openpyxl.load_workbook(p)
+    wb["nodes (2)"]["B4"] = "east"
+    wb.save(p)
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    assert "sheet 'nodes (2)' cell B4" in str(e.value)
+    # a part whose columns are not its table's is refused, naming it
+    wb["nodes (2)"]["B4"] = 1.0
+    wb["nodes (2)"]["F1"] = "colour"  # a column its table has not
+    wb.save(p)
+    with pytest.raises(InputError) as e:
+        read_model(str(p))
+    assert "sheet 'nodes (2)' row 1" in str(e.value) and "columns differ" in str(e.value)
 
 
 def test_a_sheet_at_the_row_limit_is_written(tmp_path):
@@ -348,7 +384,9 @@ def test_property_random_models_come_back_equal(tmp_path_factory, m):
 
 
 @pytest.mark.slow
-def test_cli_refuses_a_2m_line_model(tmp_path):
+def test_cli_refuses_a_2m_row_table_whose_name_leaves_no_room_for_its_sheets(tmp_path):
+    # 2M rows take two sheets, and 'x (2)' of a 28-character table name is over Excel's
+    # 31 characters: refused at once, one line, nothing written
     import subprocess
     import sys
     from pathlib import Path
@@ -357,21 +395,16 @@ def test_cli_refuses_a_2m_line_model(tmp_path):
 
     n = 2_000_000
     m = triangle()
-    m.tables["lines"] = Table(
-        {
-            "id": np.arange(n, dtype=np.int64),
-            "i": np.ones(n, np.int64),
-            "j": np.full(n, 2, np.int64),
-            "section": np.full(n, "S"),
-        }
-    )
+    name = "results_of_the_long_study_x1"
+    m.tables[name] = Table({"k": np.arange(n, dtype=np.int64)})
     (tmp_path / "big.txt").write_text(dumps(m))
     exe = str(Path(sys.executable).with_name("cw-convert"))
     r = subprocess.run([exe, "big.txt", "-o", "big.xlsx"], cwd=tmp_path, capture_output=True)
     err = r.stderr.decode()
     assert r.returncode == 2, err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
-    assert "table [lines]: 2,000,000 rows" in err and "1,048,575" in err
+    assert f"table [{name}]: 2,000,000 rows" in err and "1,048,575" in err
+    assert f"'{name} (2)'" in err and "31 characters" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["big.txt"]
 
 
