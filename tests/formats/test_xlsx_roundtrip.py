@@ -180,17 +180,19 @@ def test_a_bad_cell_in_a_further_sheet_is_named_by_that_sheet(tmp_path, monkeypa
         write_model(grid_model(6, 5), str(p))
     wb = openpyxl.load_workbook(p)
     wb["nodes (2)"]["B4"] = "east"
-    wb.save(p)
-    with pytest.raises(InputError) as e:
-        read_model(str(p))
-    assert "sheet 'nodes (2)' cell B4" in str(e.value)
+    assert "sheet 'nodes (2)' cell B4" in saved_and_refused(wb, p)
     # a part whose columns are not its table's is refused, naming it
     wb["nodes (2)"]["B4"] = 1.0
     wb["nodes (2)"]["F1"] = "colour"  # a column its table has not
+    assert "sheet 'nodes (2)' row 1: the columns differ" in saved_and_refused(wb, p)
+
+
+def saved_and_refused(wb, p) -> str:
+    """Save the openpyxl workbook ``wb`` at ``p``; the error reading it back."""
     wb.save(p)
     with pytest.raises(InputError) as e:
         read_model(str(p))
-    assert "sheet 'nodes (2)' row 1" in str(e.value) and "columns differ" in str(e.value)
+    return str(e.value)
 
 
 def test_a_sheet_at_the_row_limit_is_written(tmp_path):
@@ -224,10 +226,8 @@ def test_support_dofs_typed_as_numbers(tmp_path):
     assert len(w) == 1 and "sheet 'supports' cell B2" in str(w[0].message)
     for bad in (12, 1.5, 1111111):
         sup["B2"] = bad
-        wb.save(p)
-        with pytest.raises(InputError) as e:
-            read_model(str(p))
-        assert "sheet 'supports' cell B2" in str(e.value) and "0/1" in str(e.value)
+        said = saved_and_refused(wb, p)
+        assert "sheet 'supports' cell B2" in said and "0/1" in said
 
 
 def test_layout_widths_formats_and_empty_cells(tmp_path):
