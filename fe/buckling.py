@@ -161,8 +161,8 @@ def linear_buckling(
     static: a LinearStatic of the same frame to reuse its factorisation.
     tol: ARPACK's relative accuracy of the eigenvalues; the factors' error is at most
     this and in practice near round-off (a Ritz value's error falls with the square of
-    its residual). 1e-8 takes 72 operator steps for 2 modes of the 16,811-node wall where 1e-10 took
-    86, with the same factors to 8 digits.
+    its residual). For 2 modes of the 16,811-node wall 1e-8 takes 72 operator steps
+    where 1e-10 took 86; its 6 factors agree with 1e-10's to 1e-15.
     subdivisions: split every element into this many for member buckling
     (``load`` must then be a name). blas_threads: BLAS threads during the
     eigensolver iterations (via threadpoolctl when installed; None leaves

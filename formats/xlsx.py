@@ -5,7 +5,9 @@ lines, cells, then the others), followed by ``meta`` (key, value) and ``provenan
 (command) when present. The layout (header ``name [unit]``, frozen, Excel table
 ``T_<sheet>``, fitted widths, number formats by unit, NaN as an empty cell) and what
 xlsx cannot hold (refused) are :mod:`cellwall.formats.workbook`'s. The ragged cell vertex
-list is spread over columns ``n v1 v2 ...`` (count, then the node ids).
+list is spread over columns ``n v1 v2 ...`` (count, then the node ids). A table of more
+rows than a sheet holds goes on to sheets ``name (2)``, ``name (3)``, ... (a warning
+says so), joined again on reading.
 
 Reading (openpyxl) strips the units, ignores empty rows, takes an empty text cell as an
 empty string and an empty number cell outside ``nodes`` as NaN, reads ``inf``/``-inf``
