@@ -10,7 +10,7 @@
 * numpy asks the kernel for transparent huge pages on every large array
   (``madvise(MADV_HUGEPAGE)``). Where a huge page costs more to fault in than its small
   pages do (a virtual machine whose host backs its memory in small pages; here a fresh
-  GiB took 2.4-5.9 s of system time with the advice and 0.33-0.35 s without), each new
+  GiB took 2.4-5.9 s of system time with the advice and 0.32-0.41 s without), each new
   array stalls in the kernel: ``cw-solve`` of the 16,811-node wall spent 4.1-5.1 s of
   system time with the advice and 0.4-0.5 s without (three runs each, 12.2-13.4 against
   7.5-8.6 s in all). So a command runs without it unless ``NUMPY_MADVISE_HUGEPAGE`` is
