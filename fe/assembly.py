@@ -76,21 +76,19 @@ def element_set(frame: Frame) -> ElementSet:
     return ElementSet(L=L, R=R, props=p, k=k, C=C, released_idx=rel_idx, edof=edof)
 
 
+_STIFFNESS_PROPS = ("E", "G", "A", "Iy", "Iz", "J", "Asy", "Asz")
+
+
+def _local(frame: Frame, L: np.ndarray, p: dict, a: int = 0, b: int | None = None):
+    """Local elastic stiffness (b-a, 12, 12) of elements a:b, before condensation."""
+    props = (np.asarray(p[c])[a:b] for c in _STIFFNESS_PROPS)
+    return local_stiffness(L[a:b], *props, timoshenko=frame.timoshenko)
+
+
 def _condensed_stiffness(frame: Frame, L: np.ndarray, p: dict):
     """Local stiffness (m,12,12) after end-release condensation, the condensation maps
     and the released element indices."""
-    k = local_stiffness(
-        L,
-        p["E"],
-        p["G"],
-        p["A"],
-        p["Iy"],
-        p["Iz"],
-        p["J"],
-        p["Asy"],
-        p["Asz"],
-        timoshenko=frame.timoshenko,
-    )
+    k = _local(frame, L, p)
     C = None
     rel_idx = np.zeros(0, dtype=np.int64)
     if frame.releases is not None and frame.releases.any():
@@ -112,12 +110,7 @@ def element_stiffness(frame: Frame, es: ElementSet, a: int, b: int) -> np.ndarra
     kept, else computed afresh (the same arithmetic as the whole set's)."""
     if es.k is not None:
         return es.k[a:b]
-    p = es.props
-    k = local_stiffness(
-        es.L[a:b],
-        *(np.asarray(p[c])[a:b] for c in ("E", "G", "A", "Iy", "Iz", "J", "Asy", "Asz")),
-        timoshenko=frame.timoshenko,
-    )
+    k = _local(frame, es.L, es.props, a, b)
     if es.C is not None:
         sel = (es.released_idx >= a) & (es.released_idx < b)
         if sel.any():
