@@ -12,10 +12,13 @@ blocks whatever the partition; a good ordering only makes it small.
 The symbolic part (:class:`Symbolic`: fronts, parents, index maps) depends on
 the sparsity pattern only and is reused by :meth:`Cholesky.refactor` when
 only the values change (re-analyses with new member sizes). Memory: the
-factor is one array of sum(m_b * p_b) floats (m_b front size, p_b block
-size; the panels are views into it, factorised in place), one workspace
+factor is one array of about sum(m_b * p_b) floats (m_b front size, p_b block
+size; the panels are views into it): a block's L21 (q_b x p_b) is dense, its
+triangle L11 is held in LAPACK's rectangular full packed format (p_b (p_b + 1) / 2
+floats, solved with ``tfsm``) from ``PACK_MIN`` columns on, where the unused upper
+half would be worth keeping out of memory (0.25 GiB at 1M DOF). One workspace
 holds the front being assembled, and the update matrices waiting for their
-parent are freed as soon as the parent is assembled.
+parent live on one stack, freed as soon as the parent is assembled.
 """
 
 from __future__ import annotations
@@ -33,6 +36,14 @@ __all__ = ["NotPositiveDefiniteError", "Symbolic", "Cholesky", "analyse", "block
 #: one for its load cases; an eigensolver or an iteration tens)
 SWEEP_MAX_ENTRIES = 60_000_000
 SWEEP_AFTER = 3
+
+#: blocks of at least this many DOFs keep their triangle L11 packed (RFP)
+PACK_MIN = 32
+
+
+def _l11_size(p: int) -> int:
+    """Stored floats of a block's triangle L11 (p x p dense, or packed)."""
+    return p * (p + 1) // 2 if p >= PACK_MIN else p * p
 
 
 class NotPositiveDefiniteError(ArithmeticError):
@@ -52,7 +63,8 @@ class Symbolic:
     starts (b+1,): block b owns DOFs starts[b]:starts[b+1]; struct[b]: sorted
     later DOFs its columns reach; parent (b,): block receiving its
     update (-1 for roots); children[b]: blocks whose updates it receives;
-    factor_size: stored factor entries (sum over blocks of m_b * p_b).
+    factor_size: stored factor entries (sum over blocks of q_b * p_b and the
+    floats of L11, see :data:`PACK_MIN`).
     """
 
     n: int
@@ -107,7 +119,7 @@ def analyse(K, starts: np.ndarray) -> Symbolic:
         s = np.unique(np.concatenate(parts)).astype(np.intp)
         struct[b] = s
         p = e - a
-        size += p * (p + len(s))
+        size += p * len(s) + _l11_size(p)
         if len(s):
             parent[b] = block_of[s[0]]
             children[parent[b]].append(b)
@@ -151,7 +163,7 @@ class Cholesky:
 
     def __init__(self, K, symbolic: Symbolic):
         self.symbolic = symbolic
-        self.diag: list[np.ndarray] = []  # L11 of each block (p, p), lower
+        self.diag: list[np.ndarray] = []  # L11 of each block: (p, p) lower, or RFP
         self.below: list[np.ndarray] = []  # L21 of each block (q, p)
         self.pivots = np.empty(symbolic.n)
         self._store: np.ndarray | None = None  # all panels, reused by refactor
@@ -168,7 +180,7 @@ class Cholesky:
 
     def _factor(self, K) -> None:
         from scipy.linalg.blas import dsyrk, dtrsm
-        from scipy.linalg.lapack import dpotrf
+        from scipy.linalg.lapack import dpotrf, dtrttf
 
         sy = self.symbolic
         starts = sy.starts
@@ -188,6 +200,9 @@ class Cholesky:
         work = np.empty(int(m_max) ** 2)
         q_max = max((len(x) for x in sy.struct), default=0)
         iwork = np.empty(q_max**2, dtype=np.intp)  # extend-add positions
+        # a packed block is factorised dense here, then packed into the factor
+        p_pack = max((p for p in np.diff(starts).tolist() if p >= PACK_MIN), default=0)
+        square = np.empty(p_pack**2)
         if self._store is None or len(self._store) != sy.factor_size:
             self._store = np.empty(sy.factor_size)
         store, off = self._store, 0
@@ -231,17 +246,25 @@ class Cholesky:
                     U[...] = F
                     updates[b] = U
                 continue
-            # the panels are views into one array: factorised there in place
-            L11 = store[off : off + p * p].reshape((p, p), order="F")
+            # the panels are views into one array: factorised there in place (a packed
+            # L11 in the square scratch first)
+            n11 = _l11_size(p)
+            packed = n11 < p * p
+            L11 = (square[: p * p] if packed else store[off : off + n11]).reshape((p, p), order="F")
             L11[...] = F[:p, :p]
             c, info = dpotrf(L11, lower=1, clean=1, overwrite_a=1)
             if info != 0:
                 raise NotPositiveDefiniteError(a + (info - 1 if info > 0 else 0))
             if not np.shares_memory(c, L11):
                 L11[...] = c
-            off += p * p
             self.pivots[a:e] = np.diag(L11) ** 2
-            diag[b] = L11
+            if packed:
+                arf, info = dtrttf(L11, transr="N", uplo="L")
+                store[off : off + n11] = arf
+                diag[b] = store[off : off + n11]
+            else:
+                diag[b] = L11
+            off += n11
             if q:
                 L21 = store[off : off + q * p].reshape((q, p), order="F")
                 off += q * p
@@ -293,26 +316,37 @@ class Cholesky:
             (self._forward_blocks if forward else self._backward_blocks)(y)
         return y.reshape(b.shape)
 
-    def _forward_blocks(self, y: np.ndarray) -> None:
+    def _triangle(self, i: int, yt: np.ndarray, trans: bool) -> None:
+        """yt (p, k) := L11^-1 yt (trans: L11^-T yt) in place, for block i. Rows a:e of
+        the C-ordered y, transposed, are a Fortran block that trsm / tfsm overwrite in
+        place: L11 x = z is solved as x^T L11^T = z^T."""
         from scipy.linalg.blas import dtrsm
+        from scipy.linalg.lapack import dtfsm
 
+        D = self.diag[i]
+        if D.ndim == 2:
+            dtrsm(1.0, D, yt.T, side=1, lower=1, trans_a=int(not trans), overwrite_b=1)
+            return
+        c = dtfsm(
+            1.0, D, yt.T, transr="N", side="R", uplo="L", trans="N" if trans else "T", overwrite_b=1
+        )
+        if not np.shares_memory(c, yt):
+            yt[...] = c.T
+
+    def _forward_blocks(self, y: np.ndarray) -> None:
         sy = self.symbolic
         starts = sy.starts.tolist()
-        # rows a:e of the C-ordered y, transposed, are a Fortran block that dtrsm
-        # overwrites in place: L11 x = z is solved as x^T L11^T = z^T
         for i in range(len(starts) - 1):
             a, e = starts[i], starts[i + 1]
             if a == e:
                 continue
             yt = y[a:e]
-            dtrsm(1.0, self.diag[i], yt.T, side=1, lower=1, trans_a=1, overwrite_b=1)
+            self._triangle(i, yt, trans=False)
             s = sy.struct[i]
             if len(s):
                 y[s] -= self.below[i] @ yt
 
     def _backward_blocks(self, y: np.ndarray) -> None:
-        from scipy.linalg.blas import dtrsm
-
         sy = self.symbolic
         starts = sy.starts.tolist()
         for i in range(len(starts) - 2, -1, -1):
@@ -323,7 +357,7 @@ class Cholesky:
             s = sy.struct[i]
             if len(s):
                 yt -= self.below[i].T @ y[s]
-            dtrsm(1.0, self.diag[i], yt.T, side=1, lower=1, trans_a=0, overwrite_b=1)
+            self._triangle(i, yt, trans=True)
 
     def _level_sweeps(self) -> list:
         """Per level of the block tree (leaves 0, a parent one above its highest child):
@@ -331,7 +365,7 @@ class Cholesky:
         L21 stacked on the rows they reach (CSC, a column per DOF). Blocks of one level
         are independent (none is another's ancestor), so a level is solved at once. Both
         matrices are laid out directly from the dense panels, in their storage order."""
-        from scipy.linalg.lapack import dtrtri
+        from scipy.linalg.lapack import dtfttr, dtrtri
         from scipy.sparse import csc_matrix, csr_matrix
 
         sy = self.symbolic
@@ -352,7 +386,10 @@ class Cholesky:
             c0 = 0
             for b in blocks:
                 p = int(sy.starts[b + 1] - sy.starts[b])
-                inv, info = dtrtri(self.diag[b], lower=1)
+                D = self.diag[b]
+                if D.ndim == 1:  # packed: the dense triangle for the inverse
+                    D = dtfttr(p, D, transr="N", uplo="L")[0]
+                inv, info = dtrtri(D, lower=1)
                 if info != 0:
                     return []  # a singular block: keep the block-by-block sweep
                 if p not in tril:

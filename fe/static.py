@@ -58,7 +58,7 @@ MULTIFRONTAL_LEAF = 8
 #: (about 230,000 elements); :func:`cellwall.fe.assembly.element_stiffness` gives them
 #: in chunks of FORCE_CHUNK elements where needed
 ELEMENT_STIFFNESS_KEEP = 256 * 2**20
-FORCE_CHUNK = 50_000
+FORCE_CHUNK = 16_384  # 19 MiB of element stiffness a chunk
 
 
 @dataclass
@@ -98,6 +98,22 @@ class CaseResult:
     def __add__(self, other: CaseResult) -> CaseResult:
         vals = {k: getattr(self, k) + getattr(other, k) for k in self._LINEAR}
         return CaseResult(name=self.name, lengths=self.lengths, **vals)
+
+    @classmethod
+    def combination(cls, name: str, terms: list[tuple[CaseResult, float]]) -> CaseResult:
+        """sum_i f_i r_i of results r_i with factors f_i, summed into one new array per
+        field (one result's worth of memory, not one per term)."""
+        if not terms:
+            raise ValueError(f"combination {name!r} is empty")
+        first, f0 = terms[0]
+        vals = {}
+        for k in cls._LINEAR:
+            out = float(f0) * getattr(first, k)
+            tmp = np.empty_like(out) if len(terms) > 1 else None
+            for r, f in terms[1:]:
+                out += np.multiply(getattr(r, k), float(f), out=tmp)
+            vals[k] = out
+        return cls(name=name, lengths=first.lengths, **vals)
 
     def equilibrium(self) -> dict[str, np.ndarray | float]:
         """Global equilibrium: applied + reactions should vanish.
@@ -353,15 +369,16 @@ class LinearStatic:
         """Element end forces k u - p (m, 12) of several displacement fields, the element
         stiffness taken (or computed, when it is not kept) once per chunk of elements."""
         es = self.es
-        uls = [to_local(es.R, u[es.edof]) for u in us]
-        out = [np.empty_like(ul) for ul in uls]
         m = len(es.L)
+        out = [np.empty((m, 12)) for _ in us]
         step = FORCE_CHUNK if es.k is None else max(m, 1)  # kept: all at once
         for a in range(0, m, step):
             b = min(a + step, m)
             k = element_stiffness(self.frame, es, a, b)
-            for f, ul, p in zip(out, uls, ps, strict=True):
-                f[a:b] = np.einsum("eij,ej->ei", k, ul[a:b]) - p[a:b]
+            for f, u, p in zip(out, us, ps, strict=True):
+                ul = to_local(es.R[a:b], u[es.edof[a:b]])  # the chunk's end displacements
+                np.einsum("eij,ej->ei", k, ul, out=f[a:b])
+                f[a:b] -= p[a:b]
         return out
 
     def case_result(
@@ -422,14 +439,8 @@ class LinearStatic:
             missing = [c for c in factors if c not in cases]
             if missing:
                 raise KeyError(f"combination {cname!r} refers to unknown case(s) {missing}")
-            acc = None
-            for c, fac in factors.items():
-                term = cases[c] * float(fac)
-                acc = term if acc is None else acc + term
-            if acc is None:
-                raise ValueError(f"combination {cname!r} is empty")
-            acc.name = cname
-            combos[cname] = acc
+            terms = [(cases[c], float(fac)) for c, fac in factors.items()]
+            combos[cname] = CaseResult.combination(cname, terms)
         t1 = time.perf_counter()
         timings = dict(self.timings, solve=t1 - t0)
         return StaticResults(cases, combos, self.backend, self.dm.n_free, timings)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from cellwall.fe import (
+    CaseResult,
     Frame,
     LinearStatic,
     LoadCase,
@@ -56,6 +57,20 @@ def test_combination_is_factored_sum_and_equilibrium():
         assert np.allclose(getattr(c, field), expect, rtol=0, atol=1e-12)
     for name in r.names():
         assert r[name].equilibrium()["relative_error"] < 1e-10
+
+
+def test_combination_of_three_terms_leaves_its_terms_alone():
+    r = solve_static(small_frame())
+    g, q = r["G"], r["Q"]
+    before = {f: getattr(g, f).copy() for f in CaseResult._LINEAR}
+    c = CaseResult.combination("X", [(g, 1.0), (q, -2.0), (g, 0.5)])
+    for f in CaseResult._LINEAR:
+        expect = 1.5 * before[f] - 2.0 * getattr(q, f)
+        assert np.allclose(getattr(c, f), expect, rtol=1e-14, atol=1e-14)
+        assert np.array_equal(getattr(g, f), before[f])  # the terms are not summed into
+    assert c.name == "X" and c.lengths is g.lengths
+    with pytest.raises(ValueError, match="empty"):
+        CaseResult.combination("E", [])
 
 
 def test_unknown_case_in_combination():

@@ -84,6 +84,32 @@ def test_repeated_solves_by_level_sweeps_and_the_half_solves(partition, monkeypa
     assert ch._levels == []
 
 
+@pytest.mark.parametrize("pack_min", [1, 10, 10**9])
+def test_packed_triangles_solve_and_take_half_the_memory(pack_min, monkeypatch):
+    # L11 of blocks of >= PACK_MIN DOFs in rectangular full packed form: chosen
+    # solutions by the block sweeps and the level sweeps, and the stored size
+    import cellwall.fe.multifrontal as mf
+
+    monkeypatch.setattr(mf, "PACK_MIN", pack_min)
+    K = grid_laplacian(9, 7)
+    n = K.shape[0]
+    starts = block_starts(n, [0, 3, 4, 17, 18, 40, n - 5, n])
+    sy = analyse(K, starts)
+    p = np.diff(sy.starts)
+    q = np.array([len(s) for s in sy.struct])
+    tri = np.where(p >= pack_min, p * (p + 1) // 2, p * p)
+    assert sy.factor_size == int((p * q + tri).sum())
+    ch = Cholesky(K, sy)
+    # a 1 x 1 triangle is the same either way and stays a square
+    assert sum(d.ndim == 1 for d in ch.diag) == int(((p >= pack_min) & (p > 1)).sum())
+    x = np.random.default_rng(4).standard_normal((n, 2))
+    for _ in range(mf.SWEEP_AFTER + 2):  # block sweeps, then level sweeps
+        assert np.abs(ch.solve(K @ x) - x).max() < 1e-11 * np.abs(x).max()
+    assert ch._levels
+    ref = np.diag(np.linalg.cholesky(K.toarray())) ** 2
+    assert np.abs(ch.pivots - ref).max() < 1e-12 * ref.max()
+
+
 def test_pivots_are_the_dense_cholesky_diagonal_squared():
     K = grid_laplacian(6, 5, shift=0.3)
     K = K + sp.diags(np.linspace(1.0, 4.0, K.shape[0]))  # unequal diagonal
