@@ -1,8 +1,9 @@
 """The native text format: one sectioned, versioned, line-oriented file.
 
 See ``docs/formats.md`` for the specification. Reading and writing are vectorised:
-a table body is split into tokens once and converted column by column; the row-by-row
-path only runs to locate an error.
+a table body is split into tokens once and converted column by column (numbers through
+:func:`~cellwall.formats.floats.parse_numbers`); the row-by-row path only runs to locate
+an error.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import re
 import numpy as np
 
 from .errors import InputError
-from .floats import float_rows
+from .floats import float_rows, parse_numbers
 from .model import Model, Ragged, Table
 from .schema import kind_of, missing_columns, unit_of
 from .strings import (
@@ -315,6 +316,9 @@ def _convert(col: list[str], kind: str, table: str, cname: str, row_line, source
     if kind == "infer":
         return _infer(col)
     dt = np.int64 if kind == "int" else np.float64
+    fast = parse_numbers(col, kind)
+    if fast is not None:
+        return fast
     try:
         return np.array(col, dtype=dt) if col else np.zeros(0, dtype=dt)
     except (ValueError, OverflowError):

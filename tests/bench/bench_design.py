@@ -2,7 +2,7 @@
 
     python tests/bench/bench_design.py [--quick]
 
-Targets (issue: cw-loads, cw-solve, cw-members):
+Targets (cw-loads, cw-solve, cw-members):
   loads + ULS statics + 6 buckling modes of the SNHM default wall at L = 11 m  < 3 s
   the same for a wall of about 20,000 nodes (L = 1.25 m)                       < 60 s
   cw-members on the default wall, converging within 10 iterations              < 30 s

@@ -8,7 +8,9 @@ Rows:
 
 * static analysis of the 28.6k and 117k DOF lattice walls against every OpenSeesPy
   system in one process (``bench_fe.py``'s comparison child), ratio to the fastest;
-* the 1.01M DOF static analysis: CPU time and peak memory of its own process;
+* the 1.01M DOF static analysis: CPU time and peak memory of its own process, beside
+  CHOLMOD (scikit-sparse) on the same model when an interpreter with it is given
+  (``--cholmod-python``);
 * ``cw-solve`` of the L = 1.25 m SNHM wall as the pipeline runs it (``--report --vtu
   --dxf``) against the same command with text in and out only: the extras' share;
 * reading and writing that solved model: native text and ``.cwz`` against a bare
@@ -61,36 +63,34 @@ def run(cmd, cwd=None, env=None, shell=False) -> tuple[float, float, str]:
     return time.perf_counter() - t, children_cpu() - c, p.stdout
 
 
-def child_json(args: list[str]) -> dict:
+def child_json(args: list[str], python: str = sys.executable) -> dict:
     # the analysis children run as the cw-* commands do (tools/runtime.py): numpy without
     # huge-page advice unless the environment sets NUMPY_MADVISE_HUGEPAGE
     env = dict(os.environ)
     env.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
-    out = run([sys.executable, str(HERE / "bench_fe.py"), *args], env=env)[2]
+    out = run([python, str(HERE / "bench_fe.py"), *args], env=env)[2]
     return json.loads([ln for ln in out.splitlines() if ln.startswith("{")][-1])
 
 
 TOUCH = (
     "import numpy as np, resource\n"
-    "r = resource.getrusage(resource.RUSAGE_SELF).ru_stime\n"
-    "for _ in range(2):\n"
-    "    a = np.ones(1 << 27); del a\n"  # 1 GiB of fresh pages, twice
-    "print((resource.getrusage(resource.RUSAGE_SELF).ru_stime - r) / 2)\n"
+    "keep = []\n"
+    "for _ in range(3):\n"
+    "    r = resource.getrusage(resource.RUSAGE_SELF).ru_stime\n"
+    "    keep.append(np.ones(1 << 27))\n"  # one more GiB of fresh pages
+    "    print(resource.getrusage(resource.RUSAGE_SELF).ru_stime - r)\n"
 )
 
 
 def fresh_memory() -> str:
-    """The kernel's CPU time for a GiB of fresh pages, with and without numpy's
-    huge-page advice: how dear new memory is on this machine at the moment."""
-    out = []
-    for value in ("1", "0"):
-        env = dict(os.environ, NUMPY_MADVISE_HUGEPAGE=value)
-        p = subprocess.run([sys.executable, "-c", TOUCH], env=env, capture_output=True, text=True)
-        out.append(float(p.stdout.strip()))
-    return (
-        f"fresh memory: {out[0]:.2f} s/GiB of system time with huge-page advice, "
-        f"{out[1]:.2f} without"
-    )
+    """The kernel's CPU time for each of three fresh GiB (numpy without huge-page
+    advice): how dear new memory is on this machine at the moment. On a virtual machine
+    whose host takes back the guest's free memory, the first GiB or two may come cheap
+    and the next ones dear."""
+    env = dict(os.environ, NUMPY_MADVISE_HUGEPAGE="0")
+    p = subprocess.run([sys.executable, "-c", TOUCH], env=env, capture_output=True, text=True)
+    each = " / ".join(f"{float(x):.2f}" for x in p.stdout.split())
+    return f"fresh memory: {each} s/GiB of system time for the 1st / 2nd / 3rd GiB"
 
 
 def mark(ok: bool) -> str:
@@ -114,18 +114,42 @@ def static_rows(repeat: int) -> None:
         )
 
 
-def million_row() -> None:
+def million_row(cholmod_python: str | None) -> None:
     r = child_json(["--child", "cellwall", "--nodes", "170000", "--repeat", "1"])
     cpu, gib = r["timings"]["cpu"], r["rss_static"] / 1024
+    peer = "CHOLMOD 47.5 s, 3.9 GB (an earlier run)"
+    if cholmod_python:
+        # the same model with scikit-sparse's CHOLMOD, its own process and ordering
+        c = child_json(
+            ["--child", "cellwall", "--nodes", "170000", "--repeat", "1", "--backend", "cholmod"],
+            python=cholmod_python,
+        )
+        ccpu = c["timings"]["cpu"]
+        peer = (
+            f"CHOLMOD {ccpu:.1f} s, {c['rss_static'] / 1024:.2f} GiB in this run "
+            f"({cpu / ccpu:.2f}x); 47.5 s, 3.9 GB in an earlier one"
+        )
     ROWS.append(
         (
             f"static, {r['dof']:,} DOF",
-            "CHOLMOD 47.5 s, 3.9 GB (issue's run)",
+            peer,
             f"{cpu:.1f} s, {gib:.2f} GiB peak",
             "< 45 s, < 4 GiB",
             mark(cpu < 45 and gib < 4),
         )
     )
+
+
+def cholmod_python(given: str | None) -> str | None:
+    """An interpreter with scikit-sparse (``--cholmod-python``, else this one if it has
+    it); None if there is none."""
+    for py in [given] if given else [sys.executable]:
+        p = subprocess.run([py, "-c", "import sksparse.cholmod"], capture_output=True)
+        if p.returncode == 0:
+            return py
+        if given:
+            raise SystemExit(f"{given}: no scikit-sparse (import sksparse.cholmod failed)")
+    return None
 
 
 def big_wall(cache: Path) -> Path:
@@ -273,6 +297,13 @@ def main() -> None:
     ap.add_argument("--skip-1m", action="store_true", help="leave out the 1.01M DOF row")
     ap.add_argument("--skip-patterns", action="store_true", help="leave out the 100k route")
     ap.add_argument("--skip-main", action="store_true", help="leave out the L = 1.25 main job")
+    ap.add_argument(
+        "--cholmod-python",
+        metavar="PYTHON",
+        help="an interpreter with cellwall and scikit-sparse (pip install '.[fast]' in another "
+        "venv): the 1.01M DOF row also runs CHOLMOD on the same model; default this "
+        "interpreter if it has scikit-sparse",
+    )
     args = ap.parse_args()
     head = describe()
     memory = fresh_memory()
@@ -281,7 +312,7 @@ def main() -> None:
         tmp = Path(t)
         static_rows(args.repeat)
         if not args.skip_1m:
-            million_row()
+            million_row(cholmod_python(args.cholmod_python))
         solve_rows(cache, tmp)
         if not args.skip_main:
             main_job_rows(tmp)

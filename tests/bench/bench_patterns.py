@@ -2,7 +2,7 @@
 
     python tests/bench/bench_patterns.py [--quick]
 
-Targets (issue "cw-grid and cw-mesh"): structured grids of 100k nodes < 2 s; springs or
+Targets (cw-grid and cw-mesh): structured grids of 100k nodes < 2 s; springs or
 CVT to the quality targets with 10,000 points < 10 s and 100,000 points < 120 s; clipped
 Voronoi of 100,000 points < 5 s. The thesis's own pain points are shown beside them:
 circle packing was 'quite slow' and the curve-union packing ran out of memory; the
