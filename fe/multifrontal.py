@@ -316,32 +316,36 @@ class Cholesky:
             (self._forward_blocks if forward else self._backward_blocks)(y)
         return y.reshape(b.shape)
 
-    def _triangle(self, i: int, yt: np.ndarray, trans: bool) -> None:
-        """yt (p, k) := L11^-1 yt (trans: L11^-T yt) in place, for block i. Rows a:e of
-        the C-ordered y, transposed, are a Fortran block that trsm / tfsm overwrite in
-        place: L11 x = z is solved as x^T L11^T = z^T."""
+    def _triangles(self, trans: bool):
+        """A function (i, yt) -> None: yt (p, k) := L11^-1 yt (trans: L11^-T yt) in place
+        for block i. Rows a:e of the C-ordered y, transposed, are a Fortran block that
+        trsm / tfsm overwrite in place: L11 x = z is solved as x^T L11^T = z^T."""
         from scipy.linalg.blas import dtrsm
         from scipy.linalg.lapack import dtfsm
 
-        D = self.diag[i]
-        if D.ndim == 2:
-            dtrsm(1.0, D, yt.T, side=1, lower=1, trans_a=int(not trans), overwrite_b=1)
-            return
-        c = dtfsm(
-            1.0, D, yt.T, transr="N", side="R", uplo="L", trans="N" if trans else "T", overwrite_b=1
-        )
-        if not np.shares_memory(c, yt):
-            yt[...] = c.T
+        diag, trans_a, op = self.diag, int(not trans), "N" if trans else "T"
+
+        def solve(i: int, yt: np.ndarray) -> None:
+            D = diag[i]
+            if D.ndim == 2:
+                dtrsm(1.0, D, yt.T, side=1, lower=1, trans_a=trans_a, overwrite_b=1)
+                return
+            c = dtfsm(1.0, D, yt.T, transr="N", side="R", uplo="L", trans=op, overwrite_b=1)
+            if not np.shares_memory(c, yt):
+                yt[...] = c.T
+
+        return solve
 
     def _forward_blocks(self, y: np.ndarray) -> None:
         sy = self.symbolic
         starts = sy.starts.tolist()
+        triangle = self._triangles(trans=False)
         for i in range(len(starts) - 1):
             a, e = starts[i], starts[i + 1]
             if a == e:
                 continue
             yt = y[a:e]
-            self._triangle(i, yt, trans=False)
+            triangle(i, yt)
             s = sy.struct[i]
             if len(s):
                 y[s] -= self.below[i] @ yt
@@ -349,6 +353,7 @@ class Cholesky:
     def _backward_blocks(self, y: np.ndarray) -> None:
         sy = self.symbolic
         starts = sy.starts.tolist()
+        triangle = self._triangles(trans=True)
         for i in range(len(starts) - 2, -1, -1):
             a, e = starts[i], starts[i + 1]
             if a == e:
@@ -357,7 +362,7 @@ class Cholesky:
             s = sy.struct[i]
             if len(s):
                 yt -= self.below[i].T @ y[s]
-            self._triangle(i, yt, trans=True)
+            triangle(i, yt)
 
     def _level_sweeps(self) -> list:
         """Per level of the block tree (leaves 0, a parent one above its highest child):
