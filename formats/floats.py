@@ -7,7 +7,7 @@ same double, some 5 times faster than ``repr`` value by value. Its texts are tho
 cannot hold (nan, inf), the callers fall back to ``repr``.
 
 Reading, :func:`parse_numbers` hands a column's tokens to orjson's number parser as one
-JSON array (correctly rounded, about twice as fast as numpy's conversion of a list of
+JSON array (correctly rounded, about 1.5 times as fast as numpy's conversion of a list of
 strings); whatever it cannot be sure of (nan, a decimal comma, a word) is left to the
 caller's exact path, which also names a bad token.
 """
