@@ -69,6 +69,10 @@ def test_combination_of_three_terms_leaves_its_terms_alone():
         assert np.allclose(getattr(c, f), expect, rtol=1e-14, atol=1e-14)
         assert np.array_equal(getattr(g, f), before[f])  # the terms are not summed into
     assert c.name == "X" and c.lengths is g.lengths
+    # the operators of the same algebra
+    d = 1.0 * g + q * -2.0 + 0.5 * g
+    for f in CaseResult._LINEAR:
+        assert np.allclose(getattr(d, f), getattr(c, f), rtol=1e-14, atol=1e-14)
     with pytest.raises(ValueError, match="empty"):
         CaseResult.combination("E", [])
 
