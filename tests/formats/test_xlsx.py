@@ -45,6 +45,27 @@ def test_round_trip_100k_nodes(tmp_path):
     assert model_differences(m, back) == []
 
 
+def test_rows_woven_over_several_blocks_read_back_in_openpyxl(tmp_path, monkeypatch):
+    # a full sheet's rows are woven a block at a time: rows on both sides of a block's
+    # end, in openpyxl, are the values written (integers, floats, shared strings)
+    from cellwall.formats import workbook as wb
+
+    monkeypatch.setattr(wb, "BLOCK", 7)
+    n = 50
+    rng = np.random.default_rng(3)
+    ids = np.arange(1, n + 1)
+    x = rng.standard_normal(n) * 10.0 ** rng.integers(-8, 8, n)
+    tag = np.array(["ab", "c", "d e"])[rng.integers(0, 3, n)]
+    book = wb.Workbook()
+    book.add("t", [wb.Column("id", ids), wb.Column("x", x), wb.Column("tag", tag)])
+    p = tmp_path / "w.xlsx"
+    book.save(str(p))
+    rows = list(openpyxl.load_workbook(p, read_only=True)["t"].iter_rows(values_only=True))
+    assert rows[0] == ("id", "x", "tag")
+    want = [(int(i), float(v), str(t)) for i, v, t in zip(ids, x, tag, strict=True)]
+    assert [tuple(r) for r in rows[1:]] == want
+
+
 def test_sheets_deflated_by_isal_unzip_as_zlib_ones(tmp_path, monkeypatch):
     # ISA-L writes the same raw deflate format: every member of the workbook inflates
     # (zipfile, so zlib, checking each CRC) to the bytes of a workbook written with zlib
