@@ -28,6 +28,28 @@ def solved(tmp_path):
     return m, p
 
 
+def page_figure(html: str) -> tuple[list, dict]:
+    """The traces and the layout of the plotly figure in a page."""
+    import json
+
+    dec = json.JSONDecoder()
+    i = html.index("[{", html.index("Plotly.newPlot("))
+    data, end = dec.raw_decode(html, i)
+    layout, _ = dec.raw_decode(html, html.index("{", end))
+    return data, layout
+
+
+def array(spec) -> np.ndarray:
+    """A plotly typed-array spec ({dtype, bdata, shape}) or a list, as numpy."""
+    import base64
+
+    if isinstance(spec, list):
+        return np.asarray(spec)
+    a = np.frombuffer(base64.b64decode(spec["bdata"]), dtype=np.dtype(spec["dtype"]))
+    shape = spec.get("shape")
+    return a.reshape([int(k) for k in str(shape).split(",")]) if shape else a
+
+
 def test_page_is_self_contained_with_hover_texts(solved, tmp_path):
     m, src = solved
     out = tmp_path / "wall.html"
@@ -39,21 +61,59 @@ def test_page_is_self_contained_with_hover_texts(solved, tmp_path):
     assert not re.search(r"<script[^>]+src=", html)
     assert "plotly.js v" in html or "Plotly" in html
     assert 3e6 < len(html) < 6e6  # the bundle (~4.6 MB) and a small model
-    # hover: line id, section and the stress of the colouring case, for every line
+    # hover: line id, section and the stress of the colouring case, for every line, from
+    # the numbers of the members trace (two per line, a gap after them)
+    data, _ = page_figure(html)
+    (members,) = [t for t in data if t["name"].startswith("members")]
+    assert members["hovertemplate"].startswith("line %{customdata[0]:.0f}<br>section %{text}")
+    assert "von Mises ULS: %{customdata[1]:.1f} MPa" in members["hovertemplate"]
+    cd = array(members["customdata"])
+    text = members["text"]
     vm = {
         int(k): v
         for k, v in zip(
             m.tables["stresses"]["line"], m.tables["stresses"]["von_mises"], strict=True
         )
     }
-    for lid, sec in zip(m.lines["id"].tolist(), m.lines["section"].tolist(), strict=True):
-        assert (
-            f"line {lid}\\u003cbr\\u003esection {sec}" in html
-            or f"line {lid}<br>section {sec}" in html
-        )
-        assert f"von Mises ULS: {vm[lid]:.1f} MPa" in html
+    for k, (lid, sec) in enumerate(
+        zip(m.lines["id"].tolist(), m.lines["section"].tolist(), strict=True)
+    ):
+        for v in (3 * k, 3 * k + 1):
+            assert int(cd[v, 0]) == lid and text[v] == sec
+            assert f"{cd[v, 1]:.1f}" == f"{vm[lid]:.1f}"
+        assert np.isnan(cd[3 * k + 2]).all()
     for part in ("deformed shape magnified", "buckling mode 1", "supports"):
         assert part in html
+
+
+def test_the_slider_magnifies_on_the_page(solved, tmp_path):
+    # the slider's steps carry no coordinates; the page's script has the undeformed
+    # polyline and each case's displacements, which at the default magnification give
+    # the deformed trace that is drawn
+    import base64
+    import json
+
+    from cellwall.tools.design.view_html import DEFAULT_SCALE, DEFORM_SCALES
+
+    _, src = solved
+    out = tmp_path / "wall.html"
+    assert invoke(app, src, "-o", out).returncode == 0
+    html = out.read_text()
+    data, layout = page_figure(html)
+    steps = layout["sliders"][0]["steps"]
+    assert [s["label"] for s in steps] == [str(s) for s in DEFORM_SCALES]
+    assert all(s["method"] == "skip" for s in steps)
+    d = json.loads(re.search(r"var D = (\{.*?\});", html).group(1))
+    f32 = lambda b: np.frombuffer(base64.b64decode(b), dtype="<f4")  # noqa: E731
+    base = [f32(b) for b in d["base"]]
+    for t, disp in zip(d["traces"], d["disp"], strict=True):
+        assert data[t]["name"].startswith("deformed")
+        for k, axis in enumerate("xyz"):
+            drawn = array(data[t][axis])
+            want = base[k] + DEFAULT_SCALE * f32(disp[k])
+            ok = ~np.isnan(drawn)
+            assert np.array_equal(ok, ~np.isnan(want))
+            assert np.allclose(drawn[ok], want[ok], rtol=0, atol=1e-4)
 
 
 def test_bad_options_are_one_line_errors(solved, tmp_path):
@@ -119,6 +179,35 @@ def test_chromium_renders_the_wall(solved, tmp_path):
     ink, hues = plot_pixels(png)
     assert ink > 0.004, f"only {ink:.2%} of the plot area is drawn"
     assert hues >= 3, f"{hues} colours: the stress colouring is missing"
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed")
+@pytest.mark.slow
+def test_chromium_redraws_the_deformed_shape_from_the_slider_script(solved, tmp_path):
+    # the page's magnification at the default scale draws what the page opened with; at
+    # 1000 the deformed shape moves on the screen
+    from PIL import Image
+
+    from cellwall.tools.design.view_html import DEFAULT_SCALE
+
+    _, src = solved
+    out = tmp_path / "wall.html"
+    assert invoke(app, src, "-o", out).returncode == 0
+    html = out.read_text()
+    shots = {}
+    for name, call in (("opened", ""), ("same", DEFAULT_SCALE), ("x1000", 1000)):
+        page = tmp_path / f"{name}.html"
+        js = f"setTimeout(function () {{ window.cellwallMagnify({call}); }}, 1500);"
+        page.write_text(html.replace("</body>", f"<script>{js}</script></body>") if call else html)
+        screenshot(page, tmp_path / f"{name}.png")
+        shots[name] = np.asarray(Image.open(tmp_path / f"{name}.png").convert("L"), dtype=int)
+
+    def changed(a, b) -> float:
+        return float((np.abs(a - b) > 40).mean())
+
+    same, moved = changed(shots["opened"], shots["same"]), changed(shots["opened"], shots["x1000"])
+    # measured: 0 and 0.46 % of the pixels
+    assert same < 0.0005 and moved > 0.002, (same, moved)
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed")

@@ -20,6 +20,37 @@ from . import pictures as P
 DEFORM_SCALES = (0, 10, 20, 50, 100, 200, 500, 1000)
 DEFAULT_SCALE = 100  # the thesis figures' magnification
 
+#: the page's own magnification of the deformed shapes: the slider's steps carry no
+#: coordinates; this script redraws the deformed traces from the undeformed polyline and
+#: each case's displacements (float32, base64), ``cellwallMagnify(s)`` from the slider
+_MAGNIFY_JS = """
+(function () {
+  var gd = document.getElementById('{plot_id}');
+  var D = %s;
+  function f32(b) {
+    var s = atob(b), a = new Uint8Array(s.length);
+    for (var i = 0; i < s.length; i++) a[i] = s.charCodeAt(i);
+    return new Float32Array(a.buffer);
+  }
+  var base = D.base.map(f32);
+  var disp = D.disp.map(function (c) { return c.map(f32); });
+  window.cellwallMagnify = function (s) {
+    var xyz = [[], [], []];
+    disp.forEach(function (u) {
+      for (var k = 0; k < 3; k++) {
+        var b = base[k], d = u[k], o = new Float32Array(b.length);
+        for (var i = 0; i < b.length; i++) o[i] = b[i] + s * d[i];
+        xyz[k].push(o);
+      }
+    });
+    return Plotly.restyle(gd, {x: xyz[0], y: xyz[1], z: xyz[2]}, D.traces);
+  };
+  gd.on('plotly_sliderchange', function (e) {
+    window.cellwallMagnify(parseFloat(e.step.label));
+  });
+})();
+"""
+
 
 def _colourscale(name: str, n: int = 11) -> list[list]:
     """A plotly colour scale sampled from the colour map ``name`` (matplotlib's maps)."""
@@ -29,11 +60,18 @@ def _colourscale(name: str, n: int = 11) -> list[list]:
 
 
 def _polyline(xyz: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, ...]:
-    """x, y, z of all segments in one trace, NaN between segments."""
-    pts = np.full((len(ends), 3, 3), np.nan)
+    """x, y, z of all segments in one trace, NaN between segments; float32 (a hundredth
+    of a millimetre on a wall of 200 m, half the page's bytes of float64)."""
+    pts = np.full((len(ends), 3, 3), np.nan, dtype=np.float32)
     pts[:, 0], pts[:, 1] = xyz[ends[:, 0]], xyz[ends[:, 1]]
     flat = pts.reshape(-1, 3)
-    return flat[:, 0], flat[:, 1], flat[:, 2]
+    return flat[:, 0].copy(), flat[:, 1].copy(), flat[:, 2].copy()
+
+
+def _base64(a: np.ndarray) -> str:
+    import base64
+
+    return base64.b64encode(np.ascontiguousarray(a, dtype="<f4").tobytes()).decode("ascii")
 
 
 def _lines(xyz: np.ndarray, ends: np.ndarray, name: str, line: dict, **kw):
@@ -46,11 +84,22 @@ def _lines(xyz: np.ndarray, ends: np.ndarray, name: str, line: dict, **kw):
 
 def _per_vertex(values, fill) -> np.ndarray:
     """One value per segment end (and ``fill`` at the gaps) for :func:`_polyline`: an
-    array, which plotly takes whole (a list it checks and copies item by item)."""
-    a = np.asarray(values, dtype=object if isinstance(fill, str) else float)
+    array, which plotly takes whole (a list it checks and copies item by item); numbers
+    as float32."""
+    a = np.asarray(values, dtype=object if isinstance(fill, str) else np.float32)
     out = np.empty(3 * len(a), dtype=a.dtype)
     out[0::3] = out[1::3] = a
     out[2::3] = fill
+    return out
+
+
+def _hover_data(columns: list) -> np.ndarray:
+    """Per-vertex ``customdata`` (3m, k) of k per-segment columns (NaN at the gaps), for a
+    ``hovertemplate``: float32, or float64 if an id would not be exact in float32."""
+    a = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    big = np.nanmax(np.abs(a), initial=0.0) >= 2**24
+    out = np.full((3 * len(a), a.shape[1]), np.nan, dtype=np.float64 if big else np.float32)
+    out[0::3] = out[1::3] = a
     return out
 
 
@@ -79,7 +128,8 @@ def stress_case(model: Model, case: str | None = None) -> str | None:
 
 
 def figure(model: Model, title: str, case: str | None = None, allowable: float = 400.0):
-    """The plotly figure of ``model`` (see the module's description)."""
+    """The plotly figure of ``model`` (see the module's description) and the data of its
+    magnification script (None without displacements)."""
     import plotly.graph_objects as go
 
     xyz = model.xyz
@@ -88,17 +138,17 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
     sec = np.asarray(model.lines["section"], str).tolist()
     fig = go.Figure()
     vcase = stress_case(model, case)
-    hover = [f"line {i}<br>section {s}" for i, s in zip(lid, sec, strict=True)]
     if vcase is not None:
         vm = line_stress(model, vcase)
         cases = list(dict.fromkeys(model.tables["stresses"]["case"].astype(str).tolist()))
-        per_case = {c: line_stress(model, c) for c in cases}
-        hover = [
-            h
-            + f"<br>von Mises {vcase}: {vm[k]:.1f} MPa"
-            + "".join(f"<br>{c}: {per_case[c][k]:.1f} MPa" for c in cases if c != vcase)
-            for k, h in enumerate(hover)
-        ]
+        others = [c for c in cases if c != vcase]
+        # hover: line id, section, the stress of each case, from numbers on the page
+        template = (
+            "line %{customdata[0]:.0f}<br>section %{text}"
+            f"<br>von Mises {vcase}: %{{customdata[1]:.1f}} MPa"
+            + "".join(f"<br>{c}: %{{customdata[{j}]:.1f}} MPa" for j, c in enumerate(others, 2))
+            + "<extra></extra>"
+        )
         fig.add_trace(
             _lines(
                 xyz,
@@ -112,8 +162,9 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
                     "width": 5,
                     "colorbar": {"title": {"text": "von Mises [MPa]"}, "x": 1.0},
                 },
-                text=_per_vertex(hover, ""),
-                hoverinfo="text",
+                text=_per_vertex(sec, ""),
+                customdata=_hover_data([lid, vm] + [line_stress(model, c) for c in others]),
+                hovertemplate=template,
             )
         )
     else:
@@ -128,11 +179,11 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
                     ends[rows],
                     f"{s} ({len(rows)} lines)",
                     {"color": to_hex(rgba), "width": 5},
-                    text=_per_vertex([hover[k] for k in rows.tolist()], ""),
-                    hoverinfo="text",
+                    customdata=_hover_data([np.asarray(lid)[rows]]),
+                    hovertemplate=f"line %{{customdata[0]:.0f}}<br>section {s}<extra></extra>",
                 )
             )
-    steps = _add_deformed(fig, model, xyz, ends)
+    magnify = _add_deformed(fig, model, xyz, ends)
     _add_modes(fig, model, xyz, ends)
     _add_supports(fig, model, xyz)
     _add_loads(fig, model, xyz)
@@ -152,7 +203,9 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
         margin={"l": 0, "r": 0, "t": 40, "b": 0},
         paper_bgcolor="white",
     )
-    if steps:
+    if magnify:
+        # the steps only say the magnification; the page's script redraws the shapes
+        steps = [{"label": f"{s}", "method": "skip", "args": [None]} for s in DEFORM_SCALES]
         fig.update_layout(
             sliders=[
                 {
@@ -163,14 +216,15 @@ def figure(model: Model, title: str, case: str | None = None, allowable: float =
                 }
             ]
         )
-    return fig
+    return fig, magnify
 
 
-def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> list:
-    """A deformed-shape trace per displacement case (SLS shown); the slider's steps."""
+def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> dict | None:
+    """A deformed-shape trace per displacement case (SLS shown); the data of the page's
+    magnification script (:data:`_MAGNIFY_JS`), None without displacements."""
 
     if "displacements" not in model.tables or not len(ends):
-        return []
+        return None
     d = model.tables["displacements"]
     cases = list(dict.fromkeys(d["case"].astype(str).tolist()))
     combos = (
@@ -184,36 +238,28 @@ def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> list:
     disp = []
     for c in cases:
         u = P.node_vectors(model, "displacements", d["case"] == c)
-        disp.append(u)
-        mag = np.linalg.norm(u, axis=1)
-        node_txt = [
-            f"node {n}<br>{c}: |U| {m * 1000:.1f} mm"
-            for n, m in zip(model.nodes["id"].tolist(), mag.tolist(), strict=True)
-        ]
+        mag = 1000.0 * np.linalg.norm(u, axis=1)  # mm
+        i = ends[:, 0]  # a segment hovers with its first node
         fig.add_trace(
             _lines(
                 xyz + DEFAULT_SCALE * u,
                 ends,
                 f"deformed {c}",
                 {"color": "rgba(120,120,120,0.9)", "width": 3},
-                text=_per_vertex([node_txt[i] for i in ends[:, 0].tolist()], ""),
-                hoverinfo="text",
+                customdata=_hover_data([model.nodes["id"][i], mag[i]]),
+                hovertemplate=(
+                    f"node %{{customdata[0]:.0f}}<br>{c}: |U| %{{customdata[1]:.1f}} mm"
+                    "<extra></extra>"
+                ),
                 visible=True if c == shown else "legendonly",
             )
         )
-    idx = list(range(first, first + len(cases)))
-    steps = []
-    for s in DEFORM_SCALES:
-        xs, ys, zs = [], [], []
-        for u in disp:
-            x, y, z = _polyline(np.round(xyz + s * u, 4), ends)  # 0.1 mm
-            xs.append(x)
-            ys.append(y)
-            zs.append(z)
-        steps.append(
-            {"label": f"{s}", "method": "restyle", "args": [{"x": xs, "y": ys, "z": zs}, idx]}
-        )
-    return steps
+        disp.append([_base64(np.nan_to_num(a)) for a in _polyline(u, ends)])
+    return {
+        "base": [_base64(a) for a in _polyline(xyz, ends)],
+        "disp": disp,
+        "traces": list(range(first, first + len(cases))),
+    }
 
 
 def _add_modes(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> None:
@@ -320,13 +366,19 @@ def write_html(
     model: Model, path: str, title: str, case: str | None = None, allowable: float = 400.0
 ) -> int:
     """Write the page at ``path`` (atomically); its size in bytes. The plotly.js bundle
-    (some 4.6 MB) is embedded, so the page opens without a network."""
+    (some 4.6 MB) is embedded, so the page opens without a network; the slider's
+    magnification is worked out on the page (:data:`_MAGNIFY_JS`), not stored for
+    every step."""
+    import json
     from pathlib import Path
 
     from cellwall.formats.io import atomic_path
 
-    fig = figure(model, title, case, allowable)
-    html = fig.to_html(include_plotlyjs=True, full_html=True, config={"displaylogo": False})
+    fig, magnify = figure(model, title, case, allowable)
+    script = _MAGNIFY_JS % json.dumps(magnify) if magnify else None
+    html = fig.to_html(
+        include_plotlyjs=True, full_html=True, config={"displaylogo": False}, post_script=script
+    )
     with atomic_path(path, suffix=".html") as tmp:
         Path(tmp).write_text(html, encoding="utf-8")
     return len(html.encode("utf-8"))
