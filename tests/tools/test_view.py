@@ -86,16 +86,20 @@ def test_page_is_self_contained_with_hover_texts(solved, tmp_path):
         assert part in html
 
 
-def test_the_slider_magnifies_on_the_page(solved, tmp_path):
+@pytest.mark.parametrize("offset", [0.0, 3.0e6])
+def test_the_slider_magnifies_on_the_page(solved, tmp_path, offset):
     # the slider's steps carry no coordinates; the page's script has the undeformed
     # polyline and each case's displacements, which at the default magnification give
-    # the deformed trace that is drawn
-    import base64
+    # the deformed trace that is drawn. Near the origin the page holds float32; a wall on
+    # a site grid (3,000 km from it) keeps float64, where float32 would be off by 0.25 m
     import json
 
     from cellwall.tools.design.view_html import DEFAULT_SCALE, DEFORM_SCALES
 
-    _, src = solved
+    m, _ = solved
+    m.nodes["x"] = m.nodes["x"] + offset
+    src = tmp_path / "far.txt"
+    write_model(m, str(src))
     out = tmp_path / "wall.html"
     assert invoke(app, src, "-o", out).returncode == 0
     html = out.read_text()
@@ -103,17 +107,19 @@ def test_the_slider_magnifies_on_the_page(solved, tmp_path):
     steps = layout["sliders"][0]["steps"]
     assert [s["label"] for s in steps] == [str(s) for s in DEFORM_SCALES]
     assert all(s["method"] == "skip" for s in steps)
-    d = json.loads(re.search(r"var D = (\{.*?\});", html).group(1))
-    f32 = lambda b: np.frombuffer(base64.b64decode(b), dtype="<f4")  # noqa: E731
-    base = [f32(b) for b in d["base"]]
+    d = json.loads(re.search(r"var D = (\{.*?\});\n", html).group(1))
+    assert {e["dtype"] for e in d["base"]} == {"f4" if offset == 0 else "f8"}
+    base = [array(e) for e in d["base"]]
+    assert abs(np.nanmin(base[0]) - m.nodes["x"].min()) < 1e-3  # to the millimetre
     for t, disp in zip(d["traces"], d["disp"], strict=True):
         assert data[t]["name"].startswith("deformed")
         for k, axis in enumerate("xyz"):
             drawn = array(data[t][axis])
-            want = base[k] + DEFAULT_SCALE * f32(disp[k])
+            want = base[k] + DEFAULT_SCALE * array(disp[k])
             ok = ~np.isnan(drawn)
             assert np.array_equal(ok, ~np.isnan(want))
             assert np.allclose(drawn[ok], want[ok], rtol=0, atol=1e-4)
+            assert drawn.dtype == (np.float32 if offset == 0 else np.float64)
 
 
 def test_bad_options_are_one_line_errors(solved, tmp_path):

@@ -22,23 +22,24 @@ DEFAULT_SCALE = 100  # the thesis figures' magnification
 
 #: the page's own magnification of the deformed shapes: the slider's steps carry no
 #: coordinates; this script redraws the deformed traces from the undeformed polyline and
-#: each case's displacements (float32, base64), ``cellwallMagnify(s)`` from the slider
+#: each case's displacements (typed arrays in base64, see :func:`_encoded`),
+#: ``cellwallMagnify(s)`` from the slider
 _MAGNIFY_JS = """
 (function () {
   var gd = document.getElementById('{plot_id}');
   var D = %s;
-  function f32(b) {
-    var s = atob(b), a = new Uint8Array(s.length);
+  function decode(e) {
+    var s = atob(e.bdata), a = new Uint8Array(s.length);
     for (var i = 0; i < s.length; i++) a[i] = s.charCodeAt(i);
-    return new Float32Array(a.buffer);
+    return e.dtype === 'f8' ? new Float64Array(a.buffer) : new Float32Array(a.buffer);
   }
-  var base = D.base.map(f32);
-  var disp = D.disp.map(function (c) { return c.map(f32); });
+  var base = D.base.map(decode);
+  var disp = D.disp.map(function (c) { return c.map(decode); });
   window.cellwallMagnify = function (s) {
     var xyz = [[], [], []];
     disp.forEach(function (u) {
       for (var k = 0; k < 3; k++) {
-        var b = base[k], d = u[k], o = new Float32Array(b.length);
+        var b = base[k], d = u[k], o = new b.constructor(b.length);
         for (var i = 0; i < b.length; i++) o[i] = b[i] + s * d[i];
         xyz[k].push(o);
       }
@@ -59,19 +60,33 @@ def _colourscale(name: str, n: int = 11) -> list[list]:
     return colour_scale(name, n)
 
 
+def _drawn_dtype(xyz: np.ndarray) -> type:
+    """float32 for points whose float32 rounding is below 1e-5 of their extent (a
+    hundredth of a millimetre on a wall of 200 m near the origin; half the page's bytes
+    of float64), else float64 (coordinates far from the origin, e.g. a site grid)."""
+    a = np.asarray(xyz, dtype=float)
+    if not a.size or not np.isfinite(a).all():
+        return np.float64
+    extent = float(np.ptp(a, axis=0).max())
+    return np.float32 if float(np.abs(a).max()) * 2.0**-24 <= 1e-5 * extent else np.float64
+
+
 def _polyline(xyz: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, ...]:
-    """x, y, z of all segments in one trace, NaN between segments; float32 (a hundredth
-    of a millimetre on a wall of 200 m, half the page's bytes of float64)."""
-    pts = np.full((len(ends), 3, 3), np.nan, dtype=np.float32)
+    """x, y, z of all segments in one trace, NaN between segments (see
+    :func:`_drawn_dtype`)."""
+    pts = np.full((len(ends), 3, 3), np.nan, dtype=_drawn_dtype(xyz))
     pts[:, 0], pts[:, 1] = xyz[ends[:, 0]], xyz[ends[:, 1]]
     flat = pts.reshape(-1, 3)
     return flat[:, 0].copy(), flat[:, 1].copy(), flat[:, 2].copy()
 
 
-def _base64(a: np.ndarray) -> str:
+def _encoded(a: np.ndarray) -> dict:
+    """A float array as a typed array for the page's script: {dtype, bdata}."""
     import base64
 
-    return base64.b64encode(np.ascontiguousarray(a, dtype="<f4").tobytes()).decode("ascii")
+    dt = "<f4" if a.dtype == np.float32 else "<f8"
+    raw = np.ascontiguousarray(a, dtype=dt).tobytes()
+    return {"dtype": dt[1:], "bdata": base64.b64encode(raw).decode("ascii")}
 
 
 def _lines(xyz: np.ndarray, ends: np.ndarray, name: str, line: dict, **kw):
@@ -254,9 +269,9 @@ def _add_deformed(fig, model: Model, xyz: np.ndarray, ends: np.ndarray) -> dict 
                 visible=True if c == shown else "legendonly",
             )
         )
-        disp.append([_base64(np.nan_to_num(a)) for a in _polyline(u, ends)])
+        disp.append([_encoded(np.nan_to_num(a)) for a in _polyline(u, ends)])
     return {
-        "base": [_base64(a) for a in _polyline(xyz, ends)],
+        "base": [_encoded(a) for a in _polyline(xyz, ends)],
         "disp": disp,
         "traces": list(range(first, first + len(cases))),
     }
