@@ -28,6 +28,14 @@ def solved(tmp_path):
     return m, p
 
 
+def written_page(src, tmp_path):
+    """cw-view's page of the model file ``src`` (it must succeed)."""
+    out = tmp_path / "wall.html"
+    r = invoke(app, src, "-o", out)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
 def page_figure(html: str) -> tuple[list, dict]:
     """The traces and the layout of the plotly figure in a page."""
     import json
@@ -100,9 +108,7 @@ def test_the_slider_magnifies_on_the_page(solved, tmp_path, offset):
     m.nodes["x"] = m.nodes["x"] + offset
     src = tmp_path / "far.txt"
     write_model(m, str(src))
-    out = tmp_path / "wall.html"
-    assert invoke(app, src, "-o", out).returncode == 0
-    html = out.read_text()
+    html = written_page(src, tmp_path).read_text()
     data, layout = page_figure(html)
     steps = layout["sliders"][0]["steps"]
     assert [s["label"] for s in steps] == [str(s) for s in DEFORM_SCALES]
@@ -177,11 +183,8 @@ def plot_pixels(png) -> tuple[float, int]:
 @pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed")
 @pytest.mark.slow
 def test_chromium_renders_the_wall(solved, tmp_path):
-    _, src = solved
-    out = tmp_path / "wall.html"
-    assert invoke(app, src, "-o", out).returncode == 0
     png = tmp_path / "shot.png"
-    screenshot(out, png)
+    screenshot(written_page(solved[1], tmp_path), png)
     ink, hues = plot_pixels(png)
     assert ink > 0.004, f"only {ink:.2%} of the plot area is drawn"
     assert hues >= 3, f"{hues} colours: the stress colouring is missing"
@@ -196,10 +199,7 @@ def test_chromium_redraws_the_deformed_shape_from_the_slider_script(solved, tmp_
 
     from cellwall.tools.design.view_html import DEFAULT_SCALE
 
-    _, src = solved
-    out = tmp_path / "wall.html"
-    assert invoke(app, src, "-o", out).returncode == 0
-    html = out.read_text()
+    html = written_page(solved[1], tmp_path).read_text()
     shots = {}
     for name, call in (("opened", ""), ("same", DEFAULT_SCALE), ("x1000", 1000)):
         page = tmp_path / f"{name}.html"
