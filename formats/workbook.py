@@ -588,11 +588,11 @@ def _woven_rows(pieces: list[str], values: list, n: int):
     assignment into one list a block and joined, no formatting call a row (1.6 times
     as fast on a 350,924-row sheet of 9 columns)."""
     cut = [p.split("%", 1) for p in pieces]
-    glue = [""] * (len(pieces) + 1)  # the fixed text before each value and after the last
+    # the fixed text after the row number, between the values and after the last one
+    glue = ['">'] + [""] * len(pieces)
     for j, (before, after) in enumerate(cut):
         glue[j] += before
         glue[j + 1] += after[1:]
-    glue[0] = '<row r="%d">' + glue[0]
     glue[-1] += "</row>"
     texts = [
         v if p[1][0] == "s" else list(map(repr if p[1][0] == "r" else str, v))
@@ -603,11 +603,10 @@ def _woven_rows(pieces: list[str], values: list, n: int):
         b = min(a + BLOCK, n)
         m = b - a
         out: list = [None] * (m * width)
-        head, glue0 = glue[0].split("%d")
-        out[0::width] = [head] * m
+        out[0::width] = ['<row r="'] * m
         out[1::width] = list(map(str, range(a + 2, b + 2)))
         for j, t in enumerate(texts):
-            out[2 + 2 * j :: width] = [glue0 if j == 0 else glue[j]] * m
+            out[2 + 2 * j :: width] = [glue[j]] * m
             out[3 + 2 * j :: width] = t[a:b]
         out[width - 1 :: width] = [glue[-1]] * m
         yield "".join(out)

@@ -143,12 +143,11 @@ def million_row(cholmod_python: str | None) -> None:
 def cholmod_python(given: str | None) -> str | None:
     """An interpreter with scikit-sparse (``--cholmod-python``, else this one if it has
     it); None if there is none."""
-    for py in [given] if given else [sys.executable]:
-        p = subprocess.run([py, "-c", "import sksparse.cholmod"], capture_output=True)
-        if p.returncode == 0:
-            return py
-        if given:
-            raise SystemExit(f"{given}: no scikit-sparse (import sksparse.cholmod failed)")
+    py = given or sys.executable
+    if subprocess.run([py, "-c", "import sksparse.cholmod"], capture_output=True).returncode == 0:
+        return py
+    if given:
+        raise SystemExit(f"{given}: no scikit-sparse (import sksparse.cholmod failed)")
     return None
 
 
